@@ -1,0 +1,119 @@
+cmake_minimum_required(VERSION 3.18...3.31)
+project(eigrot VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Header-only 3D rotation kernels on Eigen")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# Build the Python extension when driven by scikit-build-core (pip install .),
+# or on request; a plain `cmake -S . -B build` only installs the C++ library.
+if(DEFINED SKBUILD)
+  set(_eigrot_python_default ON)
+else()
+  set(_eigrot_python_default OFF)
+endif()
+option(EIGROT_BUILD_PYTHON "Build the pybind11 extension eigrot._core" ${_eigrot_python_default})
+option(EIGROT_BUILD_TESTS "Build the C++ unit tests" OFF)
+option(EIGROT_NATIVE "Compile the extension with -march=native (not portable)" OFF)
+option(EIGROT_WERROR "Treat compiler warnings as errors" OFF)
+
+# ---------------------------------------------------------------------------
+# Eigen 3.4+: the system's if it has one, else the PyPI package cmeel-eigen,
+# whose CMake prefix `python -m cmeel cmake` prints. CMake downloads nothing.
+find_package(Eigen3 3.4 CONFIG QUIET)
+if(NOT Eigen3_FOUND)
+  if(NOT Python_EXECUTABLE)
+    find_package(Python COMPONENTS Interpreter QUIET)
+  endif()
+  if(Python_EXECUTABLE)
+    execute_process(
+      COMMAND "${Python_EXECUTABLE}" -m cmeel cmake
+      OUTPUT_VARIABLE _eigrot_cmeel_prefix
+      OUTPUT_STRIP_TRAILING_WHITESPACE
+      ERROR_QUIET
+      RESULT_VARIABLE _eigrot_cmeel_rc)
+    if(_eigrot_cmeel_rc EQUAL 0 AND EXISTS "${_eigrot_cmeel_prefix}")
+      list(APPEND CMAKE_PREFIX_PATH "${_eigrot_cmeel_prefix}")
+      set(EIGROT_CMEEL_PREFIX "${_eigrot_cmeel_prefix}")
+    endif()
+  endif()
+  find_package(Eigen3 3.4 CONFIG QUIET)
+endif()
+if(NOT Eigen3_FOUND)
+  message(FATAL_ERROR
+    "eigrot needs Eigen 3.4 or newer. Install it from your system "
+    "(Debian: apt-get install libeigen3-dev) or from PyPI (pip install cmeel-eigen), "
+    "or point CMake at it with -DEigen3_DIR=<dir containing Eigen3Config.cmake>.")
+endif()
+message(STATUS "eigrot: Eigen ${Eigen3_VERSION} from ${Eigen3_DIR}")
+
+# ---------------------------------------------------------------------------
+# The header-only library.
+add_library(eigrot INTERFACE)
+add_library(eigrot::eigrot ALIAS eigrot)
+target_include_directories(eigrot INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(eigrot INTERFACE cxx_std_17)
+target_link_libraries(eigrot INTERFACE Eigen3::Eigen)
+
+set(EIGROT_WARNINGS -Wall -Wextra -pedantic -Wconversion -Wsign-conversion -Wshadow)
+if(EIGROT_WERROR)
+  list(APPEND EIGROT_WARNINGS -Werror)
+endif()
+
+# ---------------------------------------------------------------------------
+# The Python extension.
+if(EIGROT_BUILD_PYTHON)
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module REQUIRED)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(_core MODULE
+    cpp/bindings/module.cpp
+    cpp/bindings/bind_quaternion.cpp
+    cpp/bindings/bind_axis_angle.cpp
+    cpp/bindings/bind_matrix.cpp
+    cpp/bindings/bind_euler.cpp)
+  target_link_libraries(_core PRIVATE eigrot::eigrot)
+  target_compile_definitions(_core PRIVATE EIGEN_NO_DEBUG)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    # -fno-math-errno lets sqrt vectorise; it changes no result.
+    target_compile_options(_core PRIVATE -fno-math-errno ${EIGROT_WARNINGS})
+    if(EIGROT_NATIVE)
+      target_compile_options(_core PRIVATE -march=native)
+    endif()
+  endif()
+  if(DEFINED SKBUILD)
+    install(TARGETS _core LIBRARY DESTINATION eigrot)
+  else()
+    install(TARGETS _core LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python/eigrot)
+  endif()
+endif()
+
+# ---------------------------------------------------------------------------
+# Install: headers + CMake package config. Inside a wheel they live in
+# eigrot/include and eigrot/share/cmake/eigrot (see eigrot.get_include()).
+if(DEFINED SKBUILD)
+  set(EIGROT_INSTALL_INCLUDEDIR eigrot/include)
+  set(EIGROT_INSTALL_CMAKEDIR eigrot/share/cmake/eigrot)
+else()
+  set(EIGROT_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR})
+  set(EIGROT_INSTALL_CMAKEDIR ${CMAKE_INSTALL_DATADIR}/cmake/eigrot)
+endif()
+
+install(DIRECTORY cpp/include/eigrot DESTINATION ${EIGROT_INSTALL_INCLUDEDIR})
+install(TARGETS eigrot EXPORT eigrotTargets
+        INCLUDES DESTINATION ${EIGROT_INSTALL_INCLUDEDIR})
+install(EXPORT eigrotTargets NAMESPACE eigrot:: DESTINATION ${EIGROT_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/eigrotConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/eigrotConfig.cmake
+  INSTALL_DESTINATION ${EIGROT_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/eigrotConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/eigrotConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/eigrotConfigVersion.cmake
+        DESTINATION ${EIGROT_INSTALL_CMAKEDIR})
+
+if(EIGROT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/cpp)
+endif()

@@ -1,0 +1,66 @@
+// bind_matrix.cpp - elementary matrices, is_rotation_matrix, orthonormalize.
+#include <string>
+
+#include "batching.hpp"
+#include "eigrot/batch.hpp"
+
+namespace eigrot_py {
+
+namespace {
+using eigrot::BatchStatus;
+using eigrot::index_t;
+namespace kb = eigrot::batch;
+
+eigrot::Axis parse_axis(const char* fn, py::handle axis) {
+  if (py::isinstance<py::str>(axis)) {
+    const std::string s = py::str(axis);
+    if (s == "x" || s == "X") return eigrot::Axis::x;
+    if (s == "y" || s == "Y") return eigrot::Axis::y;
+    if (s == "z" || s == "Z") return eigrot::Axis::z;
+    throw py::value_error(std::string(fn) + ": argument 'axis' must be 'x', 'y' or 'z', got '" +
+                          s + "'");
+  }
+  throw py::value_error(std::string(fn) + ": argument 'axis' must be 'x', 'y' or 'z', got " +
+                        std::string(py::repr(axis)));
+}
+
+py::object elementary_matrix(py::handle axis, py::handle angle, bool passive, py::handle out) {
+  const eigrot::Axis a = parse_axis("elementary_matrix", axis);
+  Batch<1> b("elementary_matrix", {{{angle, "angle", {}}}});
+  return b.run(out, {3, 3}, "", [a, passive](auto* o, const auto& in, const auto&, index_t n) {
+    kb::elementary_matrix(a, in[0], o, n, passive);
+    return BatchStatus{};
+  });
+}
+
+py::object is_rotation_matrix(py::handle M, double atol, py::handle out) {
+  if (!(atol >= 0.0))
+    throw py::value_error("is_rotation_matrix: argument 'atol' must be >= 0, got " +
+                          std::to_string(atol));
+  Batch<1> b("is_rotation_matrix", {{{M, "M", {3, 3}}}});
+  return b.run_bool(out, {}, [atol](bool* o, const auto& in, const auto&, index_t n) {
+    using T = std::remove_const_t<std::remove_pointer_t<std::decay_t<decltype(in[0])>>>;
+    kb::is_rotation_matrix(in[0], o, n, static_cast<T>(atol));
+  });
+}
+
+py::object orthonormalize(py::handle M, py::handle out) {
+  Batch<1> b("orthonormalize", {{{M, "M", {3, 3}}}});
+  return b.run(out, {3, 3}, "", [](auto* o, const auto& in, const auto&, index_t n) {
+    kb::orthonormalize(in[0], o, n);
+    return BatchStatus{};
+  });
+}
+
+}  // namespace
+
+void bind_matrix(py::module_& m) {
+  using py::arg;
+  const auto none = py::none();
+  m.def("elementary_matrix", &elementary_matrix, arg("axis"), arg("angle"),
+        arg("passive") = false, arg("out") = none);
+  m.def("is_rotation_matrix", &is_rotation_matrix, arg("M"), arg("atol"), arg("out") = none);
+  m.def("orthonormalize", &orthonormalize, arg("M"), arg("out") = none);
+}
+
+}  // namespace eigrot_py

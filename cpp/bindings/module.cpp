@@ -1,0 +1,177 @@
+// module.cpp - the extension module eigrot._core and the shared helpers of
+// batching.hpp. The topic files (bind_*.cpp) register the functions.
+#include <pybind11/pybind11.h>
+
+#include <sstream>
+
+#include "batching.hpp"
+#include "eigrot/version.hpp"
+
+namespace eigrot_py {
+
+std::string shape_str(const shape_t& s) {
+  std::ostringstream os;
+  os << '(';
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (i) os << ", ";
+    os << s[i];
+  }
+  if (s.size() == 1) os << ',';
+  os << ')';
+  return os.str();
+}
+
+std::string core_str(const shape_t& core) {
+  std::ostringstream os;
+  os << "(...";
+  for (auto d : core) os << ", " << d;
+  os << ')';
+  return os.str();
+}
+
+std::string index_str(py::ssize_t flat, const shape_t& batch) {
+  if (batch.empty()) return "()";
+  shape_t idx(batch.size());
+  for (std::size_t k = batch.size(); k-- > 0;) {
+    idx[k] = flat % batch[k];
+    flat /= batch[k];
+  }
+  return shape_str(idx);
+}
+
+namespace {
+const auto& api() { return py::detail::npy_api::get(); }
+
+std::string type_name(py::handle obj) {
+  return py::str(py::type::handle_of(obj).attr("__name__"));
+}
+}  // namespace
+
+py::array to_array(py::handle obj, const char* fn, const char* arg, Precision& prec) {
+  py::array a;
+  const bool is_array = py::isinstance<py::array>(obj);
+  if (is_array) {
+    a = py::reinterpret_borrow<py::array>(obj);
+  } else {
+    if (obj.is_none())
+      throw py::type_error(std::string(fn) + ": argument '" + arg +
+                           "' must be an array of real numbers, got None");
+    if (py::isinstance<py::str>(obj) || py::isinstance<py::bytes>(obj))
+      throw py::type_error(std::string(fn) + ": argument '" + arg +
+                           "' must be an array of real numbers, got a string");
+    PyObject* r = api().PyArray_FromAny_(obj.ptr(), nullptr, 0, 0, 0, nullptr);
+    if (!r) {
+      py::error_already_set e;
+      throw py::value_error(std::string(fn) + ": argument '" + arg +
+                            "' could not be read as an array (" + type_name(obj) +
+                            "): " + std::string(py::str(e.value())));
+    }
+    a = py::reinterpret_steal<py::array>(r);
+  }
+  const py::dtype dt = a.dtype();
+  const char kind = dt.kind();
+  switch (kind) {
+    case 'f':
+      prec = dt.itemsize() <= 4 ? Precision::f32 : Precision::f64;
+      break;
+    case 'i':
+    case 'u':
+    case 'b':
+      prec = Precision::f64;
+      break;
+    default:
+      throw py::type_error(std::string(fn) + ": argument '" + arg +
+                           "' must be an array of real numbers, got dtype " +
+                           std::string(py::str(dt)));
+  }
+  // Python scalars (float, int) do not decide the precision: with NEP 50,
+  // angle=0.5 next to a float32 array keeps float32.
+  if (!is_array && (PyFloat_Check(obj.ptr()) || PyLong_Check(obj.ptr())))
+    prec = Precision::weak;
+  return a;
+}
+
+py::array to_contiguous(const py::array& a, const py::dtype& dt) {
+  const int flags = py::detail::npy_api::NPY_ARRAY_C_CONTIGUOUS_ |
+                    py::detail::npy_api::NPY_ARRAY_ALIGNED_ |
+                    py::detail::npy_api::NPY_ARRAY_FORCECAST_ |
+                    py::detail::npy_api::NPY_ARRAY_ENSUREARRAY_;
+  // PyArray_FromAny steals a reference to the descriptor.
+  PyObject* r = api().PyArray_FromAny_(a.ptr(), dt.inc_ref().ptr(), 0, 0, flags, nullptr);
+  if (!r) throw py::error_already_set();
+  return py::reinterpret_steal<py::array>(r);
+}
+
+py::array broadcast_copy(const py::array& a, const shape_t& shape, const py::dtype& dt) {
+  static py::object broadcast_to = py::module_::import("numpy").attr("broadcast_to");
+  py::tuple t(shape.size());
+  for (std::size_t i = 0; i < shape.size(); ++i) t[i] = py::int_(shape[i]);
+  py::array b = broadcast_to(a, t);
+  py::array c(dt, shape);
+  // np.copyto(c, b) through the C-API-free route: assignment via Python.
+  static py::object copyto = py::module_::import("numpy").attr("copyto");
+  copyto(c, b, py::arg("casting") = "unsafe");
+  return c;
+}
+
+shape_t broadcast_shapes(const char* fn,
+                         const std::vector<std::pair<const char*, shape_t>>& b) {
+  std::size_t nd = 0;
+  for (const auto& p : b) nd = std::max(nd, p.second.size());
+  shape_t out(nd, 1);
+  for (const auto& p : b) {
+    const std::size_t off = nd - p.second.size();
+    for (std::size_t k = 0; k < p.second.size(); ++k) {
+      const auto d = p.second[k];
+      auto& o = out[off + k];
+      if (d == o || d == 1) continue;
+      if (o == 1) {
+        o = d;
+        continue;
+      }
+      std::string msg = std::string(fn) + ": the batch shapes of the arguments do not broadcast:";
+      for (std::size_t j = 0; j < b.size(); ++j)
+        msg += std::string(j ? "," : "") + " '" + b[j].first + "' " + shape_str(b[j].second);
+      throw py::value_error(msg);
+    }
+  }
+  return out;
+}
+
+void check_out(const char* fn, const py::array& out, const shape_t& shape, const py::dtype& dt) {
+  const shape_t got(out.shape(), out.shape() + out.ndim());
+  if (got != shape)
+    throw py::value_error(std::string(fn) + ": out= must have shape " + shape_str(shape) +
+                          ", got shape " + shape_str(got));
+  if (out.dtype().num() != dt.num())
+    throw py::value_error(std::string(fn) + ": out= must have dtype " + std::string(py::str(dt)) +
+                          ", got dtype " + std::string(py::str(out.dtype())));
+  if (out.dtype().byteorder() == '>')
+    throw py::value_error(std::string(fn) + ": out= must be in native byte order");
+  const int fl = py::detail::array_proxy(out.ptr())->flags;
+  if (!(fl & py::detail::npy_api::NPY_ARRAY_WRITEABLE_))
+    throw py::value_error(std::string(fn) + ": out= must be writeable, got a read-only array");
+  if (!(fl & py::detail::npy_api::NPY_ARRAY_C_CONTIGUOUS_) ||
+      !(fl & py::detail::npy_api::NPY_ARRAY_ALIGNED_))
+    throw py::value_error(std::string(fn) +
+                          ": out= must be C-contiguous and aligned, got a strided array");
+}
+
+bool overlaps(const py::array& a, const py::array& b) {
+  if (a.nbytes() == 0 || b.nbytes() == 0) return false;
+  const auto* a0 = static_cast<const char*>(a.data());
+  const auto* b0 = static_cast<const char*>(b.data());
+  // Both are C-contiguous here, so [data, data + nbytes) is their extent.
+  return a0 < b0 + b.nbytes() && b0 < a0 + a.nbytes();
+}
+
+}  // namespace eigrot_py
+
+PYBIND11_MODULE(_core, m, pybind11::mod_gil_not_used()) {
+  m.doc() = "eigrot._core: batched rotation kernels (private; use the eigrot package)";
+  m.attr("__version__") = EIGROT_VERSION_STRING;
+  eigrot_py::bind_quaternion(m);
+  eigrot_py::bind_axis_angle(m);
+  eigrot_py::bind_matrix(m);
+  eigrot_py::bind_euler(m);
+}

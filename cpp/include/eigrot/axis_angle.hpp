@@ -1,0 +1,123 @@
+// eigrot/axis_angle.hpp - axis-angle and rotation vectors.
+//
+// Euler's rotation theorem: every rotation is a single rotation by an angle
+// theta about a unit axis u. The rotation vector is r = theta u.
+// Outputs are canonical: theta in [0, pi]; at theta = 0 the axis is [1, 0, 0];
+// at theta = pi the axis is the one whose quaternion is canonical (first
+// non-zero component positive).
+#pragma once
+
+#include <cmath>
+
+#include "quaternion.hpp"
+
+namespace eigrot {
+
+/// Rotation matrix of a rotation by `angle` about `axis` (normalised here).
+///
+/// The closed form that M_u^T R_x(theta) M_u (change to a frame whose x is u,
+/// rotate about x, change back) simplifies to (Rodrigues):
+///   M = cos(theta) I + sin(theta) [u]_x + (1 - cos(theta)) u u^T,
+/// with 1 - cos(theta) computed as 2 sin^2(theta/2), accurate for small theta.
+/// Precondition: axis != 0 (for a zero axis with angle 0 the batch kernel
+/// returns the identity; with a non-zero angle it reports an error).
+template <class T>
+inline Mat3<T> axis_angle_to_matrix(const Vec3<T>& axis, T angle) noexcept {
+  const Vec3<T> u = axis / axis.norm();
+  const T c = std::cos(angle), s = std::sin(angle);
+  const T h = std::sin(T(0.5) * angle);
+  const T k = T(2) * h * h;  // 1 - cos(angle)
+  const T x = u[0], y = u[1], z = u[2];
+  Mat3<T> m;
+  m << c + k * x * x, k * x * y - s * z, k * x * z + s * y,  //
+      k * x * y + s * z, c + k * y * y, k * y * z - s * x,   //
+      k * x * z - s * y, k * y * z + s * x, c + k * z * z;
+  return m;
+}
+
+/// Quaternion of a rotation by `angle` about `axis` (normalised here):
+/// s = cos(theta/2), v = sin(theta/2) u, canonical sign. Precondition: axis != 0.
+template <class T>
+inline Quat<T> axis_angle_to_quat(const Vec3<T>& axis, T angle) noexcept {
+  const Vec3<T> u = axis / axis.norm();
+  const T h = T(0.5) * angle;
+  const T s = std::sin(h);
+  return quat_canonical(Quat<T>(std::cos(h), s * u[0], s * u[1], s * u[2]));
+}
+
+/// Axis and angle of a quaternion (any q != 0): theta = 2 atan2(|v|, |s|) in
+/// [0, pi], accurate at every angle (no acos of a value near 1).
+template <class T>
+inline void quat_to_axis_angle(const Quat<T>& q_in, Vec3<T>& axis, T& angle) noexcept {
+  const Quat<T> q = quat_canonical(q_in);  // s >= 0 -> theta in [0, pi]
+  const Vec3<T> v = q.vec();
+  const T nv = v.norm();
+  if (nv > T(0)) {
+    axis = v / nv;
+    angle = T(2) * std::atan2(nv, q.w());
+  } else if (nv == T(0)) {
+    axis = Vec3<T>(T(1), T(0), T(0));
+    angle = T(0);
+  } else {  // NaN in, NaN out
+    axis = Vec3<T>::Constant(nan_v<T>);
+    angle = nan_v<T>;
+  }
+}
+
+/// Axis and angle of a rotation matrix, through Shepperd's quaternion: the
+/// angle is 2 atan2(|v|, s), accurate near 0 (where acos((tr-1)/2) loses
+/// half the digits) and near pi (where the antisymmetric part vanishes).
+template <class T>
+inline void matrix_to_axis_angle(const Mat3<T>& m, Vec3<T>& axis, T& angle) noexcept {
+  quat_to_axis_angle(matrix_to_quat(m), axis, angle);
+}
+
+/// Rotation vector theta u of a quaternion (any q != 0), theta in [0, pi].
+template <class T>
+inline Vec3<T> quat_to_rotvec(const Quat<T>& q) noexcept {
+  Vec3<T> axis;
+  T angle;
+  quat_to_axis_angle(q, axis, angle);
+  if (angle == T(0)) return Vec3<T>::Zero();
+  return angle * axis;
+}
+
+/// Rotation vector of a rotation matrix, theta in [0, pi].
+template <class T>
+inline Vec3<T> matrix_to_rotvec(const Mat3<T>& m) noexcept {
+  return quat_to_rotvec(matrix_to_quat(m));
+}
+
+namespace detail {
+/// |r| without overflow or underflow for any finite r (1e300 included).
+template <class T>
+inline T safe_norm(const Vec3<T>& r) noexcept {
+  const T n = r.norm();
+  if (n > T(0) && n <= std::numeric_limits<T>::max() &&
+      n >= std::sqrt(std::numeric_limits<T>::min()))
+    return n;
+  if (!(n == n)) return n;  // NaN
+  return r.stableNorm();
+}
+}  // namespace detail
+
+/// Quaternion of a rotation vector r = theta u: s = cos(theta/2),
+/// v = (sin(theta/2)/theta) r; at theta = 0 the factor is its limit 1/2.
+/// Canonical sign.
+template <class T>
+inline Quat<T> rotvec_to_quat(const Vec3<T>& r) noexcept {
+  const T theta = detail::safe_norm(r);
+  const T h = T(0.5) * theta;
+  const T f = theta > T(0) ? std::sin(h) / theta : T(0.5);
+  return quat_canonical(Quat<T>(std::cos(h), f * r[0], f * r[1], f * r[2]));
+}
+
+/// Rotation matrix of a rotation vector (identity for r = 0).
+template <class T>
+inline Mat3<T> rotvec_to_matrix(const Vec3<T>& r) noexcept {
+  const T theta = detail::safe_norm(r);
+  if (theta == T(0)) return Mat3<T>::Identity();
+  return axis_angle_to_matrix<T>(r / theta, theta);
+}
+
+}  // namespace eigrot

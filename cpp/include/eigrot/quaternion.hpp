@@ -1,0 +1,178 @@
+// eigrot/quaternion.hpp - quaternion algebra and quaternion <-> matrix.
+//
+// Convention: q = s + i x + j y + k z with Hamilton's i^2 = j^2 = k^2 = ijk = -1
+// (so ij = k, jk = i, ki = j). A non-zero q rotates a vector r as
+// r' = q r q^-1 (= q r q* for unit q): the active rotation of r.
+#pragma once
+
+#include <cmath>
+
+#include "types.hpp"
+
+namespace eigrot {
+
+/// Hamilton product p q (Eigen's quaternion product; `(p q) r (p q)^-1`
+/// rotates by q first, then by p).
+template <class T>
+inline Quat<T> quat_multiply(const Quat<T>& p, const Quat<T>& q) noexcept {
+  return p * q;
+}
+
+/// Conjugate q* = s - i x - j y - k z.
+template <class T>
+inline Quat<T> quat_conjugate(const Quat<T>& q) noexcept {
+  return q.conjugate();
+}
+
+/// Squared norm |q|^2 = s^2 + x^2 + y^2 + z^2.
+template <class T>
+inline T quat_squared_norm(const Quat<T>& q) noexcept {
+  return q.coeffs().squaredNorm();
+}
+
+/// Norm |q|.
+template <class T>
+inline T quat_norm(const Quat<T>& q) noexcept {
+  return std::sqrt(quat_squared_norm(q));
+}
+
+/// Four-dimensional dot product p . q = p_s q_s + p_x q_x + p_y q_y + p_z q_z.
+template <class T>
+inline T quat_dot(const Quat<T>& p, const Quat<T>& q) noexcept {
+  return p.coeffs().dot(q.coeffs());
+}
+
+/// Inverse q^-1 = q* / |q|^2.
+/// Precondition: q != 0 (else the result is not finite).
+template <class T>
+inline Quat<T> quat_inverse(const Quat<T>& q) noexcept {
+  const T n2 = quat_squared_norm(q);
+  Quat<T> c = q.conjugate();
+  c.coeffs() /= n2;
+  return c;
+}
+
+/// q / |q|. Precondition: q != 0.
+template <class T>
+inline Quat<T> quat_normalize(const Quat<T>& q) noexcept {
+  Quat<T> r = q;
+  r.coeffs() /= quat_norm(q);
+  return r;
+}
+
+/// Rotate v by q: q v q^-1, for any non-zero q.
+///
+/// With q = (s, u) and n = |q|^2, expanding the Hamilton products gives
+/// q v q^-1 = v + (2 s (u x v) + 2 u x (u x v)) / n, written here with
+/// t = 2 (u x v): v + (s t + u x t) / n. Precondition: q != 0.
+template <class T>
+inline Vec3<T> quat_rotate(const Quat<T>& q, const Vec3<T>& v) noexcept {
+  const Vec3<T> u = q.vec();
+  const T n = quat_squared_norm(q);
+  const Vec3<T> t = T(2) * u.cross(v);
+  return v + (q.w() * t + u.cross(t)) / n;
+}
+
+/// Make the sign canonical: s > 0, or for s == 0 the first non-zero of
+/// x, y, z positive (q and -q are the same rotation). Signed zeros become +0.
+template <class T>
+inline Quat<T> quat_canonical(const Quat<T>& q) noexcept {
+  const T w = q.w(), x = q.x(), y = q.y(), z = q.z();
+  const bool flip =
+      w < T(0) ||
+      (w == T(0) && (x < T(0) || (x == T(0) && (y < T(0) || (y == T(0) && z < T(0))))));
+  // `+ T(0)` turns -0 into +0 (IEEE: -0 + 0 = +0), so no output prints as -0.
+  if (flip) return Quat<T>(-w + T(0), -x + T(0), -y + T(0), -z + T(0));
+  return Quat<T>(w + T(0), x + T(0), y + T(0), z + T(0));
+}
+
+/// Rotation matrix of q: quat_to_matrix(q) v == quat_rotate(q, v), any q != 0.
+///
+/// With n = |q|^2 and f = 2/n (so non-unit q give the same rotation as q/|q|):
+///   [1 - f(y^2+z^2)   f(xy - sz)       f(xz + sy)    ]
+///   [f(xy + sz)       1 - f(x^2+z^2)   f(yz - sx)    ]
+///   [f(xz - sy)       f(yz + sx)       1 - f(x^2+y^2)]
+/// Precondition: q != 0.
+template <class T>
+inline Mat3<T> quat_to_matrix(const Quat<T>& q) noexcept {
+  const T w = q.w(), x = q.x(), y = q.y(), z = q.z();
+  const T f = T(2) / (w * w + x * x + y * y + z * z);
+  const T xx = f * x * x, yy = f * y * y, zz = f * z * z;
+  const T xy = f * x * y, xz = f * x * z, yz = f * y * z;
+  const T wx = f * w * x, wy = f * w * y, wz = f * w * z;
+  Mat3<T> m;
+  m << T(1) - (yy + zz), xy - wz, xz + wy,  //
+      xy + wz, T(1) - (xx + zz), yz - wx,   //
+      xz - wy, yz + wx, T(1) - (xx + yy);
+  return m;
+}
+
+/// Unit quaternion of a rotation matrix, canonical sign (see quat_canonical).
+///
+/// Shepperd's method (S. W. Shepperd, "Quaternion from rotation matrix",
+/// J. Guidance and Control 1(3), 1978): of the four quantities
+/// 4s^2 = 1 + tr, 4x^2 = 1 + 2 m00 - tr, 4y^2 = 1 + 2 m11 - tr,
+/// 4z^2 = 1 + 2 m22 - tr, take the square root of the largest (it is at least
+/// 1/4, so the root is well conditioned) and get the other three components
+/// from the off-diagonal sums and differences divided by it. Exact for every
+/// rotation, 180 degrees included, where trace-only methods divide by ~0.
+/// The result is normalised, so matrices off a rotation by rounding give a
+/// unit quaternion of the nearby rotation.
+template <class T>
+inline Quat<T> matrix_to_quat(const Mat3<T>& m) noexcept {
+  const T m00 = m(0, 0), m11 = m(1, 1), m22 = m(2, 2);
+  const T tr = m00 + m11 + m22;
+  T w, x, y, z;
+  if (tr >= m00 && tr >= m11 && tr >= m22) {
+    const T r = std::sqrt(T(1) + tr);  // = 2|s|
+    const T f = T(0.5) / r;
+    w = T(0.5) * r;
+    x = (m(2, 1) - m(1, 2)) * f;
+    y = (m(0, 2) - m(2, 0)) * f;
+    z = (m(1, 0) - m(0, 1)) * f;
+  } else if (m00 >= m11 && m00 >= m22) {
+    const T r = std::sqrt(T(1) + m00 - m11 - m22);  // = 2|x|
+    const T f = T(0.5) / r;
+    x = T(0.5) * r;
+    w = (m(2, 1) - m(1, 2)) * f;
+    y = (m(0, 1) + m(1, 0)) * f;
+    z = (m(0, 2) + m(2, 0)) * f;
+  } else if (m11 >= m22) {
+    const T r = std::sqrt(T(1) - m00 + m11 - m22);  // = 2|y|
+    const T f = T(0.5) / r;
+    y = T(0.5) * r;
+    w = (m(0, 2) - m(2, 0)) * f;
+    x = (m(0, 1) + m(1, 0)) * f;
+    z = (m(1, 2) + m(2, 1)) * f;
+  } else {
+    const T r = std::sqrt(T(1) - m00 - m11 + m22);  // = 2|z|
+    const T f = T(0.5) / r;
+    z = T(0.5) * r;
+    w = (m(1, 0) - m(0, 1)) * f;
+    x = (m(0, 2) + m(2, 0)) * f;
+    y = (m(1, 2) + m(2, 1)) * f;
+  }
+  const T inv = T(1) / std::sqrt(w * w + x * x + y * y + z * z);
+  return quat_canonical(Quat<T>(w * inv, x * inv, y * inv, z * inv));
+}
+
+/// Scalar-first [w, x, y, z] to scalar-last [x, y, z, w] (scipy, Eigen's coeffs()).
+template <class T>
+inline void wxyz_to_xyzw(const T* in, T* out) noexcept {
+  const T w = in[0], x = in[1], y = in[2], z = in[3];
+  out[0] = x;
+  out[1] = y;
+  out[2] = z;
+  out[3] = w;
+}
+/// Scalar-last [x, y, z, w] to scalar-first [w, x, y, z].
+template <class T>
+inline void xyzw_to_wxyz(const T* in, T* out) noexcept {
+  const T x = in[0], y = in[1], z = in[2], w = in[3];
+  out[0] = w;
+  out[1] = x;
+  out[2] = y;
+  out[3] = z;
+}
+
+}  // namespace eigrot
