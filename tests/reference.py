@@ -293,14 +293,24 @@ def quat_canonical(q) -> np.ndarray:
     if q[0] == 0:
         for x in q[1:]:
             if x != 0:
-                return -q if x < 0 else q
-    return q + 0.0   # turns -0.0 into +0.0
+                return (-q if x < 0 else q) + 0.0
+    return q + 0.0   # + 0.0 turns -0.0 into +0.0
 
 
 def quat_to_matrix(q) -> np.ndarray:
     """Matrix whose columns are the basis vectors rotated by ``q e_k q^-1``."""
     cols = [quat_rotate(q, e) for e in np.eye(3)]
     return np.column_stack(cols)
+
+
+def _bar_itzhack_rows(m):
+    (m11, m12, m13), (m21, m22, m23), (m31, m32, m33) = m
+    return [
+        [m11 + m22 + m33, m32 - m23, m13 - m31, m21 - m12],
+        [m32 - m23, m11 - m22 - m33, m12 + m21, m13 + m31],
+        [m13 - m31, m12 + m21, m22 - m11 - m33, m23 + m32],
+        [m21 - m12, m13 + m31, m23 + m32, m33 - m11 - m22],
+    ]
 
 
 def bar_itzhack_K(m) -> np.ndarray:
@@ -310,33 +320,32 @@ def bar_itzhack_K(m) -> np.ndarray:
     ``K = (4 q q^T - I) / 3``: eigenvalue 1 with eigenvector q, and -1/3 (three
     times). (I. Y. Bar-Itzhack, "New Method for Extracting the Quaternion from a
     Rotation Matrix", J. Guidance, Control, and Dynamics 23(6), 2000; the entries
-    below are re-derived for the active, Hamilton, scalar-first convention from
-    ``m21 - m12 = 4 s k``, ``m13 - m31 = 4 s j``, ``m32 - m23 = 4 s i``,
-    ``m12 + m21 = 4 i j``, ... and ``trace = 4 s^2 - 1``.)
+    are re-derived here for the active, Hamilton, scalar-first convention from
+    ``m32 - m23 = 4 s i``, ``m13 - m31 = 4 s j``, ``m21 - m12 = 4 s k``,
+    ``m12 + m21 = 4 i j``, ``m13 + m31 = 4 i k``, ``m23 + m32 = 4 j k``,
+    ``trace = 4 s^2 - 1`` and ``m11 - m22 - m33 = 4 i^2 - 1``, ...)
     """
     m = np.asarray(m, dtype=float)
-    (m11, m12, m13), (m21, m22, m23), (m31, m32, m33) = m
-    K = np.array([
-        [m11 + m22 + m33, m32 - m23, m13 - m31, m21 - m12],
-        [m32 - m23, m11 - m22 - m33, m12 + m21, m13 + m31],
-        [m13 - m31, m12 + m21, m22 - m11 - m33, m23 + m32],
-        [m21 - m12, m13 + m31, m23 + m32, m33 - m11 - m22],
-    ])
-    return K / 3.0
+    return np.array(_bar_itzhack_rows(m)) / 3.0
 
 
 def matrix_to_quat(m) -> np.ndarray:
     """Canonical unit quaternion of a rotation matrix, via Bar-Itzhack's K.
 
-    The eigenvector of the largest eigenvalue of K (``numpy.linalg.eigh``), then
-    the canonical sign. For an exact rotation it is the quaternion q with
-    ``q r q* = m r`` (K is rank one plus a multiple of I, so the eigenvector is
-    well conditioned: the eigenvalue gap is 4/3).
+    The eigenvector of the largest eigenvalue of K (``numpy.linalg.eigh``),
+    polished by one exact step of power iteration with ``K + I/3`` (whose
+    eigenvalues are 4/3 and 0, 0, 0 for an exact rotation, so one step removes
+    eigh's rounding), normalised, then given the canonical sign.
     """
+    m = np.asarray(m, dtype=float)
     w, V = np.linalg.eigh(bar_itzhack_K(m))
     q = V[:, int(np.argmax(w))]
-    q = q / math.hypot(*q)
-    return quat_canonical(q)
+    if _finite(*m.ravel()):
+        rows = _bar_itzhack_rows([[_fr(x) for x in row] for row in m])
+        qf = [_fr(x) for x in q]
+        q = [_round(sum(rows[a][b] * qf[b] for b in range(4)) + qf[a]) for a in range(4)]
+    n = math.hypot(*q)
+    return quat_canonical([x / n for x in q])
 
 
 # ---------------------------------------------------------------------------
@@ -361,41 +370,69 @@ def axis_frame(axis) -> np.ndarray:
     """Passive matrix ``M_axis`` with rows (a, b, c): a right-handed orthonormal
     frame whose first axis is the unit rotation axis a, so ``M_axis a = e_x``.
 
-    b is a normalised ``a x e`` with e the coordinate axis least aligned with a;
-    ``c = a x b``.
+    ``b = (a x e)/|a x e|`` with e the coordinate axis least aligned with a, and
+    ``c = a x b``. (Rounded to float64; :func:`axis_angle_to_matrix` uses the
+    same frame but keeps it exact, see there.)
     """
-    a = _unit(axis)
-    e = [0.0, 0.0, 0.0]
-    e[min(range(3), key=lambda i: abs(a[i]))] = 1.0
-    b = _unit(_cross(a, e))
-    c = _cross(a, b)
-    return np.array([a, b, c])
+    G, nu2, nb2 = _exact_frame(axis)
+    norms = [math.sqrt(nu2), math.sqrt(nb2), math.sqrt(nu2 * nb2)]
+    return np.array([[_round(g) / n for g in row] for row, n in zip(G, norms)])
+
+
+def _exact_frame(axis):
+    """Exact orthogonal, *unnormalised* frame: rows ``u`` (the axis as given),
+    ``b' = u x e`` and ``c' = u x b'``, with ``|u|^2`` and ``|b'|^2`` (then
+    ``|c'|^2 = |u|^2 |b'|^2`` since u is orthogonal to b'). All exact rationals."""
+    u = [_fr(x) for x in axis]
+    nu2 = sum(x * x for x in u)
+    if nu2 == 0:
+        raise ValueError("zero axis")
+    e = [Fraction(0)] * 3
+    e[min(range(3), key=lambda i: abs(u[i]))] = Fraction(1)
+    b = _cross(u, e)
+    c = _cross(u, b)
+    nb2 = sum(x * x for x in b)
+    return [u, b, c], nu2, nb2
 
 
 def axis_angle_to_matrix(axis, angle: float) -> np.ndarray:
     """Rotation by ``angle`` about ``axis`` as ``M_axis^T R_x(angle) M_axis``.
 
-    A change of basis taking the axis to x, the elementary rotation about x, and
-    back (not Rodrigues' formula). Written as
-    ``M_axis^T (I + D) M_axis = I + M_axis^T D M_axis`` with
-    ``D = R_x(angle) - I = [[0,0,0],[0,-h,-s],[0,s,-h]]``, ``h = 1 - cos(angle)
-    = 2 sin(angle/2)^2``, so that tiny angles keep full relative accuracy; the
-    identity ``M_axis^T M_axis = I`` holds by construction. The axis need not be
+    A change of basis taking the axis to x (:func:`axis_frame`), the elementary
+    rotation about x, and back -- not Rodrigues' formula. The axis need not be
     unit; a zero axis is the identity at angle 0 and a ValueError otherwise.
+
+    Evaluated so that the frame contributes no rounding at all: write
+    ``M_axis = S G`` with G the exact orthogonal rows ``(u, b', c')`` of
+    :func:`_exact_frame` and ``S = diag(1/|u|, 1/|b'|, 1/|c'|)``, and
+    ``R_x(angle) = I + D`` with ``D = [[0,0,0],[0,-h,-s],[0,s,-h]]``,
+    ``h = 1 - cos(angle) = 2 sin(angle/2)^2`` (keeps tiny angles accurate).
+    Because ``G^T S^2 G = I`` exactly,
+
+        ``M = I + G^T (S D S) G``,  ``S D S = [[0,0,0],
+        [0, -h/|b'|^2, -s/(|u| |b'|^2)], [0, s/(|u| |b'|^2), -h/|c'|^2]]``,
+
+    whose only irrational scalars are ``h``, ``s`` and ``1/|u|``; the rest is
+    exact and rounded once.
     """
     angle = float(angle)
+    if not _finite(angle, *(float(x) for x in axis)):
+        return np.full((3, 3), math.nan)
     try:
-        F = axis_frame(axis)
+        G, nu2, nb2 = _exact_frame(axis)
     except ValueError:
         if angle == 0.0:
             return np.eye(3)
         raise
-    s = math.sin(angle)
-    h = 2.0 * math.sin(0.5 * angle) ** 2
-    D = [[0.0, 0.0, 0.0], [0.0, -h, -s], [0.0, s, -h]]
-    P = _exact_matmul_fr(F.T, D, F)
-    return np.array([[_round(P[i][j] + (1 if i == j else 0)) for j in range(3)]
-                     for i in range(3)])
+    s = _fr(math.sin(angle)) / _fr(math.hypot(*(float(x) for x in axis)))
+    h = _fr(2.0 * math.sin(0.5 * angle) ** 2)
+    nc2 = nu2 * nb2
+    SDS = [[Fraction(0)] * 3,
+           [Fraction(0), -h / nb2, -s / nb2],
+           [Fraction(0), s / nb2, -h / nc2]]
+    M = [[sum(G[k][i] * SDS[k][l] * G[l][j] for k in range(3) for l in range(3))
+          + (1 if i == j else 0) for j in range(3)] for i in range(3)]
+    return np.array([[_round(v) for v in row] for row in M])
 
 
 def axis_angle_to_quat(axis, angle: float) -> np.ndarray:
