@@ -16,23 +16,20 @@ namespace eigrot {
 /// Rotation matrix of a rotation by `angle` about `axis` (normalised here).
 ///
 /// The closed form that M_u^T R_x(theta) M_u (change to a frame whose x is u,
-/// rotate about x, change back) simplifies to (Rodrigues):
-///   M = cos(theta) I + sin(theta) [u]_x + (1 - cos(theta)) u u^T,
-/// with 1 - cos(theta) computed as 2 sin^2(theta/2), accurate for small theta.
+/// rotate about x, change back) simplifies to is Rodrigues' formula
+///   M = I + sin(theta) [u]_x + (1 - cos(theta)) [u]_x^2.
+/// It is evaluated in half angles, sin(theta) = 2 s c and 1 - cos(theta) = 2 s^2
+/// with (c, s) = (cos, sin)(theta/2), which is exactly quat_to_matrix of the
+/// quaternion (c, s u): one sincos, no cancellation in 1 - cos for small
+/// theta, and every entry within a few 1e-16 of the exact value.
 /// Precondition: axis != 0 (for a zero axis with angle 0 the batch kernel
 /// returns the identity; with a non-zero angle it reports an error).
 template <class T>
 inline Mat3<T> axis_angle_to_matrix(const Vec3<T>& axis, T angle) noexcept {
   const Vec3<T> u = axis / axis.norm();
-  const T c = std::cos(angle), s = std::sin(angle);
-  const T h = std::sin(T(0.5) * angle);
-  const T k = T(2) * h * h;  // 1 - cos(angle)
-  const T x = u[0], y = u[1], z = u[2];
-  Mat3<T> m;
-  m << c + k * x * x, k * x * y - s * z, k * x * z + s * y,  //
-      k * x * y + s * z, c + k * y * y, k * y * z - s * x,   //
-      k * x * z - s * y, k * y * z + s * x, c + k * z * z;
-  return m;
+  const T h = T(0.5) * angle;
+  const T c = std::cos(h), s = std::sin(h);
+  return quat_to_matrix(Quat<T>(c, s * u[0], s * u[1], s * u[2]));
 }
 
 /// Quaternion of a rotation by `angle` about `axis` (normalised here):
@@ -112,12 +109,14 @@ inline Quat<T> rotvec_to_quat(const Vec3<T>& r) noexcept {
   return quat_canonical(Quat<T>(std::cos(h), f * r[0], f * r[1], f * r[2]));
 }
 
-/// Rotation matrix of a rotation vector (identity for r = 0).
+/// Rotation matrix of a rotation vector (identity for r = 0): the matrix of
+/// rotvec_to_quat(r), see axis_angle_to_matrix for why the half-angle form.
 template <class T>
 inline Mat3<T> rotvec_to_matrix(const Vec3<T>& r) noexcept {
   const T theta = detail::safe_norm(r);
-  if (theta == T(0)) return Mat3<T>::Identity();
-  return axis_angle_to_matrix<T>(r / theta, theta);
+  const T h = T(0.5) * theta;
+  const T f = theta > T(0) ? std::sin(h) / theta : T(0.5);
+  return quat_to_matrix(Quat<T>(std::cos(h), f * r[0], f * r[1], f * r[2]));
 }
 
 }  // namespace eigrot

@@ -88,22 +88,26 @@ inline Quat<T> quat_canonical(const Quat<T>& q) noexcept {
 
 /// Rotation matrix of q: quat_to_matrix(q) v == quat_rotate(q, v), any q != 0.
 ///
-/// With n = |q|^2 and f = 2/n (so non-unit q give the same rotation as q/|q|):
-///   [1 - f(y^2+z^2)   f(xy - sz)       f(xz + sy)    ]
-///   [f(xy + sz)       1 - f(x^2+z^2)   f(yz - sx)    ]
-///   [f(xz - sy)       f(yz + sx)       1 - f(x^2+y^2)]
+/// With n = |q|^2 (so non-unit q give the same rotation as q/|q|):
+///   [s^2+x^2-y^2-z^2   2(xy - sz)        2(xz + sy)     ]
+///   [2(xy + sz)        s^2-x^2+y^2-z^2   2(yz - sx)     ] / n
+///   [2(xz - sy)        2(yz + sx)        s^2-x^2-y^2+z^2]
+/// The diagonal is written as a difference of two sums of squares, each at
+/// most 1, rather than 1 - 2(y^2+z^2): it rounds about half as much (every
+/// entry within ~3e-16 of the exact value for unit q, against ~8e-16).
 /// Precondition: q != 0.
 template <class T>
 inline Mat3<T> quat_to_matrix(const Quat<T>& q) noexcept {
   const T w = q.w(), x = q.x(), y = q.y(), z = q.z();
-  const T f = T(2) / (w * w + x * x + y * y + z * z);
-  const T xx = f * x * x, yy = f * y * y, zz = f * z * z;
-  const T xy = f * x * y, xz = f * x * z, yz = f * y * z;
-  const T wx = f * w * x, wy = f * w * y, wz = f * w * z;
+  const T ww = w * w, xx = x * x, yy = y * y, zz = z * z;
+  const T xy = x * y, xz = x * z, yz = y * z;
+  const T wx = w * x, wy = w * y, wz = w * z;
+  const T r = T(1) / ((ww + xx) + (yy + zz));
+  const T r2 = r + r;
   Mat3<T> m;
-  m << T(1) - (yy + zz), xy - wz, xz + wy,  //
-      xy + wz, T(1) - (xx + zz), yz - wx,   //
-      xz - wy, yz + wx, T(1) - (xx + yy);
+  m << ((ww + xx) - (yy + zz)) * r, (xy - wz) * r2, (xz + wy) * r2,  //
+      (xy + wz) * r2, ((ww + yy) - (xx + zz)) * r, (yz - wx) * r2,   //
+      (xz - wy) * r2, (yz + wx) * r2, ((ww + zz) - (xx + yy)) * r;
   return m;
 }
 
