@@ -1,6 +1,549 @@
 // eigrot/euler.hpp - Euler angles in all 12 sequences and omega-phi-kappa.
-// (Issue #3: not yet implemented.)
+//
+// Conventions (design.md, "Euler sequences"; the same as scipy's Rotation):
+//  * a sequence is three axes from x, y, z with no two neighbours equal:
+//    Tait-Bryan xyz xzy yxz yzx zxy zyx, proper Euler xyx xzx yxy yzy zxz zyz;
+//  * intrinsic (upper case, about the moving axes): M = R_a1(t1) R_a2(t2) R_a3(t3);
+//    extrinsic (lower case, about the fixed axes):  M = R_a3(t3) R_a2(t2) R_a1(t1);
+//    with the active elementary rotations R_x(t) = [[1,0,0],[0,c,-s],[0,s,c]] etc.;
+//  * passive = true gives the transpose, the product of the passive elementary
+//    matrices M_a(t) = R_a(t)^T (intrinsic: M_a3(t3) M_a2(t2) M_a1(t1));
+//  * omega-phi-kappa: M = M_z(kappa) M_y(phi) M_x(omega) (Wolf, Elements of
+//    Photogrammetry), which is the passive intrinsic "XYZ" sequence;
+//  * canonical outputs: first and third angle in (-pi, pi], the middle one in
+//    [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper Euler).
+//
+// One closed form per family. An extrinsic sequence is the intrinsic one with
+// axes and angles reversed. Relabelling the axes by the permutation
+// p = (a1, a2, a3) (Tait-Bryan) or p = (a1, a2, other) (proper Euler) maps
+// the sequence onto XYZ or XYX: with P the permutation matrix (P e_r = e_p[r])
+// and s = det P = +1 for cyclic p, -1 otherwise, an orthogonal change of basis
+// gives P R_u(t) P^T = R_{Pu}(s t), hence
+//   R_a1(t1) R_a2(t2) R_a3(t3) = P R_x(s t1) R_y(s t2) R_z(s t3) P^T   (or R_x, R_y, R_x)
+// i.e. M(p[r], p[c]) = A(r, c) with A the XYZ (XYX) matrix of the angles s t.
+// (Ken Shoemake, "Euler angle conversion", Graphics Gems IV, 1994, uses the
+// same relabelling.) So conversions cost one sincos per angle and an index
+// permutation; no 3x3 products.
 #pragma once
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string_view>
+#include <utility>
 
 #include "matrix.hpp"
 #include "quaternion.hpp"
+#include "types.hpp"
+
+namespace eigrot {
+
+// --------------------------------------------------------------------------
+// Sequences
+
+/// An Euler axis sequence: the axes (0 = x, 1 = y, 2 = z) of the first,
+/// second and third rotation as written, and whether the rotations are
+/// intrinsic (about the moving axes, upper-case string) or extrinsic (about
+/// the fixed axes, lower-case string). Invariant: i != j and j != k.
+struct EulerSequence {
+  int i = 0;
+  int j = 1;
+  int k = 2;
+  bool intrinsic = true;
+
+  /// Proper Euler sequence (first axis repeated: "xyx", "ZXZ", ...); middle
+  /// angle in [0, pi], singular at 0 and pi. Otherwise Tait-Bryan (all
+  /// three axes different), middle angle in [-pi/2, pi/2], singular at +-pi/2.
+  constexpr bool proper() const noexcept { return i == k; }
+};
+
+/// The sequence of omega-phi-kappa: intrinsic XYZ (used with passive = true).
+inline constexpr EulerSequence opk_sequence{0, 1, 2, true};
+
+/// Parse scipy's sequence string: three letters from "xyz" (extrinsic) or
+/// from "XYZ" (intrinsic), no mixed case, no two neighbours equal.
+/// Returns std::nullopt for anything else ("xxz", "xyzw", "XyZ", "").
+constexpr std::optional<EulerSequence> parse_sequence(std::string_view s) noexcept {
+  if (s.size() != 3) return std::nullopt;
+  int ax[3] = {-1, -1, -1};
+  int upper = 0;
+  for (std::size_t n = 0; n < 3; ++n) {
+    const char c = s[n];
+    if (c >= 'x' && c <= 'z') {
+      ax[n] = c - 'x';
+    } else if (c >= 'X' && c <= 'Z') {
+      ax[n] = c - 'X';
+      ++upper;
+    } else {
+      return std::nullopt;
+    }
+  }
+  if (upper != 0 && upper != 3) return std::nullopt;
+  if (ax[0] == ax[1] || ax[1] == ax[2]) return std::nullopt;
+  return EulerSequence{ax[0], ax[1], ax[2], upper == 3};
+}
+
+/// Band around gimbal lock, in radians of the middle angle, inside which
+/// matrix_to_euler reports a rotation (Python: GIMBAL_ATOL, the same value).
+///
+/// Near the singularity the outer angles are ill-conditioned: their
+/// sensitivity to the matrix entries grows like 1 / d, d the distance of the
+/// middle angle from its singular value. At d = 1e-6 rad an entry error of
+/// 1e-16 (float64 rounding) moves the outer angles by ~1e-10 rad, and an entry
+/// error of 1e-6 (six significant digits, e.g. a matrix read from text)
+/// cannot tell the rotation from a locked one at all. So inside 1e-6 rad the
+/// individual outer angles are not trustworthy for typical data, even though
+/// the returned triple still reproduces the matrix to rounding.
+template <class T>
+inline constexpr T gimbal_atol = T(1e-6);
+
+namespace detail {
+
+/// The relabelling of the file comment: p maps the canonical axes of XYZ
+/// (Tait-Bryan) or XYX (proper) onto the sequence's, s = det P.
+struct Relabel {
+  int p[3];
+  int s;
+  bool proper;
+};
+
+/// Relabelling of the intrinsic sequence R_a1 R_a2 R_a3.
+constexpr Relabel relabel(int a1, int a2, int a3) noexcept {
+  const bool proper = a1 == a3;
+  const int o = proper ? 3 - a1 - a2 : a3;
+  // (a1, a2, o) is a permutation of (0, 1, 2); it is even (cyclic) iff a2 follows a1.
+  const int s = a2 == (a1 + 1) % 3 ? 1 : -1;
+  return Relabel{{a1, a2, o}, s, proper};
+}
+
+/// The intrinsic axes (a1, a2, a3) and angle order of a sequence: an extrinsic
+/// sequence is the intrinsic one with axes and angles reversed.
+struct IntrinsicForm {
+  int a[3];
+  bool reversed;
+};
+constexpr IntrinsicForm intrinsic_form(const EulerSequence& q) noexcept {
+  if (q.intrinsic) return IntrinsicForm{{q.i, q.j, q.k}, false};
+  return IntrinsicForm{{q.k, q.j, q.i}, true};
+}
+
+/// R_x(a) R_y(b) R_z(c) from c1 = cos a, s1 = sin a, ... (expanded product).
+template <class T>
+inline Mat3<T> xyz_matrix(T c1, T s1, T c2, T s2, T c3, T s3) noexcept {
+  Mat3<T> m;
+  m << c2 * c3, -(c2 * s3), s2,                                  //
+      c1 * s3 + s1 * s2 * c3, c1 * c3 - s1 * s2 * s3, -(s1 * c2),  //
+      s1 * s3 - c1 * s2 * c3, s1 * c3 + c1 * s2 * s3, c1 * c2;
+  return m;
+}
+
+/// R_x(a) R_y(b) R_x(c) from c1 = cos a, s1 = sin a, ... (expanded product).
+template <class T>
+inline Mat3<T> xyx_matrix(T c1, T s1, T c2, T s2, T c3, T s3) noexcept {
+  Mat3<T> m;
+  m << c2, s2 * s3, s2 * c3,                                       //
+      s1 * s2, c1 * c3 - s1 * c2 * s3, -(c1 * s3) - s1 * c2 * c3,  //
+      -(c1 * s2), s1 * c3 + c1 * c2 * s3, c1 * c2 * c3 - s1 * s3;
+  return m;
+}
+
+/// A 2-vector r (cos t, sin t) with r >= 0, written (x, y).
+template <class T>
+struct Dir {
+  T x, y;
+};
+/// t.
+template <class T>
+inline T angle_of(Dir<T> u) noexcept {
+  return std::atan2(u.y, u.x);
+}
+/// angle(u) - angle(v), in (-pi, pi], as one atan2 of the rotated vector
+/// (no sum of two atan2 results, so no wrap-around and no rounding of 2 pi).
+template <class T>
+inline T angle_diff(Dir<T> u, Dir<T> v) noexcept {
+  return std::atan2(v.x * u.y - v.y * u.x, v.x * u.x + v.y * u.y);
+}
+/// angle(u) + angle(v), in (-pi, pi].
+template <class T>
+inline T angle_sum(Dir<T> u, Dir<T> v) noexcept {
+  return std::atan2(u.x * v.y + u.y * v.x, u.x * v.x - u.y * v.y);
+}
+
+/// Canonical outer angle: (-pi, pi], and +0 rather than -0.
+template <class T>
+inline T canonical_outer(T t) noexcept {
+  t += T(0);
+  return t <= -pi_v<T> ? pi_v<T> : t;
+}
+
+/// Euler angles of M and the distance of the middle angle from its singular
+/// value (radians; NaN for NaN input).
+///
+/// Method (for the relabelled A = R_x(a) R_y(b) R_z(c) or R_x(a) R_y(b) R_x(c)):
+///  * middle angle by atan2 of its sine and cosine, both taken from entries
+///    (b = atan2(A02, |cos b|) or atan2(|sin b|, A00)): accurate everywhere,
+///    nothing to clamp, never NaN;
+///  * the "direct" outer angle (the sequence's third, which is set to 0 at
+///    lock) from the two entries proportional to (cos, sin) of it: they have
+///    the factor cos b (sin b for proper), so near lock their relative error,
+///    and the error of this angle, grows like 1 / d;
+///  * the other outer angle from the sum (or difference) of the outer angles,
+///    which the 2x2 block of A determines with the factor 1 +- sin b
+///    (1 +- cos b), >= 1 for the sign chosen, minus the direct angle. Its
+///    error then cancels the direct angle's in the sum, and the triple
+///    reproduces M to rounding at any distance from the singularity. Unlike
+///    scipy, which zeroes the third angle for all |d| < 1e-7 and then
+///    reproduces M only to ~d, nothing is given up inside a tolerance band.
+///  * Only when the two entries of the direct angle are at rounding level
+///    (norm <= 4 eps: the split between the outer angles is undetermined to
+///    working precision, e.g. exactly at lock) is the sequence's third angle
+///    set to 0 and the determined sum or difference carried by the first.
+///    4 eps covers the rounding noise of those entries in matrices built at
+///    exact lock (measured up to 2.7 eps for quat_to_matrix of a locked
+///    quaternion), so locked input gives a 0 third angle deterministically;
+///    zeroing costs at most 2 * 4 eps (~1.8e-15 in float64) in those two
+///    entries of the reproduced matrix.
+/// This is the matrix counterpart of the half-angle quaternion method of
+/// E. Bernardes and S. Viollet, "Quaternion to Euler angles conversion: a
+/// direct, general and computationally efficient method", PLOS ONE 17(11),
+/// e0276302, 2022 (sum and difference of the outer angles from the well
+/// conditioned pairs of components).
+template <class T>
+inline Vec3<T> extract_euler(const Mat3<T>& m_in, const EulerSequence& seq, bool passive,
+                             T& distance) noexcept {
+  const Mat3<T> m = passive ? Mat3<T>(m_in.transpose()) : m_in;
+  const IntrinsicForm f = intrinsic_form(seq);
+  const Relabel r = relabel(f.a[0], f.a[1], f.a[2]);
+  const auto A = [&](int row, int col) { return m(r.p[row], r.p[col]); };
+  // Extrinsic: the sequence's third angle is the intrinsic form's first.
+  const bool zero_first = f.reversed;
+  const T tiny = T(4) * std::numeric_limits<T>::epsilon();
+  T x1, x2, x3;  // angles of A (the relabelled, intrinsic form)
+  if (!r.proper) {
+    // A = R_x(x1) R_y(x2) R_z(x3):
+    const T sb = A(0, 2);                                   // sin x2
+    const Dir<T> v{A(0, 0), -A(0, 1)};                      // cos x2 (cos x3, sin x3)
+    const Dir<T> p{A(2, 2), -A(1, 2)};                      // cos x2 (cos x1, sin x1)
+    const Dir<T> u{A(1, 1) - A(2, 0), A(1, 0) + A(2, 1)};  // (1 + sin x2) dir(x1 + x3)
+    const Dir<T> w{A(1, 1) + A(2, 0), A(1, 0) - A(2, 1)};  // (1 - sin x2) dir(x3 - x1)
+    const Dir<T> d = zero_first ? p : v;
+    const T h = std::hypot(d.x, d.y);  // |cos x2|
+    x2 = std::atan2(sb, h);
+    distance = std::atan2(h, std::abs(sb));  // pi/2 - |x2|, without cancellation
+    const bool up = sb >= T(0);              // near +pi/2 the sum, near -pi/2 the difference
+    if (!zero_first) {
+      if (h <= tiny) {
+        x3 = T(0);
+        x1 = up ? angle_of(u) : -angle_of(w);
+      } else {
+        x3 = angle_of(v);
+        x1 = up ? angle_diff(u, v) : angle_diff(v, w);
+      }
+    } else {
+      if (h <= tiny) {
+        x1 = T(0);
+        x3 = up ? angle_of(u) : angle_of(w);
+      } else {
+        x1 = angle_of(p);
+        x3 = up ? angle_diff(u, p) : angle_sum(p, w);
+      }
+    }
+  } else {
+    // A = R_x(x1) R_y(x2) R_x(x3), x2 taken with the sign s of the
+    // relabelling so that the sequence's middle angle s x2 is in [0, pi]
+    // ((x1 + pi, -x2, x3 + pi) is the same rotation).
+    const T sg = T(r.s);
+    const T cb = A(0, 0);                                   // cos x2
+    const Dir<T> v{sg * A(0, 2), sg * A(0, 1)};             // |sin x2| (cos x3, sin x3)
+    const Dir<T> p{-(sg * A(2, 0)), sg * A(1, 0)};          // |sin x2| (cos x1, sin x1)
+    const Dir<T> u{A(1, 1) + A(2, 2), A(2, 1) - A(1, 2)};  // (1 + cos x2) dir(x1 + x3)
+    const Dir<T> w{A(1, 1) - A(2, 2), A(2, 1) + A(1, 2)};  // (1 - cos x2) dir(x1 - x3)
+    const Dir<T> d = zero_first ? p : v;
+    const T h = std::hypot(d.x, d.y);  // |sin x2|
+    x2 = std::atan2(sg * h, cb);
+    distance = std::atan2(h, std::abs(cb));  // min(|x2|, pi - |x2|)
+    const bool up = cb >= T(0);              // near 0 the sum, near pi the difference
+    if (!zero_first) {
+      if (h <= tiny) {
+        x3 = T(0);
+        x1 = up ? angle_of(u) : angle_of(w);
+      } else {
+        x3 = angle_of(v);
+        x1 = up ? angle_diff(u, v) : angle_sum(w, v);
+      }
+    } else {
+      if (h <= tiny) {
+        x1 = T(0);
+        x3 = up ? angle_of(u) : -angle_of(w);
+      } else {
+        x1 = angle_of(p);
+        x3 = up ? angle_diff(u, p) : angle_diff(p, w);
+      }
+    }
+  }
+  const T s = T(r.s);
+  Vec3<T> out(canonical_outer(s * x1), s * x2 + T(0), canonical_outer(s * x3));
+  if (f.reversed) std::swap(out[0], out[2]);
+  return out;
+}
+
+}  // namespace detail
+
+// --------------------------------------------------------------------------
+// Euler angles <-> matrix and quaternion
+
+/// Rotation matrix of Euler angles [t1, t2, t3] (radians) in sequence `seq`.
+///
+/// Intrinsic: R_a1(t1) R_a2(t2) R_a3(t3); extrinsic: R_a3(t3) R_a2(t2) R_a1(t1);
+/// passive: the transpose. Equals scipy's Rotation.from_euler(seq, angles).as_matrix().
+/// One sin and cos per angle, then the closed-form product (see file comment).
+template <class T>
+inline Mat3<T> euler_to_matrix(const Vec3<T>& angles, const EulerSequence& seq,
+                               bool passive = false) noexcept {
+  const detail::IntrinsicForm f = detail::intrinsic_form(seq);
+  const detail::Relabel r = detail::relabel(f.a[0], f.a[1], f.a[2]);
+  const T t1 = f.reversed ? angles[2] : angles[0];
+  const T t3 = f.reversed ? angles[0] : angles[2];
+  const T t2 = angles[1];
+  const T s = T(r.s);  // sin(s t) = s sin(t) exactly
+  const T c1 = std::cos(t1), s1 = s * std::sin(t1);
+  const T c2 = std::cos(t2), s2 = s * std::sin(t2);
+  const T c3 = std::cos(t3), s3 = s * std::sin(t3);
+  const Mat3<T> a = r.proper ? detail::xyx_matrix(c1, s1, c2, s2, c3, s3)
+                             : detail::xyz_matrix(c1, s1, c2, s2, c3, s3);
+  Mat3<T> m;
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col) {
+      if (passive)
+        m(r.p[col], r.p[row]) = a(row, col);
+      else
+        m(r.p[row], r.p[col]) = a(row, col);
+    }
+  return m;
+}
+
+/// Euler angles [t1, t2, t3] of a rotation matrix in sequence `seq`, in the
+/// canonical ranges: t1, t3 in (-pi, pi]; t2 in [-pi/2, pi/2] (Tait-Bryan)
+/// or [0, pi] (proper Euler). `passive`: M is the passive (transposed) form.
+///
+/// Gimbal lock (t2 at +-pi/2, or 0 / pi): the angles still reproduce M to
+/// rounding; where the split between t1 and t3 is undetermined to working
+/// precision, t3 = 0 and t1 carries the sum or difference (method:
+/// detail::extract_euler). If `gimbal_lock` is given it is set to whether t2
+/// is within `atol` radians of its singular value.
+/// Precondition: M is a rotation (off by rounding at most); for other
+/// matrices the result is finite but meaningless (NaN in, NaN out).
+template <class T>
+inline Vec3<T> matrix_to_euler(const Mat3<T>& M, const EulerSequence& seq, bool passive = false,
+                               bool* gimbal_lock = nullptr,
+                               typename Mat3<T>::Scalar atol = gimbal_atol<T>) noexcept {
+  T d;
+  const Vec3<T> a = detail::extract_euler(M, seq, passive, d);
+  if (gimbal_lock) *gimbal_lock = d <= atol;
+  return a;
+}
+
+/// Distance (radians) of the middle Euler angle of M from its singular value
+/// (pi/2 - |t2| for Tait-Bryan, min(t2, pi - t2) for proper Euler sequences).
+template <class T>
+inline T gimbal_distance(const Mat3<T>& M, const EulerSequence& seq, bool passive = false) noexcept {
+  T d;
+  detail::extract_euler(M, seq, passive, d);
+  return d;
+}
+
+/// True when the middle Euler angle of M is within atol of its singular value.
+template <class T>
+inline bool is_gimbal_lock(const Mat3<T>& M, const EulerSequence& seq, bool passive = false,
+                           typename Mat3<T>::Scalar atol = gimbal_atol<T>) noexcept {
+  return gimbal_distance(M, seq, passive) <= atol;
+}
+
+/// Unit quaternion (canonical sign) of Euler angles in sequence `seq`.
+///
+/// The Hamilton product of the elementary quaternions
+/// q_a(t) = (cos t/2, sin t/2 e_a) in the order of the matrices (intrinsic
+/// q_a1 q_a2 q_a3, extrinsic q_a3 q_a2 q_a1), conjugated when passive; in
+/// closed form through the relabelling of the file comment, under which a
+/// quaternion (w, v) of A becomes (w, s P v).
+template <class T>
+inline Quat<T> euler_to_quat(const Vec3<T>& angles, const EulerSequence& seq,
+                             bool passive = false) noexcept {
+  const detail::IntrinsicForm f = detail::intrinsic_form(seq);
+  const detail::Relabel r = detail::relabel(f.a[0], f.a[1], f.a[2]);
+  const T t1 = f.reversed ? angles[2] : angles[0];
+  const T t3 = f.reversed ? angles[0] : angles[2];
+  const T t2 = angles[1];
+  const T s = T(r.s);
+  const T c1 = std::cos(T(0.5) * t1), s1 = s * std::sin(T(0.5) * t1);
+  const T c2 = std::cos(T(0.5) * t2), s2 = s * std::sin(T(0.5) * t2);
+  const T c3 = std::cos(T(0.5) * t3), s3 = s * std::sin(T(0.5) * t3);
+  T w, v[3];
+  if (!r.proper) {  // q_x(s t1) q_y(s t2) q_z(s t3)
+    w = c1 * c2 * c3 - s1 * s2 * s3;
+    v[0] = s1 * c2 * c3 + c1 * s2 * s3;
+    v[1] = c1 * s2 * c3 - s1 * c2 * s3;
+    v[2] = c1 * c2 * s3 + s1 * s2 * c3;
+  } else {  // q_x(s t1) q_y(s t2) q_x(s t3)
+    w = c1 * c2 * c3 - s1 * c2 * s3;
+    v[0] = c1 * c2 * s3 + s1 * c2 * c3;
+    v[1] = c1 * s2 * c3 + s1 * s2 * s3;
+    v[2] = s1 * s2 * c3 - c1 * s2 * s3;
+  }
+  T q[3];
+  const T sv = passive ? -s : s;  // passive: conjugate
+  for (int n = 0; n < 3; ++n) q[r.p[n]] = sv * v[n];
+  return quat_canonical(Quat<T>(w, q[0], q[1], q[2]));
+}
+
+/// Euler angles of a quaternion (any q != 0; non-unit q are the rotation of
+/// q / |q|), as matrix_to_euler(quat_to_matrix(q), ...).
+/// Precondition: q != 0.
+template <class T>
+inline Vec3<T> quat_to_euler(const Quat<T>& q, const EulerSequence& seq, bool passive = false,
+                             bool* gimbal_lock = nullptr,
+                             typename Mat3<T>::Scalar atol = gimbal_atol<T>) noexcept {
+  return matrix_to_euler(quat_to_matrix(q), seq, passive, gimbal_lock, atol);
+}
+
+// --------------------------------------------------------------------------
+// Omega-phi-kappa
+
+/// Object-to-image matrix of [omega, phi, kappa]:
+/// M = M_z(kappa) M_y(phi) M_x(omega) with passive elementary matrices, i.e.
+///   [ cp ck   co sk + so sp ck   so sk - co sp ck ]
+///   [-cp sk   co ck - so sp sk   so ck + co sp sk ]
+///   [ sp     -so cp              co cp            ]
+/// (Wolf, Elements of Photogrammetry: m31 = sin phi, m32 = -sin omega cos phi,
+/// m33 = cos omega cos phi, m11 = cos phi cos kappa, m21 = -cos phi sin kappa).
+/// Equal to euler_to_matrix(opk, "XYZ", passive = true).
+template <class T>
+inline Mat3<T> opk_to_matrix(const Vec3<T>& opk) noexcept {
+  return euler_to_matrix(opk, opk_sequence, true);
+}
+
+/// [omega, phi, kappa] of an object-to-image matrix: atan2 for all three,
+/// phi = atan2(m31, hypot(m11, m21)) in [-pi/2, pi/2], kappa = atan2(-m21, m11)
+/// and omega in (-pi, pi] (so no quadrant is lost); omega is taken as
+/// (omega + kappa) - kappa, which equals atan2(-m32, m33) away from phi = +-90
+/// degrees and stays accurate near it (see detail::extract_euler). At
+/// phi = +-90 degrees to working precision, kappa = 0.
+template <class T>
+inline Vec3<T> matrix_to_opk(const Mat3<T>& M, bool* gimbal_lock = nullptr,
+                             typename Mat3<T>::Scalar atol = gimbal_atol<T>) noexcept {
+  return matrix_to_euler(M, opk_sequence, true, gimbal_lock, atol);
+}
+
+/// Quaternion of [omega, phi, kappa] (of the matrix opk_to_matrix(opk)).
+template <class T>
+inline Quat<T> opk_to_quat(const Vec3<T>& opk) noexcept {
+  return euler_to_quat(opk, opk_sequence, true);
+}
+
+/// [omega, phi, kappa] of a quaternion (of its matrix). Precondition: q != 0.
+template <class T>
+inline Vec3<T> quat_to_opk(const Quat<T>& q, bool* gimbal_lock = nullptr,
+                           typename Mat3<T>::Scalar atol = gimbal_atol<T>) noexcept {
+  return quat_to_euler(q, opk_sequence, true, gimbal_lock, atol);
+}
+
+}  // namespace eigrot
+
+// --------------------------------------------------------------------------
+// Batch kernels (conventions of batch.hpp: n elements back to back in C
+// order, angles as 3 scalars, matrices 9 (row-major), quaternions 4
+// [w, x, y, z]; outputs dense; in-place safe; never throw or allocate).
+// Conversions to angles also count, in `gimbal`, the elements whose middle
+// angle is within `atol` of its singular value (NaN elements are not counted).
+
+namespace eigrot::batch {
+
+namespace euler_detail {
+template <class T>
+inline void fill_nan(T* p, int k) noexcept {
+  for (int i = 0; i < k; ++i) p[i] = nan_v<T>;
+}
+}  // namespace euler_detail
+
+template <class T>
+void euler_to_matrix(const T* angles, T* out, index_t n, EulerSequence seq,
+                     bool passive) noexcept {
+  for (index_t i = 0; i < n; ++i)
+    store_mat(eigrot::euler_to_matrix(load_vec(angles + 3 * i), seq, passive), out + 9 * i);
+}
+
+template <class T>
+void euler_to_quat(const T* angles, T* out, index_t n, EulerSequence seq, bool passive) noexcept {
+  for (index_t i = 0; i < n; ++i)
+    store_quat(eigrot::euler_to_quat(load_vec(angles + 3 * i), seq, passive), out + 4 * i);
+}
+
+/// `check`: count (and set to NaN) matrices that are clearly no rotation
+/// (eigrot::acceptable_rotation); returned. Gimbal-lock elements: `gimbal`.
+template <class T>
+BatchStatus matrix_to_euler(const T* m, T* out, index_t n, EulerSequence seq, bool passive,
+                            bool check, T atol, BatchStatus& gimbal) noexcept {
+  BatchStatus st;
+  for (index_t i = 0; i < n; ++i) {
+    const Mat3<T> a = load_mat(m + 9 * i);
+    if (check && !acceptable_rotation(a)) {
+      st.flag(i);
+      euler_detail::fill_nan(out + 3 * i, 3);
+      continue;
+    }
+    T d;
+    store_vec(eigrot::detail::extract_euler(a, seq, passive, d), out + 3 * i);
+    if (d <= atol) gimbal.flag(i);
+  }
+  return st;
+}
+
+/// Zero quaternions get NaN and are counted in the returned status.
+template <class T>
+BatchStatus quat_to_euler(const T* q, T* out, index_t n, EulerSequence seq, bool passive, T atol,
+                          BatchStatus& gimbal) noexcept {
+  BatchStatus st;
+  for (index_t i = 0; i < n; ++i) {
+    const Quat<T> a = load_quat(q + 4 * i);
+    if (quat_squared_norm(a) == T(0)) {
+      st.flag(i);
+      euler_detail::fill_nan(out + 3 * i, 3);
+      continue;
+    }
+    T d;
+    store_vec(eigrot::detail::extract_euler(eigrot::quat_to_matrix(a), seq, passive, d),
+              out + 3 * i);
+    if (d <= atol) gimbal.flag(i);
+  }
+  return st;
+}
+
+template <class T>
+void is_gimbal_lock(const T* m, bool* out, index_t n, EulerSequence seq, bool passive,
+                    T atol) noexcept {
+  for (index_t i = 0; i < n; ++i)
+    out[i] = eigrot::is_gimbal_lock(load_mat(m + 9 * i), seq, passive, atol);
+}
+
+template <class T>
+void opk_to_matrix(const T* opk, T* out, index_t n) noexcept {
+  euler_to_matrix(opk, out, n, opk_sequence, true);
+}
+
+template <class T>
+void opk_to_quat(const T* opk, T* out, index_t n) noexcept {
+  euler_to_quat(opk, out, n, opk_sequence, true);
+}
+
+template <class T>
+BatchStatus matrix_to_opk(const T* m, T* out, index_t n, bool check, T atol,
+                          BatchStatus& gimbal) noexcept {
+  return matrix_to_euler(m, out, n, opk_sequence, true, check, atol, gimbal);
+}
+
+template <class T>
+BatchStatus quat_to_opk(const T* q, T* out, index_t n, T atol, BatchStatus& gimbal) noexcept {
+  return quat_to_euler(q, out, n, opk_sequence, true, atol, gimbal);
+}
+
+}  // namespace eigrot::batch
