@@ -134,10 +134,11 @@ py::tuple matrix_to_opk(py::handle M, bool check, double atol, py::handle out) {
 py::tuple quat_to_opk(py::handle qa, double atol, py::handle out) {
   Batch<1> b("quat_to_opk", {{{qa, "q", {4}}}});
   BatchStatus g;
-  py::object r = b.run(out, {3}, kZeroQ, [&g, atol](auto* o, const auto& in, const auto&, index_t n) {
-    using T = scalar_of<decltype(in[0])>;
-    return kb::quat_to_opk(in[0], o, n, static_cast<T>(atol), g);
-  });
+  py::object r =
+      b.run(out, {3}, kZeroQ, [&g, atol](auto* o, const auto& in, const auto&, index_t n) {
+        using T = scalar_of<decltype(in[0])>;
+        return kb::quat_to_opk(in[0], o, n, static_cast<T>(atol), g);
+      });
   return with_gimbal(b, std::move(r), g);
 }
 

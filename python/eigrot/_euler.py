@@ -31,7 +31,7 @@ reported according to ``gimbal``: ``"warn"`` (default) emits one
 from __future__ import annotations
 
 import warnings
-from typing import Literal, Optional
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -129,7 +129,7 @@ def euler_to_matrix(
     *,
     passive: bool = False,
     degrees: bool = False,
-    out: Optional[np.ndarray] = None,
+    out: np.ndarray | None = None,
 ) -> np.ndarray:
     """Rotation matrices of Euler angles.
 
@@ -182,7 +182,7 @@ def matrix_to_euler(
     degrees: bool = False,
     gimbal: Gimbal = "warn",
     check: bool = True,
-    out: Optional[np.ndarray] = None,
+    out: np.ndarray | None = None,
 ) -> np.ndarray:
     """Euler angles of rotation matrices.
 
@@ -249,7 +249,7 @@ def euler_to_quat(
     *,
     passive: bool = False,
     degrees: bool = False,
-    out: Optional[np.ndarray] = None,
+    out: np.ndarray | None = None,
 ) -> np.ndarray:
     """Unit quaternions ``[w, x, y, z]`` of Euler angles.
 
@@ -292,7 +292,7 @@ def quat_to_euler(
     passive: bool = False,
     degrees: bool = False,
     gimbal: Gimbal = "warn",
-    out: Optional[np.ndarray] = None,
+    out: np.ndarray | None = None,
 ) -> np.ndarray:
     """Euler angles of quaternions ``[w, x, y, z]`` (any non-zero norm).
 
@@ -337,7 +337,7 @@ def quat_to_euler(
 
 
 def opk_to_matrix(
-    opk: ArrayLike, *, degrees: bool = False, out: Optional[np.ndarray] = None
+    opk: ArrayLike, *, degrees: bool = False, out: np.ndarray | None = None
 ) -> np.ndarray:
     """Object-to-image rotation matrices of omega-phi-kappa.
 
@@ -377,7 +377,7 @@ def matrix_to_opk(
     degrees: bool = False,
     gimbal: Gimbal = "warn",
     check: bool = True,
-    out: Optional[np.ndarray] = None,
+    out: np.ndarray | None = None,
 ) -> np.ndarray:
     """Omega-phi-kappa of object-to-image matrices.
 
@@ -421,7 +421,7 @@ def matrix_to_opk(
 
 
 def opk_to_quat(
-    opk: ArrayLike, *, degrees: bool = False, out: Optional[np.ndarray] = None
+    opk: ArrayLike, *, degrees: bool = False, out: np.ndarray | None = None
 ) -> np.ndarray:
     """Unit quaternions ``[w, x, y, z]`` of omega-phi-kappa (of :func:`opk_to_matrix`).
 
@@ -453,7 +453,7 @@ def quat_to_opk(
     *,
     degrees: bool = False,
     gimbal: Gimbal = "warn",
-    out: Optional[np.ndarray] = None,
+    out: np.ndarray | None = None,
 ) -> np.ndarray:
     """Omega-phi-kappa of quaternions ``[w, x, y, z]`` (of their matrices).
 

@@ -346,7 +346,8 @@ inline Vec3<T> matrix_to_euler(const Mat3<T>& M, const EulerSequence& seq, bool 
 /// Distance (radians) of the middle Euler angle of M from its singular value
 /// (pi/2 - |t2| for Tait-Bryan, min(t2, pi - t2) for proper Euler sequences).
 template <class T>
-inline T gimbal_distance(const Mat3<T>& M, const EulerSequence& seq, bool passive = false) noexcept {
+inline T gimbal_distance(const Mat3<T>& M, const EulerSequence& seq,
+                         bool passive = false) noexcept {
   T d;
   detail::extract_euler(M, seq, passive, d);
   return d;
