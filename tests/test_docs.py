@@ -5,7 +5,7 @@ import importlib
 
 import pytest
 
-MODULES = ["eigrot._quaternion", "eigrot._axis_angle", "eigrot._matrix"]
+MODULES = ["eigrot._quaternion", "eigrot._axis_angle", "eigrot._matrix", "eigrot._euler"]
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -19,6 +19,8 @@ from . import _core
 from ._axis_angle import *  # noqa: F403
 from ._axis_angle import __all__ as _aa_all
 from ._errors import GimbalLockError, GimbalLockWarning
+from ._euler import *  # noqa: F403
+from ._euler import __all__ as _e_all
 from ._matrix import *  # noqa: F403
 from ._matrix import __all__ as _m_all
 from ._quaternion import *  # noqa: F403
@@ -27,5 +29,5 @@ from ._quaternion import __all__ as _q_all
 __version__: str = _core.__version__
 
 __all__ = sorted(
-    [*_q_all, *_aa_all, *_m_all, "GimbalLockError", "GimbalLockWarning", "__version__"]
+    [*_q_all, *_aa_all, *_m_all, *_e_all, "GimbalLockError", "GimbalLockWarning", "__version__"]
 )
