@@ -16,6 +16,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -159,8 +160,22 @@ Batch<K>::Batch(const char* fn, const std::array<In, K>& ins) : fn_(fn) {
   } else {
     batch_ = broadcast_shapes(fn, bs);
   }
+  // Number of rotations, refusing batches whose element count overflows
+  // (broadcast views such as np.broadcast_to(q, (2**40, 1, 4)) against
+  // (1, 2**40, 4) cost no memory but their product does not fit an index).
   n_ = 1;
-  for (auto d : batch_) n_ *= d;
+  bool empty = false;
+  for (auto d : batch_) empty |= d == 0;
+  if (!empty) {
+    for (auto d : batch_) {
+      if (d > std::numeric_limits<py::ssize_t>::max() / 16 / n_)
+        throw py::value_error(std::string(fn) + ": the batch shape " + shape_str(batch_) +
+                              " is too large");
+      n_ *= d;
+    }
+  } else {
+    n_ = 0;
+  }
 }
 
 template <std::size_t K>
@@ -293,6 +308,7 @@ py::object Batch<K>::run_bool(py::handle out, const shape_t& out_core, F&& kerne
     using T = decltype(tag);
     prepare<T>();
     py::array o = make_output(out, out_core, py::dtype::of<bool>());
+    unalias<T>(o);  // a bool out= viewing the input's bytes must not corrupt it
     std::array<const T*, K> in{};
     for (std::size_t i = 0; i < K; ++i) in[i] = ptr<T>(i);
     bool* op = static_cast<bool*>(o.mutable_data());

@@ -1,5 +1,6 @@
 // module.cpp - the extension module eigrot._core and the shared helpers of
 // batching.hpp. The topic files (bind_*.cpp) register the functions.
+#include <pybind11/gil_safe_call_once.h>
 #include <pybind11/pybind11.h>
 
 #include <sstream>
@@ -102,14 +103,31 @@ py::array to_contiguous(const py::array& a, const py::dtype& dt) {
   return py::reinterpret_steal<py::array>(r);
 }
 
+namespace {
+/// numpy.<name>, looked up once. Not a plain `static py::object`: its
+/// destructor would Py_DECREF after the interpreter is finalised (a fatal
+/// error at exit) and its initialisation could deadlock between threads;
+/// gil_safe_call_once_and_store never destroys the object and orders the lock
+/// against the GIL.
+template <class Storage>
+const py::object& numpy_attr(Storage& storage, const char* name) {
+  return storage
+      .call_once_and_store_result(
+          [name]() -> py::object { return py::module_::import("numpy").attr(name); })
+      .get_stored();
+}
+}  // namespace
+
 py::array broadcast_copy(const py::array& a, const shape_t& shape, const py::dtype& dt) {
-  static py::object broadcast_to = py::module_::import("numpy").attr("broadcast_to");
+  PYBIND11_CONSTINIT static py::gil_safe_call_once_and_store<py::object> broadcast_to_s;
+  PYBIND11_CONSTINIT static py::gil_safe_call_once_and_store<py::object> copyto_s;
+  const py::object& broadcast_to = numpy_attr(broadcast_to_s, "broadcast_to");
+  const py::object& copyto = numpy_attr(copyto_s, "copyto");
   py::tuple t(shape.size());
   for (std::size_t i = 0; i < shape.size(); ++i) t[i] = py::int_(shape[i]);
   py::array b = broadcast_to(a, t);
   py::array c(dt, shape);
   // np.copyto(c, b) through the C-API-free route: assignment via Python.
-  static py::object copyto = py::module_::import("numpy").attr("copyto");
   copyto(c, b, py::arg("casting") = "unsafe");
   return c;
 }

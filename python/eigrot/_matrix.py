@@ -62,11 +62,9 @@ def elementary_matrix(axis: str, angle: ArrayLike, *, passive: bool = False,
            [ 0.,  0.,  1.],
            [ 0., -1.,  0.]])
     """
-    if degrees:
-        import numpy as np
+    from ._axis_angle import _deg
 
-        angle = np.deg2rad(angle)
-    return _core.elementary_matrix(axis, angle, passive, out)
+    return _core.elementary_matrix(axis, _deg(angle, degrees), passive, out)
 
 
 def is_rotation_matrix(M: ArrayLike, *, atol: float = ROTATION_ATOL,

@@ -12,6 +12,12 @@
 // violates a precondition (zero quaternion, zero axis with a non-zero angle,
 // a matrix that is no rotation) get NaN and are counted in the returned
 // BatchStatus, with the first index, for the caller to report.
+//
+// Quaternions and axes are rescaled by a power of two before use when their
+// squared norm would underflow or overflow (see detail::load_quat_scaled), so
+// any finite non-zero input works (1e-300 and 1e300 included) and only an
+// exactly zero quaternion or axis is reported as zero. The single-rotation
+// functions they call assume a well-scaled |q|^2.
 #pragma once
 
 #include "axis_angle.hpp"
@@ -19,12 +25,65 @@
 #include "quaternion.hpp"
 #include "types.hpp"
 
+#include <cmath>
+#include <limits>
+#include <type_traits>
+
 namespace eigrot::batch {
 
 namespace detail {
 template <class T>
 inline void store_nan(T* p, int k) noexcept {
   for (int i = 0; i < k; ++i) p[i] = nan_v<T>;
+}
+
+/// Range of squared norms for which the single-rotation formulas are safe
+/// as written: [2^-500, 2^500] for double, [2^-60, 2^60] for float. Outside
+/// it, |v|^2 would underflow to 0 (1e-300 taken for a zero quaternion) or
+/// overflow to inf (1e300 giving the identity), so the kernels rescale first.
+template <class T>
+inline constexpr T sq_low = std::is_same_v<T, float> ? T(0x1p-60f) : T(0x1p-500);
+template <class T>
+inline constexpr T sq_high = std::is_same_v<T, float> ? T(0x1p60f) : T(0x1p500);
+
+/// Exponent e with v 2^-e well scaled (largest |component| in [1, 2)) when
+/// the squared norm `n2` of v is outside [sq_low, sq_high] and v is finite
+/// and non-zero; 0 otherwise. Scaling by a power of two is exact, and leaves
+/// a quaternion's rotation and an axis' direction unchanged.
+template <class V>
+inline int scale_exponent(const V& v, typename V::Scalar n2) noexcept {
+  using T = typename V::Scalar;
+  if (n2 >= sq_low<T> && n2 <= sq_high<T>) return 0;  // the common case
+  const T m = v.cwiseAbs().maxCoeff();
+  if (!(m > T(0)) || !(m <= std::numeric_limits<T>::max())) return 0;  // 0, inf, NaN
+  return std::ilogb(m);
+}
+template <class V>
+inline void scale_by(V& v, int e) noexcept {
+  if (e != 0)
+    for (Eigen::Index k = 0; k < v.size(); ++k) v[k] = std::scalbn(v[k], e);
+}
+
+/// The quaternion at p times 2^-e, e = scale_exponent (so any finite non-zero
+/// q, subnormal or near overflow, has a usable |q|^2; only q = 0 has |q|^2 = 0).
+template <class T>
+inline Quat<T> load_quat_scaled(const T* p, int& e) noexcept {
+  Quat<T> q = load_quat(p);
+  e = scale_exponent(q.coeffs(), quat_squared_norm(q));
+  scale_by(q.coeffs(), -e);
+  return q;
+}
+template <class T>
+inline Quat<T> load_quat_scaled(const T* p) noexcept {
+  int e;
+  return load_quat_scaled(p, e);
+}
+/// The axis at p, rescaled like load_quat_scaled (only a zero axis has norm 0).
+template <class T>
+inline Vec3<T> load_axis_scaled(const T* p) noexcept {
+  Vec3<T> u = load_vec(p);
+  scale_by(u, -scale_exponent(u, u.squaredNorm()));
+  return u;
 }
 }  // namespace detail
 
@@ -57,27 +116,34 @@ template <class T>
 BatchStatus quat_inverse(const T* q, T* out, index_t n) noexcept {
   BatchStatus st;
   for (index_t i = 0; i < n; ++i) {
-    const Quat<T> a = load_quat(q + 4 * i);
+    int e;
+    const Quat<T> a = detail::load_quat_scaled(q + 4 * i, e);
     if (quat_squared_norm(a) == T(0)) {
       st.flag(i);
       detail::store_nan(out + 4 * i, 4);
       continue;
     }
-    store_quat(eigrot::quat_inverse(a), out + 4 * i);
+    Quat<T> r = eigrot::quat_inverse(a);  // (q 2^-e)^-1 = q^-1 2^e
+    detail::scale_by(r.coeffs(), -e);
+    store_quat(r, out + 4 * i);
   }
   return st;
 }
 
 template <class T>
 void quat_norm(const T* q, T* out, index_t n) noexcept {
-  for (index_t i = 0; i < n; ++i) out[i] = eigrot::quat_norm(load_quat(q + 4 * i));
+  for (index_t i = 0; i < n; ++i) {
+    int e;
+    const Quat<T> a = detail::load_quat_scaled(q + 4 * i, e);
+    out[i] = std::scalbn(eigrot::quat_norm(a), e);
+  }
 }
 
 template <class T>
 BatchStatus quat_normalize(const T* q, T* out, index_t n) noexcept {
   BatchStatus st;
   for (index_t i = 0; i < n; ++i) {
-    const Quat<T> a = load_quat(q + 4 * i);
+    const Quat<T> a = detail::load_quat_scaled(q + 4 * i);
     if (quat_squared_norm(a) == T(0)) {
       st.flag(i);
       detail::store_nan(out + 4 * i, 4);
@@ -100,7 +166,7 @@ BatchStatus quat_rotate(const T* q, index_t q_step, const T* v, index_t v_step, 
                         index_t n) noexcept {
   BatchStatus st;
   for (index_t i = 0; i < n; ++i) {
-    const Quat<T> a = load_quat(q + i * q_step);
+    const Quat<T> a = detail::load_quat_scaled(q + i * q_step);
     if (quat_squared_norm(a) == T(0)) {
       st.flag(i);
       detail::store_nan(out + 3 * i, 3);
@@ -128,7 +194,7 @@ template <class T>
 BatchStatus quat_to_matrix(const T* q, T* out, index_t n) noexcept {
   BatchStatus st;
   for (index_t i = 0; i < n; ++i) {
-    const Quat<T> a = load_quat(q + 4 * i);
+    const Quat<T> a = detail::load_quat_scaled(q + 4 * i);
     if (quat_squared_norm(a) == T(0)) {
       st.flag(i);
       detail::store_nan(out + 9 * i, 9);
@@ -164,13 +230,13 @@ BatchStatus axis_angle_to_matrix(const T* axis, index_t axis_step, const T* angl
                                  index_t angle_step, T* out, index_t n) noexcept {
   BatchStatus st;
   for (index_t i = 0; i < n; ++i) {
-    const Vec3<T> u = load_vec(axis + i * axis_step);
+    const Vec3<T> u = detail::load_axis_scaled(axis + i * axis_step);
     const T t = angle[i * angle_step];
     if (u.squaredNorm() == T(0)) {
       if (t == T(0)) {
         store_mat(Mat3<T>::Identity().eval(), out + 9 * i);
       } else {
-        st.flag(i);
+        if (!(t != t)) st.flag(i);  // a NaN angle is NaN in, NaN out, not an error
         detail::store_nan(out + 9 * i, 9);
       }
       continue;
@@ -185,13 +251,13 @@ BatchStatus axis_angle_to_quat(const T* axis, index_t axis_step, const T* angle,
                                index_t angle_step, T* out, index_t n) noexcept {
   BatchStatus st;
   for (index_t i = 0; i < n; ++i) {
-    const Vec3<T> u = load_vec(axis + i * axis_step);
+    const Vec3<T> u = detail::load_axis_scaled(axis + i * axis_step);
     const T t = angle[i * angle_step];
     if (u.squaredNorm() == T(0)) {
       if (t == T(0)) {
         store_quat(Quat<T>(T(1), T(0), T(0), T(0)), out + 4 * i);
       } else {
-        st.flag(i);
+        if (!(t != t)) st.flag(i);  // a NaN angle is NaN in, NaN out, not an error
         detail::store_nan(out + 4 * i, 4);
       }
       continue;
@@ -226,7 +292,7 @@ template <class T>
 BatchStatus quat_to_axis_angle(const T* q, T* axis_out, T* angle_out, index_t n) noexcept {
   BatchStatus st;
   for (index_t i = 0; i < n; ++i) {
-    const Quat<T> a = load_quat(q + 4 * i);
+    const Quat<T> a = detail::load_quat_scaled(q + 4 * i);
     if (quat_squared_norm(a) == T(0)) {
       st.flag(i);
       detail::store_nan(axis_out + 3 * i, 3);
@@ -273,7 +339,7 @@ template <class T>
 BatchStatus quat_to_rotvec(const T* q, T* out, index_t n) noexcept {
   BatchStatus st;
   for (index_t i = 0; i < n; ++i) {
-    const Quat<T> a = load_quat(q + 4 * i);
+    const Quat<T> a = detail::load_quat_scaled(q + 4 * i);
     if (quat_squared_norm(a) == T(0)) {
       st.flag(i);
       detail::store_nan(out + 3 * i, 3);
