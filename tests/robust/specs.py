@@ -1,0 +1,462 @@
+"""The table of public functions that the robustness battery runs against.
+
+One row (:class:`Spec`) per public function: its array arguments with their
+trailing ("core") shapes and the kind of values they hold, the fixed
+non-array arguments it needs, the core shapes of its outputs, whether it takes
+``out=`` and ``check=``, which inputs it must refuse, and a straightforward
+numpy computation of the same thing (``ref``) or a checker of the result
+(``verify``) for conversions whose output is only defined up to a convention.
+
+Functions that are not in this build of eigrot (the Euler and omega-phi-kappa
+functions before that branch lands) are listed too; :func:`available` drops
+them, so adding them to eigrot switches their tests on without editing this
+file.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import numpy as np
+
+import eigrot
+
+# ---------------------------------------------------------------------------
+# Straightforward numpy implementations (float64, vectorised over the batch).
+
+
+def q_mul(p, q):
+    pw, px, py, pz = np.moveaxis(np.asarray(p, float), -1, 0)
+    qw, qx, qy, qz = np.moveaxis(np.asarray(q, float), -1, 0)
+    return np.stack(
+        [
+            pw * qw - px * qx - py * qy - pz * qz,
+            pw * qx + px * qw + py * qz - pz * qy,
+            pw * qy - px * qz + py * qw + pz * qx,
+            pw * qz + px * qy - py * qx + pz * qw,
+        ],
+        -1,
+    )
+
+
+def q_conj(q):
+    return np.asarray(q, float) * np.array([1.0, -1, -1, -1])
+
+
+def q_norm(q):
+    return np.linalg.norm(np.asarray(q, float), axis=-1)
+
+
+def q_normalize(q):
+    q = np.asarray(q, float)
+    return q / q_norm(q)[..., None]
+
+
+def q_inv(q):
+    q = np.asarray(q, float)
+    return q_conj(q) / (q_norm(q) ** 2)[..., None]
+
+
+def q_dot(p, q):
+    return np.sum(np.asarray(p, float) * np.asarray(q, float), axis=-1)
+
+
+def q_to_m(q):
+    w, x, y, z = np.moveaxis(q_normalize(q), -1, 0)
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        -2,
+    )
+
+
+def q_rotate(q, v):
+    return np.einsum("...ij,...j->...i", q_to_m(q), np.asarray(v, float))
+
+
+def skew(u):
+    x, y, z = np.moveaxis(u, -1, 0)
+    o = np.zeros_like(x)
+    return np.stack(
+        [np.stack([o, -z, y], -1), np.stack([z, o, -x], -1), np.stack([-y, x, o], -1)], -2
+    )
+
+
+def aa_to_m(axis, angle):
+    """Rodrigues: I + sin(t) K + (1 - cos(t)) K^2 with K = [u]_x, u = axis / |axis|."""
+    axis = np.asarray(axis, float)
+    angle = np.asarray(angle, float)
+    n = np.linalg.norm(axis, axis=-1, keepdims=True)
+    u = np.divide(axis, n, out=np.zeros_like(axis + 0 * angle[..., None]), where=n > 0)
+    K = skew(u)
+    t = angle[..., None, None]
+    return np.eye(3) + np.sin(t) * K + (1 - np.cos(t)) * (K @ K)
+
+
+def aa_to_q(axis, angle):
+    axis = np.asarray(axis, float)
+    angle = np.asarray(angle, float)
+    n = np.linalg.norm(axis, axis=-1, keepdims=True)
+    u = np.divide(axis, n, out=np.zeros_like(axis + 0 * angle[..., None]), where=n > 0)
+    h = angle[..., None] / 2
+    return np.concatenate([np.cos(h), np.sin(h) * u], -1)
+
+
+def rv_to_m(r):
+    r = np.asarray(r, float)
+    t = np.linalg.norm(r, axis=-1)
+    return aa_to_m(np.where(t[..., None] > 0, r, [1.0, 0, 0]), t)
+
+
+def rv_to_q(r):
+    r = np.asarray(r, float)
+    t = np.linalg.norm(r, axis=-1)
+    return aa_to_q(np.where(t[..., None] > 0, r, [1.0, 0, 0]), t)
+
+
+def elementary(axis, t, passive=False):
+    t = np.asarray(t, float)
+    u = {"x": [1.0, 0, 0], "y": [0, 1.0, 0], "z": [0, 0, 1.0]}[axis]
+    M = aa_to_m(np.broadcast_to(u, (*t.shape, 3)), t)
+    return np.swapaxes(M, -1, -2) if passive else M
+
+
+def rotation_deviation(M):
+    M = np.asarray(M, float)
+    Mt = np.swapaxes(M, -1, -2)
+    cof = np.stack(
+        [np.cross(M[..., 1, :], M[..., 2, :]), np.cross(M[..., 2, :], M[..., 0, :]),
+         np.cross(M[..., 0, :], M[..., 1, :])], -2)
+    d = [np.abs(M @ Mt - np.eye(3)), np.abs(Mt @ M - np.eye(3)), np.abs(cof - M)]
+    return np.max(np.stack([x.reshape(*x.shape[:-2], 9) for x in d], -1), axis=(-1, -2))
+
+
+def nearest_rotation(M):
+    U, _, Vt = np.linalg.svd(np.asarray(M, float))
+    d = np.sign(np.linalg.det(U @ Vt))
+    D = np.ones((*d.shape, 3))
+    D[..., 2] = d
+    return (U * D[..., None, :]) @ Vt
+
+
+def random_quats(rng, shape):
+    q = rng.normal(size=(*shape, 4))
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+def random_rotations(rng, shape):
+    return q_to_m(random_quats(rng, shape))
+
+
+# ---------------------------------------------------------------------------
+# Checkers for conversions whose output is only defined by a convention.
+
+def same_quat(a, b, tol):
+    """q and -q are the same rotation."""
+    a = np.asarray(a, float)
+    b = np.asarray(b, float)
+    d = np.minimum(np.abs(a - b).max(-1, initial=0), np.abs(a + b).max(-1, initial=0))
+    assert np.all(d <= tol), f"quaternions differ by {np.max(d, initial=0)}"
+
+
+def check_quat_of(M, q, tol):
+    np.testing.assert_allclose(np.linalg.norm(q, axis=-1), 1, atol=tol)
+    assert np.all(q[..., 0] >= 0), "not canonical: w < 0"
+    np.testing.assert_allclose(q_to_m(q), M, atol=tol)
+
+
+def check_axis_angle_of(M, out, tol):
+    axis, angle = out
+    assert np.all((angle >= 0) & (angle <= np.pi + tol)), "angle outside [0, pi]"
+    np.testing.assert_allclose(aa_to_m(axis, angle), M, atol=tol)
+
+
+def check_rotvec_of(M, r, tol):
+    assert np.all(np.linalg.norm(r, axis=-1) <= np.pi + tol)
+    np.testing.assert_allclose(rv_to_m(r), M, atol=tol)
+
+
+def _scipy_euler_to_m(angles, seq):
+    from scipy.spatial.transform import Rotation
+
+    a = np.asarray(angles, float)
+    flat = a.reshape(-1, 3)
+    return Rotation.from_euler(seq, flat).as_matrix().reshape(*a.shape[:-1], 3, 3)
+
+
+def euler_to_m(angles, seq, passive=False):
+    M = _scipy_euler_to_m(angles, seq)
+    return np.swapaxes(M, -1, -2) if passive else M
+
+
+def opk_to_m(opk):
+    return euler_to_m(opk, "XYZ", passive=True)
+
+
+# ---------------------------------------------------------------------------
+# The table.
+
+
+@dataclass(frozen=True)
+class Arg:
+    """One array argument: its name (as error messages spell it), its core
+    shape, and the kind of valid values to feed it."""
+
+    name: str
+    core: tuple[int, ...]
+    kind: str  # quat | vec | axis | angle | matrix | rotvec | angles
+
+
+@dataclass(frozen=True)
+class Spec:
+    name: str
+    args: tuple[Arg, ...]
+    out: tuple[tuple[int, ...], ...]  # core shapes of the outputs (one or two)
+    takes_out: bool = True
+    out_bool: bool = False
+    has_check: bool = False
+    #: positional arguments before the arrays (elementary_matrix's axis) and after them (seq)
+    before: tuple[Any, ...] = ()
+    after: tuple[Any, ...] = ()
+    kwargs: dict[str, Any] = field(default_factory=dict)
+    #: what the function must refuse: "zero_quat", "zero_axis", "not_rotation"
+    refuses: str | None = None
+    #: numpy reference of the result (float64), or None
+    ref: Callable[..., Any] | None = None
+    #: verify(inputs, result, tol) for outputs defined by a convention
+    verify: Callable[..., None] | None = None
+    #: the result is a quaternion (compare up to sign)
+    quat_out: bool = False
+    #: has string parameter for an Euler sequence / gimbal handling
+    seq: bool = False
+    gimbal: bool = False
+    #: result depends on the rotation only, so scaling input quaternions/axes
+    #: by any positive factor leaves it unchanged
+    scale_invariant: bool = False
+
+    @property
+    def func(self):
+        return getattr(eigrot, self.name)
+
+    @property
+    def two_outputs(self) -> bool:
+        return len(self.out) == 2
+
+    def call(self, *arrays, **kw):
+        return self.func(*self.before, *arrays, *self.after, **{**self.kwargs, **kw})
+
+    def with_(self, **changes) -> Spec:
+        return dataclasses.replace(self, **changes)
+
+
+Q = Arg("q", (4,), "quat")
+P = Arg("p", (4,), "quat")
+V = Arg("v", (3,), "vec")
+AX = Arg("axis", (3,), "axis")
+ANG = Arg("angle", (), "angle")
+M = Arg("M", (3, 3), "matrix")
+RV = Arg("rotvec", (3,), "rotvec")
+EA = Arg("angles", (3,), "angles")
+OPK = Arg("opk", (3,), "angles")
+
+
+def _v(f):
+    """verify() from a checker on (M, result): inputs[0] is the matrix."""
+    return lambda inputs, res, tol: f(np.asarray(inputs[0], float), res, tol)
+
+
+def _vq(f):
+    """verify() for quaternion inputs: compare against the quaternion's matrix."""
+    return lambda inputs, res, tol: f(q_to_m(inputs[0]), res, tol)
+
+
+def _check_euler(seq, passive=False):
+    def verify(inputs, res, tol):
+        np.testing.assert_allclose(euler_to_m(res, seq, passive), inputs[0], atol=tol)
+
+    return verify
+
+
+def _check_euler_q(seq):
+    def verify(inputs, res, tol):
+        np.testing.assert_allclose(euler_to_m(res, seq), q_to_m(inputs[0]), atol=tol)
+
+    return verify
+
+
+def _check_opk(inputs, res, tol):
+    np.testing.assert_allclose(opk_to_m(res), inputs[0], atol=tol)
+
+
+def _check_opk_q(inputs, res, tol):
+    np.testing.assert_allclose(opk_to_m(res), q_to_m(inputs[0]), atol=tol)
+
+
+SPECS: list[Spec] = [
+    # quaternion algebra
+    Spec("quat_multiply", (P, Q), ((4,),), ref=q_mul),
+    Spec("quat_conjugate", (Q,), ((4,),), ref=q_conj),
+    Spec("quat_inverse", (Q,), ((4,),), refuses="zero_quat", ref=q_inv),
+    Spec("quat_norm", (Q,), ((),), ref=q_norm),
+    Spec("quat_normalize", (Q,), ((4,),), refuses="zero_quat", ref=q_normalize,
+         scale_invariant=True),
+    Spec("quat_dot", (P, Q), ((),), ref=q_dot),
+    Spec("quat_rotate", (Q, V), ((3,),), refuses="zero_quat", ref=q_rotate,
+         scale_invariant=True),
+    Spec("quat_to_matrix", (Q,), ((3, 3),), refuses="zero_quat", ref=q_to_m,
+         scale_invariant=True),
+    Spec("matrix_to_quat", (M,), ((4,),), has_check=True, refuses="not_rotation",
+         verify=_v(check_quat_of), quat_out=True),
+    Spec("wxyz_to_xyzw", (Q,), ((4,),), ref=lambda q: np.roll(np.asarray(q, float), -1, -1)),
+    Spec("xyzw_to_wxyz", (Q,), ((4,),), ref=lambda q: np.roll(np.asarray(q, float), 1, -1)),
+    # axis-angle and rotation vectors
+    Spec("axis_angle_to_matrix", (AX, ANG), ((3, 3),), refuses="zero_axis", ref=aa_to_m,
+         scale_invariant=True),
+    Spec("axis_angle_to_quat", (AX, ANG), ((4,),), refuses="zero_axis", ref=aa_to_q,
+         quat_out=True, scale_invariant=True),
+    Spec("matrix_to_axis_angle", (M,), ((3,), ()), takes_out=False, has_check=True,
+         refuses="not_rotation", verify=_v(check_axis_angle_of)),
+    Spec("quat_to_axis_angle", (Q,), ((3,), ()), takes_out=False, refuses="zero_quat",
+         verify=_vq(check_axis_angle_of), scale_invariant=True),
+    Spec("rotvec_to_matrix", (RV,), ((3, 3),), ref=rv_to_m),
+    Spec("rotvec_to_quat", (RV,), ((4,),), ref=rv_to_q, quat_out=True),
+    Spec("matrix_to_rotvec", (M,), ((3,),), has_check=True, refuses="not_rotation",
+         verify=_v(check_rotvec_of)),
+    Spec("quat_to_rotvec", (Q,), ((3,),), refuses="zero_quat", verify=_vq(check_rotvec_of),
+         scale_invariant=True),
+    # matrices
+    Spec("elementary_matrix", (ANG,), ((3, 3),), before=("y",),
+         ref=lambda t: elementary("y", t)),
+    Spec("is_rotation_matrix", (M,), ((),), out_bool=True,
+         ref=lambda m: rotation_deviation(m) <= eigrot.ROTATION_ATOL),
+    Spec("orthonormalize", (M,), ((3, 3),), ref=nearest_rotation),
+    # Euler angles and omega-phi-kappa (skipped until eigrot has them)
+    Spec("euler_to_matrix", (EA,), ((3, 3),), after=("zyx",), seq=True,
+         ref=lambda a: euler_to_m(a, "zyx")),
+    Spec("euler_to_quat", (EA,), ((4,),), after=("XZX",), seq=True, quat_out=True,
+         verify=lambda inp, res, tol: np.testing.assert_allclose(
+             q_to_m(res), euler_to_m(inp[0], "XZX"), atol=tol)),
+    Spec("matrix_to_euler", (M,), ((3,),), after=("xyz",), seq=True, gimbal=True,
+         has_check=True, refuses="not_rotation", verify=_check_euler("xyz"),
+         kwargs={"gimbal": "ignore"}),
+    Spec("quat_to_euler", (Q,), ((3,),), after=("ZYZ",), seq=True, gimbal=True,
+         refuses="zero_quat", verify=_check_euler_q("ZYZ"), kwargs={"gimbal": "ignore"},
+         scale_invariant=True),
+    Spec("opk_to_matrix", (OPK,), ((3, 3),), ref=opk_to_m),
+    Spec("opk_to_quat", (OPK,), ((4,),), quat_out=True,
+         verify=lambda inp, res, tol: np.testing.assert_allclose(
+             q_to_m(res), opk_to_m(inp[0]), atol=tol)),
+    Spec("matrix_to_opk", (M,), ((3,),), gimbal=True, has_check=True, refuses="not_rotation",
+         verify=_check_opk, kwargs={"gimbal": "ignore"}),
+    Spec("quat_to_opk", (Q,), ((3,),), gimbal=True, refuses="zero_quat", verify=_check_opk_q,
+         kwargs={"gimbal": "ignore"}, scale_invariant=True),
+    Spec("is_gimbal_lock", (M,), ((),), after=("xyz",), seq=True, takes_out=False,
+         out_bool=True),
+]
+
+ALL_NAMES = [s.name for s in SPECS]
+
+
+def available() -> list[Spec]:
+    return [s for s in SPECS if hasattr(eigrot, s.name)]
+
+
+def param(specs=None, pred=lambda s: True):
+    """pytest.param list over the table, Euler rows skipped when absent."""
+    import pytest
+
+    out = []
+    for s in SPECS if specs is None else specs:
+        if not pred(s):
+            continue
+        marks = [] if hasattr(eigrot, s.name) else [
+            pytest.mark.skip(reason=f"eigrot.{s.name} not in this build yet")]
+        out.append(pytest.param(s, id=s.name, marks=marks))
+    return out
+
+
+# ---------------------------------------------------------------------------
+# Valid values of each kind.
+
+
+def values(kind: str, shape: tuple[int, ...], rng) -> np.ndarray:
+    """Valid float64 inputs of a kind with batch shape `shape`."""
+    if kind == "quat":
+        q = rng.normal(size=(*shape, 4))
+        return q * rng.uniform(0.5, 2.0, size=(*shape, 1))  # not unit: kernels must cope
+    if kind in ("vec", "rotvec"):
+        return rng.uniform(-3, 3, size=(*shape, 3))
+    if kind == "axis":
+        return rng.normal(size=(*shape, 3)) + 0.1
+    if kind == "angle":
+        return rng.uniform(-4, 4, size=shape)
+    if kind == "matrix":
+        return random_rotations(rng, shape)
+    if kind == "angles":
+        return rng.uniform(-1.4, 1.4, size=(*shape, 3))
+    raise ValueError(kind)
+
+
+def inputs(spec: Spec, shape: tuple[int, ...], rng) -> list[np.ndarray]:
+    return [values(a.kind, shape, rng) for a in spec.args]
+
+
+def outputs(res, spec: Spec) -> tuple:
+    return tuple(res) if spec.two_outputs else (res,)
+
+
+def expected_shapes(spec: Spec, batch: tuple[int, ...]) -> list[tuple[int, ...]]:
+    return [(*batch, *c) for c in spec.out]
+
+
+def core_str(core: tuple[int, ...]) -> str:
+    return "(..." + "".join(f", {d}" for d in core) + ")"
+
+
+# ---------------------------------------------------------------------------
+# Calling with the inputs-unchanged check, and comparing with the reference.
+
+
+def _snapshot(x):
+    if isinstance(x, np.ndarray):
+        return (x, x.copy(), x.flags.writeable)
+    return None
+
+
+def call_checked(spec: Spec, *arrays, **kw):
+    """spec.call(...), then assert no array argument was modified (values,
+    and writeability), whether the call returned or raised."""
+    snaps = [_snapshot(a) for a in arrays]
+    try:
+        return spec.call(*arrays, **kw)
+    finally:
+        for s in snaps:
+            if s is not None:
+                a, copy, w = s
+                assert a.flags.writeable == w, f"{spec.name} changed an input's flags"
+                np.testing.assert_array_equal(a, copy, err_msg=f"{spec.name} modified an input")
+
+
+def assert_matches(spec: Spec, inputs64, res, tol):
+    """res (a result of spec) equals the numpy reference to `tol`."""
+    if spec.ref is not None:
+        exp = spec.ref(*inputs64)
+        if spec.out_bool:
+            np.testing.assert_array_equal(res, exp)
+        elif spec.quat_out:
+            same_quat(res, exp, tol)
+        else:
+            np.testing.assert_allclose(res, exp, rtol=tol, atol=tol)
+    elif spec.verify is not None:
+        spec.verify(inputs64, res, tol)
+
+
+def result_dtype(spec: Spec, f32: bool):
+    if spec.out_bool:
+        return np.dtype(bool)
+    return np.dtype(np.float32 if f32 else np.float64)
