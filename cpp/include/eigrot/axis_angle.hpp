@@ -52,7 +52,10 @@ inline void quat_to_axis_angle(const Quat<T>& q_in, Vec3<T>& axis, T& angle) noe
   const Quat<T> q = quat_canonical(q_in);  // s >= 0 -> theta in [0, pi]
   const Vec3<T> v = q.vec();
   const T nv = v.norm();
-  if (nv > T(0)) {
+  if (!(q.w() == q.w())) {  // NaN scalar part: NaN out (else nv == 0 gave angle 0)
+    axis = Vec3<T>::Constant(nan_v<T>);
+    angle = nan_v<T>;
+  } else if (nv > T(0)) {
     axis = v / nv;
     angle = T(2) * std::atan2(nv, q.w());
   } else if (nv == T(0)) {
