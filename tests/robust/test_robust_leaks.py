@@ -1,0 +1,81 @@
+"""No leaks: a bounded loop of many calls per function (successful calls,
+refused calls and out= calls) keeps tracemalloc and the process RSS flat."""
+
+from __future__ import annotations
+
+import gc
+import resource
+import tracemalloc
+
+import numpy as np
+import pytest
+from specs import inputs, param
+
+N_CALLS = 1500
+
+
+def _rss_kib() -> int:
+    try:
+        with open("/proc/self/statm") as f:
+            return int(f.read().split()[1]) * resource.getpagesize() // 1024
+    except OSError:  # not Linux: peak RSS is the best there is
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+
+
+def _bad_input(spec, x):
+    """The same call made to fail: a wrong trailing shape, or a refused value."""
+    y = list(x)
+    if spec.refuses == "zero_quat":
+        i = [a.kind for a in spec.args].index("quat")
+        y[i] = y[i].copy()
+        y[i][0] = 0
+    elif spec.refuses == "not_rotation":
+        y[0] = -y[0]
+    else:
+        a = next(k for k, a in enumerate(spec.args) if a.core or True)
+        y[a] = np.ones((*np.shape(y[a])[:-1], 7)) if spec.args[a].core else "bad"
+    return y
+
+
+@pytest.mark.parametrize("spec", param())
+def test_memory_flat(spec):
+    rng = np.random.default_rng(5)
+    x = inputs(spec, (16,), rng)
+    xl = [v.tolist() for v in inputs(spec, (3,), rng)]
+    xb = [v.astype(">f4") for v in x]
+    bad = _bad_input(spec, x)
+    out = np.empty_like(np.asarray(spec.call(*x) if not spec.two_outputs else 0.0))
+
+    def loop(n):
+        for _ in range(n):
+            spec.call(*x)
+            spec.call(*xl)
+            spec.call(*xb)
+            if len(x) > 1:
+                spec.call(x[0][:, None], x[1][None, :4])  # broadcast copy path
+            if spec.takes_out:
+                spec.call(*x, out=out)
+                try:
+                    spec.call(*x, out=out[:1])
+                except ValueError:
+                    pass
+            try:
+                spec.call(*bad)
+            except (ValueError, TypeError):
+                pass
+
+    loop(100)  # warm up caches and interned strings
+    gc.collect()
+    tracemalloc.start()
+    rss0 = _rss_kib()
+    snap0 = tracemalloc.take_snapshot()
+    loop(N_CALLS)
+    gc.collect()
+    snap1 = tracemalloc.take_snapshot()
+    rss1 = _rss_kib()
+    tracemalloc.stop()
+    grown = sum(s.size_diff for s in snap1.compare_to(snap0, "filename"))
+    # Thousands of calls, each allocating ~kB of arrays: a leak of even one
+    # small object per call shows as > 100 kB; noise stays far below.
+    assert grown < 100_000, f"tracemalloc grew by {grown} bytes over {N_CALLS} loops"
+    assert rss1 - rss0 < 8 * 1024, f"RSS grew by {rss1 - rss0} KiB over {N_CALLS} loops"
