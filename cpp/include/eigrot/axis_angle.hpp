@@ -13,6 +13,25 @@
 
 namespace eigrot {
 
+namespace detail {
+/// |r| without overflow or underflow for any finite r (1e300 and 1e-300
+/// included): outside the range where r.squaredNorm() is safe, r is scaled by
+/// a power of two (exact) before the norm and the norm scaled back, so a
+/// vector with one non-zero component gets exactly that component's magnitude.
+template <class T>
+inline T safe_norm(const Vec3<T>& r) noexcept {
+  const T n2 = r.squaredNorm();
+  constexpr T lo = std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon();
+  constexpr T hi = std::numeric_limits<T>::max() / T(8);
+  if (n2 >= lo && n2 <= hi) return std::sqrt(n2);  // the common case
+  const T m = r.cwiseAbs().maxCoeff();
+  if (!(m > T(0)) || !(m <= std::numeric_limits<T>::max())) return std::sqrt(n2);  // 0, inf, NaN
+  const int e = std::ilogb(m);
+  const Vec3<T> s(std::scalbn(r[0], -e), std::scalbn(r[1], -e), std::scalbn(r[2], -e));
+  return std::scalbn(s.norm(), e);
+}
+}  // namespace detail
+
 /// Rotation matrix of a rotation by `angle` about `axis` (normalised here).
 ///
 /// The closed form that M_u^T R_x(theta) M_u (change to a frame whose x is u,
@@ -48,7 +67,7 @@ template <class T>
 inline void quat_to_axis_angle(const Quat<T>& q_in, Vec3<T>& axis, T& angle) noexcept {
   const Quat<T> q = quat_canonical(q_in);  // s >= 0 -> theta in [0, pi]
   const Vec3<T> v = q.vec();
-  const T nv = v.norm();
+  const T nv = detail::safe_norm(v);  // |v| ~ 1e-160 must not underflow
   if (!(q.w() == q.w())) {  // NaN scalar part: NaN out (else nv == 0 gave angle 0)
     axis = Vec3<T>::Constant(nan_v<T>);
     angle = nan_v<T>;
@@ -88,18 +107,6 @@ inline Vec3<T> matrix_to_rotvec(const Mat3<T>& m) noexcept {
   return quat_to_rotvec(matrix_to_quat(m));
 }
 
-namespace detail {
-/// |r| without overflow or underflow for any finite r (1e300 included).
-template <class T>
-inline T safe_norm(const Vec3<T>& r) noexcept {
-  const T n = r.norm();
-  if (n > T(0) && n <= std::numeric_limits<T>::max() &&
-      n >= std::sqrt(std::numeric_limits<T>::min()))
-    return n;
-  if (!(n == n)) return n;  // NaN
-  return r.stableNorm();
-}
-}  // namespace detail
 
 /// Quaternion of a rotation vector r = theta u: s = cos(theta/2),
 /// v = (sin(theta/2)/theta) r; at theta = 0 the factor is its limit 1/2.
