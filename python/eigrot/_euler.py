@@ -171,7 +171,7 @@ def euler_to_matrix(
     >>> eigrot.euler_to_matrix(np.zeros((5, 2, 3)), "ZYX").shape
     (5, 2, 3, 3)
     """
-    return _core.euler_to_matrix(_radians_in(angles, degrees), seq, bool(passive), out)
+    return _core.euler_to_matrix(_radians_in(angles, degrees), seq, passive, out)
 
 
 def matrix_to_euler(
@@ -239,7 +239,7 @@ def matrix_to_euler(
     array([30., 90.,  0.])
     """
     _check_gimbal("matrix_to_euler", gimbal)
-    res = _core.matrix_to_euler(M, seq, bool(passive), bool(check), GIMBAL_ATOL, out)
+    res = _core.matrix_to_euler(M, seq, passive, check, GIMBAL_ATOL, out)
     return _angles_out("matrix_to_euler", res, gimbal, degrees, f"sequence {seq!r}")
 
 
@@ -282,7 +282,7 @@ def euler_to_quat(
     >>> np.round(eigrot.euler_to_quat([0, 0, 180], "xyz", degrees=True), 12) + 0.0
     array([0., 0., 0., 1.])
     """
-    return _core.euler_to_quat(_radians_in(angles, degrees), seq, bool(passive), out)
+    return _core.euler_to_quat(_radians_in(angles, degrees), seq, passive, out)
 
 
 def quat_to_euler(
@@ -332,7 +332,7 @@ def quat_to_euler(
     array([ 30., -40.,  50.])
     """
     _check_gimbal("quat_to_euler", gimbal)
-    res = _core.quat_to_euler(q, seq, bool(passive), GIMBAL_ATOL, out)
+    res = _core.quat_to_euler(q, seq, passive, GIMBAL_ATOL, out)
     return _angles_out("quat_to_euler", res, gimbal, degrees, f"sequence {seq!r}")
 
 
@@ -416,7 +416,7 @@ def matrix_to_opk(
     array([ 120.,  -10., -150.])
     """
     _check_gimbal("matrix_to_opk", gimbal)
-    res = _core.matrix_to_opk(M, bool(check), GIMBAL_ATOL, out)
+    res = _core.matrix_to_opk(M, check, GIMBAL_ATOL, out)
     return _angles_out("matrix_to_opk", res, gimbal, degrees, "omega-phi-kappa (phi = +-90 deg)")
 
 
@@ -518,4 +518,4 @@ def is_gimbal_lock(
     >>> eigrot.is_gimbal_lock(M, "xyz")
     array([ True, False])
     """
-    return _core.is_gimbal_lock(M, seq, bool(passive), float(atol), None)
+    return _core.is_gimbal_lock(M, seq, passive, float(atol), None)

@@ -51,6 +51,9 @@ def q_norm(q):
 
 def q_normalize(q):
     q = np.asarray(q, float)
+    # scale by the largest component first so that 1e300 and 1e-300 work
+    m = np.max(np.abs(q), axis=-1, keepdims=True)
+    q = q / np.where(m > 0, m, 1.0)
     return q / q_norm(q)[..., None]
 
 

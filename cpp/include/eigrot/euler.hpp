@@ -32,6 +32,7 @@
 #include <string_view>
 #include <utility>
 
+#include "batch.hpp"
 #include "matrix.hpp"
 #include "quaternion.hpp"
 #include "types.hpp"
@@ -505,7 +506,7 @@ BatchStatus quat_to_euler(const T* q, T* out, index_t n, EulerSequence seq, bool
                           BatchStatus& gimbal) noexcept {
   BatchStatus st;
   for (index_t i = 0; i < n; ++i) {
-    const Quat<T> a = load_quat(q + 4 * i);
+    const Quat<T> a = detail::load_quat_scaled(q + 4 * i);  // 1e300 and 1e-300 too
     if (quat_squared_norm(a) == T(0)) {
       st.flag(i);
       euler_detail::fill_nan(out + 3 * i, 3);
