@@ -43,6 +43,33 @@ show("180 deg about y -> quaternion:", eigrot.matrix_to_quat(R180))
 show("active R_x(30 deg):", eigrot.elementary_matrix("x", 30, degrees=True))
 show("passive M_x(30 deg) = R_x^T:", eigrot.elementary_matrix("x", 30, degrees=True, passive=True))
 
+# Photogrammetry: omega-phi-kappa, M = M_z(kappa) M_y(phi) M_x(omega) (passive),
+# Wolf's object-to-image matrix.
+opk = np.deg2rad([2.0, -5.0, 95.0])
+M_opk = eigrot.opk_to_matrix(opk)
+show("omega-phi-kappa (2, -5, 95) deg -> matrix:", M_opk)
+q_opk = eigrot.matrix_to_quat(M_opk)
+ax_opk, an_opk = eigrot.quat_to_axis_angle(q_opk)
+show("-> quaternion -> axis-angle:", f"{q_opk} -> axis {ax_opk}, {np.rad2deg(an_opk):.6f} deg")
+show("and back to omega-phi-kappa (deg):",
+     eigrot.matrix_to_opk(eigrot.axis_angle_to_matrix(ax_opk, an_opk), degrees=True))
+show("the same matrix as intrinsic XYZ Euler angles, passive:",
+     np.allclose(eigrot.euler_to_matrix(opk, "XYZ", passive=True), M_opk))
+
+# Gimbal lock: at phi = 90 deg only omega + kappa is determined.
+import warnings  # noqa: E402
+
+M_lock = eigrot.opk_to_matrix(np.deg2rad([10.0, 90.0, 30.0]))
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always")
+    back = eigrot.matrix_to_opk(M_lock, degrees=True)
+show("phi = 90 deg: omega-phi-kappa (10, 90, 30) comes back as", back)
+show("... with a warning:", f"{caught[0].category.__name__}: {str(caught[0].message)[:70]}...")
+show("... and still reproduces the matrix:",
+     np.abs(eigrot.opk_to_matrix(back, degrees=True) - M_lock).max() < 1e-15)
+show("is_gimbal_lock for OPK (= 'XYZ', passive=True):",
+     eigrot.is_gimbal_lock(M_lock, "XYZ", passive=True))
+
 # Batches: one call, one pass in C++; float32 stays float32.
 rng = np.random.default_rng(0)
 qs = eigrot.quat_normalize(rng.normal(size=(100_000, 4)).astype(np.float32))
