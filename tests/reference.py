@@ -78,6 +78,10 @@ __all__ = [
     "quat_equal_up_to_sign",
     "quat_sign_distance",
     "hard_axis_angles",
+    "apply",
+    "canonical_quats",
+    "wxyz_to_xyzw",
+    "xyzw_to_wxyz",
 ]
 
 #: All 12 axis sequences (design.md, "Euler sequences").
@@ -559,15 +563,25 @@ def random_unit_vectors(rng: np.random.Generator, n: int) -> np.ndarray:
 
 
 def rotation_distance(a, b) -> np.ndarray:
-    """Angle (radians) of the rotation taking a to b, for rotation matrices.
+    """Angle (radians, in [0, pi]) of the rotation taking a to b, for rotation
+    matrices; batched over leading axes.
 
-    Uses ``||a - b||_F = 2 sqrt(2) sin(theta/2)``, which is accurate for small
-    angles (unlike ``acos((trace(a^T b) - 1)/2)``). Batched over leading axes.
+    The angle of ``C = a^T b`` as ``2 atan2(|v|, |s|)`` from its reference
+    quaternion (:func:`matrix_to_quat`), with C formed exactly and rounded once.
+    Accurate both for small angles and near pi, unlike ``acos((trace C - 1)/2)``
+    (loses half the digits near 0) or ``2 asin(||a - b||_F / sqrt 8)`` (loses
+    half near pi).
     """
     a = np.asarray(a, dtype=float)
     b = np.asarray(b, dtype=float)
-    f = np.sqrt(((a - b) ** 2).sum(axis=(-2, -1)))
-    return 2.0 * np.arcsin(np.minimum(f / (2.0 * math.sqrt(2.0)), 1.0))
+    shape = np.broadcast_shapes(a.shape, b.shape)
+    a = np.broadcast_to(a, shape).reshape(-1, 3, 3)
+    b = np.broadcast_to(b, shape).reshape(-1, 3, 3)
+    out = []
+    for x, y in zip(a, b):
+        q = matrix_to_quat(matmul(x.T, y))
+        out.append(2.0 * math.atan2(math.hypot(q[1], q[2], q[3]), abs(q[0])))
+    return np.array(out).reshape(shape[:-2])
 
 
 def quat_sign_distance(p, q) -> np.ndarray:
@@ -596,3 +610,43 @@ def hard_axis_angles(rng: np.random.Generator, n_random_axes: int = 3):
                          ("pi-1e-8", math.pi - 1e-8), ("pi", math.pi)):
             cases.append((f"{name}-{label}", ax, t))
     return cases
+
+
+def apply(f, *args, core):
+    """Apply the one-rotation function ``f`` over the leading batch axes of
+    ``args`` with numpy broadcasting. ``core[n]`` is the number of trailing
+    (per-rotation) axes of argument n (1 for a quaternion, 2 for a matrix, 0 for
+    an angle). A tuple result gives a tuple of stacked arrays.
+
+    >>> apply(quat_norm, np.ones((2, 3, 4)), core=(1,)).shape
+    (2, 3)
+    """
+    arrs = [np.asarray(a, dtype=float) for a in args]
+    batch = np.broadcast_shapes(*(a.shape[:a.ndim - c] for a, c in zip(arrs, core)))
+    arrs = [np.broadcast_to(a, batch + a.shape[a.ndim - c:]) for a, c in zip(arrs, core)]
+    results = [f(*(a[idx] for a in arrs)) for idx in np.ndindex(*batch)]
+    if results and isinstance(results[0], tuple):
+        return tuple(np.array([r[n] for r in results]).reshape(batch + np.shape(results[0][n]))
+                     for n in range(len(results[0])))
+    if not results:
+        raise ValueError("apply: empty batch")
+    return np.array(results).reshape(batch + np.shape(results[0]))
+
+
+def canonical_quats(q) -> np.ndarray:
+    """:func:`quat_canonical` over any batch shape ``(..., 4)``."""
+    q = np.asarray(q, dtype=float)
+    flat = q.reshape(-1, 4)
+    return np.array([quat_canonical(x) for x in flat]).reshape(q.shape)
+
+
+def wxyz_to_xyzw(q) -> np.ndarray:
+    """Scalar-first ``[s, i, j, k]`` to scalar-last ``[i, j, k, s]`` (scipy, Eigen coeffs())."""
+    q = np.asarray(q)
+    return q[..., [1, 2, 3, 0]]
+
+
+def xyzw_to_wxyz(q) -> np.ndarray:
+    """Scalar-last ``[i, j, k, s]`` to scalar-first ``[s, i, j, k]``."""
+    q = np.asarray(q)
+    return q[..., [3, 0, 1, 2]]
