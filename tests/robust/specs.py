@@ -147,6 +147,22 @@ def nearest_rotation(M):
     return (U * D[..., None, :]) @ Vt
 
 
+def _check_orthonormalize(inputs, res, tol):
+    """A rotation, and as near to M as numpy's SVD solution. Not compared entry
+    by entry: when det M < 0 and the two smallest singular values are equal
+    (e.g. [[0,1,1],[1,1,0],[1,0,1]]) the nearest rotation is not unique."""
+    M = np.asarray(inputs[0], float)
+    res = np.asarray(res, float)
+    eye = np.eye(3)
+    np.testing.assert_allclose(res @ np.swapaxes(res, -1, -2), np.broadcast_to(eye, res.shape),
+                               atol=max(tol, 1e-12))
+    np.testing.assert_allclose(np.linalg.det(res), 1.0, atol=max(tol, 1e-12))
+    d_res = np.linalg.norm(M - res, axis=(-2, -1))
+    d_ref = np.linalg.norm(M - nearest_rotation(M), axis=(-2, -1))
+    scale = 1.0 + np.linalg.norm(M, axis=(-2, -1))
+    assert np.all(d_res <= d_ref + tol * scale), (d_res, d_ref)
+
+
 def random_quats(rng, shape):
     q = rng.normal(size=(*shape, 4))
     return q / np.linalg.norm(q, axis=-1, keepdims=True)
@@ -337,7 +353,7 @@ SPECS: list[Spec] = [
          ref=lambda t: elementary("y", t)),
     Spec("is_rotation_matrix", (M,), ((),), out_bool=True,
          ref=lambda m: rotation_deviation(m) <= eigrot.ROTATION_ATOL),
-    Spec("orthonormalize", (M,), ((3, 3),), ref=nearest_rotation),
+    Spec("orthonormalize", (M,), ((3, 3),), verify=_check_orthonormalize),
     # Euler angles and omega-phi-kappa (skipped until eigrot has them)
     Spec("euler_to_matrix", (EA,), ((3, 3),), after=("zyx",), seq=True,
          ref=lambda a: euler_to_m(a, "zyx")),

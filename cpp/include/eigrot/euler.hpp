@@ -493,6 +493,10 @@ BatchStatus matrix_to_euler(const T* m, T* out, index_t n, EulerSequence seq, bo
       euler_detail::fill_nan(out + 3 * i, 3);
       continue;
     }
+    if (a.hasNaN()) {  // extraction reads only some entries: NaN in must give NaN out
+      euler_detail::fill_nan(out + 3 * i, 3);
+      continue;
+    }
     T d;
     store_vec(eigrot::detail::extract_euler(a, seq, passive, d), out + 3 * i);
     if (d <= atol) gimbal.flag(i);
