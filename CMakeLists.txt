@@ -48,12 +48,25 @@ endif()
 message(STATUS "eigrot: Eigen ${Eigen3_VERSION} from ${Eigen3_DIR}")
 
 # ---------------------------------------------------------------------------
+# Where the headers and the CMake package config are installed. Inside a wheel
+# they live in eigrot/include and eigrot/share/cmake/eigrot (see
+# eigrot.get_include() and eigrot.get_cmake_dir()); otherwise in the usual
+# <prefix>/include and <prefix>/share/cmake/eigrot.
+if(DEFINED SKBUILD)
+  set(EIGROT_INSTALL_INCLUDEDIR eigrot/include)
+  set(EIGROT_INSTALL_CMAKEDIR eigrot/share/cmake/eigrot)
+else()
+  set(EIGROT_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR})
+  set(EIGROT_INSTALL_CMAKEDIR ${CMAKE_INSTALL_DATADIR}/cmake/eigrot)
+endif()
+
+# ---------------------------------------------------------------------------
 # The header-only library.
 add_library(eigrot INTERFACE)
 add_library(eigrot::eigrot ALIAS eigrot)
 target_include_directories(eigrot INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  $<INSTALL_INTERFACE:${EIGROT_INSTALL_INCLUDEDIR}>)
 target_compile_features(eigrot INTERFACE cxx_std_17)
 target_link_libraries(eigrot INTERFACE Eigen3::Eigen)
 
@@ -90,19 +103,12 @@ if(EIGROT_BUILD_PYTHON)
 endif()
 
 # ---------------------------------------------------------------------------
-# Install: headers + CMake package config. Inside a wheel they live in
-# eigrot/include and eigrot/share/cmake/eigrot (see eigrot.get_include()).
-if(DEFINED SKBUILD)
-  set(EIGROT_INSTALL_INCLUDEDIR eigrot/include)
-  set(EIGROT_INSTALL_CMAKEDIR eigrot/share/cmake/eigrot)
-else()
-  set(EIGROT_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR})
-  set(EIGROT_INSTALL_CMAKEDIR ${CMAKE_INSTALL_DATADIR}/cmake/eigrot)
-endif()
-
+# Install: headers + CMake package config (find_package(eigrot 0.1 CONFIG) gives
+# eigrot::eigrot). The include directory is set once, by INSTALL_INTERFACE above:
+# it is relative to the prefix that eigrotTargets.cmake computes from its own
+# location, so the installed tree (or the wheel's eigrot/ directory) can move.
 install(DIRECTORY cpp/include/eigrot DESTINATION ${EIGROT_INSTALL_INCLUDEDIR})
-install(TARGETS eigrot EXPORT eigrotTargets
-        INCLUDES DESTINATION ${EIGROT_INSTALL_INCLUDEDIR})
+install(TARGETS eigrot EXPORT eigrotTargets)
 install(EXPORT eigrotTargets NAMESPACE eigrot:: DESTINATION ${EIGROT_INSTALL_CMAKEDIR})
 configure_package_config_file(cmake/eigrotConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/eigrotConfig.cmake
