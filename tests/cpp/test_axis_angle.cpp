@@ -280,7 +280,8 @@ TEST_CASE_TEMPLATE("rotvec conversions agree with axis-angle, |r| > pi wraps", T
     }
   }
   // 1.5 pi about z is 0.5 pi about -z
-  const Vec3<T> r = eigrot::matrix_to_rotvec(eigrot::rotvec_to_matrix(V<T>(0, 0, 1.5 * 3.141592653589793)));
+  const Mat3<T> m = eigrot::rotvec_to_matrix(V<T>(0, 0, 1.5 * 3.141592653589793));
+  const Vec3<T> r = eigrot::matrix_to_rotvec(m);
   CHECK(max_abs_diff(r, V<T>(0, 0, -0.5 * 3.141592653589793)) <= tol<T>(16));
 }
 

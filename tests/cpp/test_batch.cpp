@@ -38,7 +38,8 @@ std::vector<T> random_quats(Rng& rng, index_t n, bool scale = false) {
 template <class T>
 std::vector<T> random_vecs(Rng& rng, index_t n, T scale = T(1)) {
   std::vector<T> v = buffer<T>(n, 3);
-  for (index_t i = 0; i < n; ++i) eigrot::store_vec<T>(scale * random_unit<T>(rng), v.data() + 3 * i);
+  for (index_t i = 0; i < n; ++i)
+    eigrot::store_vec<T>(scale * random_unit<T>(rng), v.data() + 3 * i);
   return v;
 }
 template <class T>
@@ -307,7 +308,8 @@ TEST_CASE_TEMPLATE("axis_angle_to_matrix / _quat: broadcast axis or angle, zero 
   std::vector<T> axis = random_vecs<T>(rng, N, T(3));
   std::vector<T> angle = random_angles<T>(rng, N);
   // zero axis with angle 0 is the identity; with a non-zero angle an error
-  for (int k = 0; k < 3; ++k) at(axis, 3 * 6 + k) = at(axis, 3 * 8 + k) = at(axis, 3 * 20 + k) = T(0);
+  for (index_t z : {index_t(6), index_t(8), index_t(20)})
+    for (int k = 0; k < 3; ++k) at(axis, 3 * z + k) = T(0);
   at(angle, 6) = T(0);
   std::vector<T> m = buffer<T>(N, 9), q = buffer<T>(N, 4);
   const BatchStatus sm = kb::axis_angle_to_matrix(axis.data(), 3, angle.data(), 1, m.data(), N);
@@ -481,7 +483,7 @@ TEST_CASE_TEMPLATE("elementary_matrix, is_rotation_matrix, orthonormalize batche
 // Empty batches
 
 TEST_CASE_TEMPLATE("n = 0 writes nothing and reports nothing", T, EIGROT_SCALARS) {
-  const T in[9] = {T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0)};  // zeros: would be flagged
+  const T in[9] = {};  // zeros: would be flagged
   T out[9] = {T(5), T(5), T(5), T(5), T(5), T(5), T(5), T(5), T(5)};
   T out2[3] = {T(5), T(5), T(5)};
   CHECK(kb::quat_inverse(in, out, 0).count == 0);

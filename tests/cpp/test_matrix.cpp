@@ -66,8 +66,8 @@ TEST_CASE_TEMPLATE("elementary_matrix: right-hand rule, composition, Eigen's Ang
     const T a = uniform<T>(rng, -T(3), T(3)), b = uniform<T>(rng, -T(3), T(3));
     for (int k = 0; k < 3; ++k) {
       const Axis ax = static_cast<Axis>(k);
-      CHECK(max_abs_diff((eigrot::elementary_matrix(ax, a) * eigrot::elementary_matrix(ax, b)).eval(),
-                         eigrot::elementary_matrix(ax, a + b)) <= tol<T>(16));
+      const Mat3<T> ab = eigrot::elementary_matrix(ax, a) * eigrot::elementary_matrix(ax, b);
+      CHECK(max_abs_diff(ab, eigrot::elementary_matrix(ax, a + b)) <= tol<T>(16));
       CHECK(max_abs_diff(eigrot::elementary_matrix(ax, a),
                          Eigen::AngleAxis<T>(a, Vec3<T>::Unit(k)).toRotationMatrix()) <=
             tol<T>(4));
