@@ -23,11 +23,13 @@ from ._euler import *  # noqa: F403
 from ._euler import __all__ as _e_all
 from ._matrix import *  # noqa: F403
 from ._matrix import __all__ as _m_all
+from ._paths import get_cmake_dir, get_include
 from ._quaternion import *  # noqa: F403
 from ._quaternion import __all__ as _q_all
 
 __version__: str = _core.__version__
 
 __all__ = sorted(
-    [*_q_all, *_aa_all, *_m_all, *_e_all, "GimbalLockError", "GimbalLockWarning", "__version__"]
+    [*_q_all, *_aa_all, *_m_all, *_e_all, "GimbalLockError", "GimbalLockWarning", "get_cmake_dir",
+     "get_include", "__version__"]
 )
