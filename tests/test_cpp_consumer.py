@@ -58,7 +58,9 @@ def test_paths_point_into_the_installed_package():
     assert (inc / "eigrot" / "eigrot.hpp").is_file()
     assert (cmakedir / "eigrotConfig.cmake").is_file()
     assert (cmakedir / "eigrotConfigVersion.cmake").is_file()
-    assert inc.parent == Path(eigrot.__file__).resolve().parent
+    # next to the compiled module (the package directory; in an editable
+    # install the files CMake installs live there, not beside __init__.py)
+    assert inc.parent == Path(eigrot._core.__file__).resolve().parent
     cli = run([sys.executable, "-m", "eigrot", "--includes"]).stdout.strip()
     assert Path(cli) == inc
     cli = run([sys.executable, "-m", "eigrot", "--cmakedir"]).stdout.strip()

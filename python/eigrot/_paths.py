@@ -15,7 +15,25 @@ from pathlib import Path
 
 __all__ = ["get_cmake_dir", "get_include"]
 
-_HERE = Path(__file__).resolve().parent
+
+
+def _data_root() -> Path:
+    """The installed package directory that holds ``include`` and ``share``.
+
+    Normally this file's own directory. In an editable install
+    (``pip install -e .``) the Python sources stay in the checkout while the
+    files CMake installs (the extension, the headers, the config) go to
+    site-packages: there, they sit next to the compiled ``_core`` module.
+    """
+    here = Path(__file__).resolve().parent
+    if (here / "include").is_dir():
+        return here
+    import importlib.util
+
+    spec = importlib.util.find_spec("eigrot._core")
+    if spec is not None and spec.origin:
+        return Path(spec.origin).resolve().parent
+    return here
 
 
 def get_include() -> str:
@@ -33,7 +51,7 @@ def get_include() -> str:
     >>> os.path.isfile(os.path.join(eigrot.get_include(), "eigrot", "eigrot.hpp"))
     True
     """
-    return str(_HERE / "include")
+    return str(_data_root() / "include")
 
 
 def get_cmake_dir() -> str:
@@ -53,4 +71,4 @@ def get_cmake_dir() -> str:
     >>> os.path.isfile(os.path.join(eigrot.get_cmake_dir(), "eigrotConfig.cmake"))
     True
     """
-    return str(_HERE / "share" / "cmake" / "eigrot")
+    return str(_data_root() / "share" / "cmake" / "eigrot")

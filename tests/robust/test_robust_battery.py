@@ -63,7 +63,8 @@ def test_table_covers_public_api():
         n for n in eigrot.__all__
         if callable(getattr(eigrot, n)) and not isinstance(getattr(eigrot, n), type)
     }
-    missing = public - {s.name for s in SPECS}
+    not_array_functions = {"get_include", "get_cmake_dir"}  # paths for C++ users
+    missing = public - {s.name for s in SPECS} - not_array_functions
     assert not missing, f"public functions without a row in specs.py: {sorted(missing)}"
 
 
