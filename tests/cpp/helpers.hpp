@@ -3,7 +3,8 @@
 // independent reference written from the definitions in design.md (never
 // from the kernels): Hamilton products from the table ij = k, jk = i, ki = j,
 // rotation as the literal product q (0, v) q^-1, elementary matrices as
-// printed in design.md, axis-angle as M_u^T R_x(theta) M_u.
+// printed in design.md, axis-angle as M_u^T R_x(theta) M_u, Euler angles as
+// products of elementary matrices (and of elementary quaternions).
 #pragma once
 
 #include <doctest/doctest.h>
@@ -230,6 +231,87 @@ Mat3<T> ref_rodrigues(const Vec3<T>& axis, T t) {
     for (int j = 0; j < 3; ++j)
       m(i, j) = T((i == j ? std::cos(L(t)) : L(0)) + s * K[i][j] + k * u[i] * u[j]);
   return m;
+}
+
+// ---------------------------------------------------------------------------
+// Euler angles from the definitions (design.md, "Euler sequences"), in long
+// double and rounded once to T, so that the reference is correct to T's
+// rounding and a difference measures the kernel alone.
+
+using LMat3 = Eigen::Matrix<long double, 3, 3>;
+
+/// Active elementary rotation about axis a (0 = x, 1 = y, 2 = z) from its
+/// cosine c and sine s, written out as in design.md.
+inline LMat3 ref_elementary_cs(int a, long double c, long double s) {
+  LMat3 m;
+  switch (a) {
+    case 0: m << 1, 0, 0, 0, c, -s, 0, s, c; break;
+    case 1: m << c, 0, s, 0, 1, 0, -s, 0, c; break;
+    default: m << c, -s, 0, s, c, 0, 0, 0, 1; break;
+  }
+  return m;
+}
+
+/// The three letters of each of the 12 sequences (lower case).
+inline constexpr const char* euler_sequences[12] = {"xyz", "xzy", "yxz", "yzx", "zxy", "zyx",
+                                                    "xyx", "xzx", "yxy", "yzy", "zxz", "zyz"};
+
+/// Euler matrix from the cosines and sines of the three angles, as the
+/// literal product of elementary matrices: intrinsic R_a1 R_a2 R_a3, extrinsic
+/// R_a3 R_a2 R_a1; passive: the product of the passive elementary matrices
+/// M_a = R_a^T in the reverse order (intrinsic M_a3 M_a2 M_a1). Axes in ax[].
+template <class T>
+Mat3<T> ref_euler_matrix_cs(const int ax[3], bool intrinsic, bool passive,
+                            const long double c[3], const long double s[3]) {
+  LMat3 e[3];
+  for (int n = 0; n < 3; ++n) {
+    e[n] = ref_elementary_cs(ax[n], c[n], s[n]);
+    if (passive) e[n].transposeInPlace();
+  }
+  // active intrinsic and passive extrinsic multiply in the written order
+  const bool written_order = intrinsic != passive;
+  const LMat3 m = written_order ? LMat3(e[0] * e[1] * e[2]) : LMat3(e[2] * e[1] * e[0]);
+  return m.cast<T>();
+}
+
+/// Euler matrix of the angles a (radians) for the sequence ax / intrinsic.
+template <class T>
+Mat3<T> ref_euler_matrix(const Vec3<T>& a, const int ax[3], bool intrinsic, bool passive) {
+  long double c[3], s[3];
+  for (int n = 0; n < 3; ++n) {
+    c[n] = std::cos(static_cast<long double>(a[n]));
+    s[n] = std::sin(static_cast<long double>(a[n]));
+  }
+  return ref_euler_matrix_cs<T>(ax, intrinsic, passive, c, s);
+}
+
+/// Omega-phi-kappa: M_z(kappa) M_y(phi) M_x(omega), passive elementary matrices.
+template <class T>
+Mat3<T> ref_opk_matrix(const Vec3<T>& opk) {
+  const auto M = [](int a, T t) {
+    const long double l = static_cast<long double>(t);
+    return LMat3(ref_elementary_cs(a, std::cos(l), std::sin(l)).transpose());
+  };
+  return LMat3(M(2, opk[2]) * M(1, opk[1]) * M(0, opk[0])).cast<T>();
+}
+
+/// Euler quaternion as the literal Hamilton product of the elementary
+/// quaternions q_a(t) = (cos t/2, sin t/2 e_a), in the order of the matrices
+/// (intrinsic q_a1 q_a2 q_a3, extrinsic q_a3 q_a2 q_a1), conjugated when
+/// passive. Either sign.
+template <class T>
+Quat<T> ref_euler_quat(const Vec3<T>& a, const int ax[3], bool intrinsic, bool passive) {
+  using L = long double;
+  Q4<L> e[3];
+  for (std::size_t n = 0; n < 3; ++n) {
+    const L h = static_cast<L>(a[static_cast<Eigen::Index>(n)]) / 2;
+    e[n] = Q4<L>{std::cos(h), L(0), L(0), L(0)};
+    e[n][static_cast<std::size_t>(ax[n]) + 1] = std::sin(h);
+  }
+  Q4<L> q = intrinsic ? ref_hamilton(ref_hamilton(e[0], e[1]), e[2])
+                      : ref_hamilton(ref_hamilton(e[2], e[1]), e[0]);
+  if (passive) q = ref_conj(q);
+  return Quat<T>(T(q[0]), T(q[1]), T(q[2]), T(q[3]));
 }
 
 }  // namespace eigrot_test
