@@ -59,6 +59,35 @@ int main() {
   print("elementary_matrix.x", eigrot::elementary_matrix(eigrot::Axis::x, 0.25));
   print("elementary_matrix.x.passive", eigrot::elementary_matrix(eigrot::Axis::x, 0.25, true));
 
+  // Euler angles: a sequence is parsed once from scipy's string (upper case
+  // intrinsic, lower case extrinsic); parse_sequence returns std::nullopt for
+  // an invalid one.
+  const eigrot::EulerSequence zyx = *eigrot::parse_sequence("ZYX");
+  const eigrot::EulerSequence xzx = *eigrot::parse_sequence("xzx");
+  const Eigen::Vector3d ypr(0.3, -0.4, 1.9);  // yaw, pitch, roll
+  const Eigen::Matrix3d me = eigrot::euler_to_matrix(ypr, zyx);
+  print("euler_to_matrix.ZYX", me);
+  print("euler_to_matrix.ZYX.passive", eigrot::euler_to_matrix(ypr, zyx, true));
+  print("euler_to_quat.ZYX", eigrot::euler_to_quat(ypr, zyx));
+  print("matrix_to_euler.xzx", eigrot::matrix_to_euler(me, xzx));
+  print("quat_to_euler.xzx", eigrot::quat_to_euler(eigrot::euler_to_quat(ypr, zyx), xzx));
+
+  // Omega-phi-kappa (Wolf's object-to-image matrix M_z(kappa) M_y(phi) M_x(omega)).
+  const Eigen::Vector3d opk(2.5, 0.2, -1.2);  // omega beyond 90 degrees
+  const Eigen::Matrix3d mo = eigrot::opk_to_matrix(opk);
+  print("opk_to_matrix", mo);
+  print("opk_to_quat", eigrot::opk_to_quat(opk));
+  print("matrix_to_opk", eigrot::matrix_to_opk(mo));
+  print("quat_to_opk", eigrot::quat_to_opk(eigrot::opk_to_quat(opk)));
+  // At phi = 90 degrees only omega + kappa is determined: kappa comes back 0
+  // and the gimbal-lock flag is set.
+  bool lock = false;
+  const Eigen::Vector3d locked =
+      eigrot::matrix_to_opk(eigrot::opk_to_matrix(Eigen::Vector3d(0.4, 1.5707963267948966, 0.3)),
+                            &lock);
+  print("matrix_to_opk.phi90", locked);
+  std::printf("matrix_to_opk.phi90.gimbal_lock: %d\n", lock ? 1 : 0);
+
   // A batch kernel over contiguous [w, x, y, z] arrays: one quaternion
   // (step 0, broadcast) times three.
   const double p[4] = {0.5, 0.5, 0.5, 0.5};
