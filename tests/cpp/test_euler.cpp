@@ -427,12 +427,9 @@ TEST_CASE_TEMPLATE("gimbal flag: outside the band not set", T, EIGROT_SCALARS) {
   }
 }
 
-// Known kernel bug, hence may_fail: the header documents "NaN in, NaN out"
-// for matrix_to_euler itself, but the extraction reads only 7 of the 9
-// entries, so a NaN in either of the other two gives finite angles. (The
-// batch kernel, and so the Python API, checks hasNaN() first and is right.)
-TEST_CASE_TEMPLATE("matrix_to_euler: NaN in, NaN out (single-rotation function)" *
-                       doctest::may_fail(),
+// The extraction reads only 7 of the 9 entries: a NaN in either of the other
+// two must still give NaN out (it once gave finite angles).
+TEST_CASE_TEMPLATE("matrix_to_euler: NaN in, NaN out (single-rotation function)",
                    T, EIGROT_SCALARS) {
   const Mat3<T> r = eigrot::euler_to_matrix(Vec3<T>(T(0.3), T(0.2), T(0.1)), seq_of("xyz"));
   for (const Form& f : all_forms())

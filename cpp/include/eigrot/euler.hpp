@@ -212,6 +212,12 @@ inline T canonical_outer(T t) noexcept {
 template <class T>
 inline Vec3<T> extract_euler(const Mat3<T>& m_in, const EulerSequence& seq, bool passive,
                              T& distance) noexcept {
+  // The formulas below read 7 of the 9 entries; a NaN in the other two must
+  // still give NaN out (and a NaN distance, which no band contains).
+  if (m_in.hasNaN()) {
+    distance = nan_v<T>;
+    return Vec3<T>::Constant(nan_v<T>);
+  }
   const Mat3<T> m = passive ? Mat3<T>(m_in.transpose()) : m_in;
   const IntrinsicForm f = intrinsic_form(seq);
   const Relabel r = relabel(f.a[0], f.a[1], f.a[2]);
@@ -490,10 +496,6 @@ BatchStatus matrix_to_euler(const T* m, T* out, index_t n, EulerSequence seq, bo
     const Mat3<T> a = load_mat(m + 9 * i);
     if (check && !acceptable_rotation(a)) {
       st.flag(i);
-      euler_detail::fill_nan(out + 3 * i, 3);
-      continue;
-    }
-    if (a.hasNaN()) {  // extraction reads only some entries: NaN in must give NaN out
       euler_detail::fill_nan(out + 3 * i, 3);
       continue;
     }
