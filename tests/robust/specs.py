@@ -181,6 +181,17 @@ def check_rotvec_of(M, r, tol):
     np.testing.assert_allclose(rv_to_m(r), M, atol=tol)
 
 
+def check_nearest(M, R, tol):
+    """R is a rotation and no farther from M (Frobenius) than numpy's SVD answer;
+    with repeated singular values the nearest rotation is not unique."""
+    M = np.asarray(M, float)
+    R = np.asarray(R, float)
+    assert np.all(rotation_deviation(R) <= max(tol, 1e-12) * 10), "not a rotation"
+    d = np.linalg.norm(R - M, axis=(-2, -1))
+    d_ref = np.linalg.norm(nearest_rotation(M) - M, axis=(-2, -1))
+    assert np.all(d <= d_ref + tol * (1 + d_ref)), f"farther than the SVD answer: {d} > {d_ref}"
+
+
 def _scipy_euler_to_m(angles, seq):
     from scipy.spatial.transform import Rotation
 
@@ -334,7 +345,8 @@ SPECS: list[Spec] = [
          ref=lambda t: elementary("y", t)),
     Spec("is_rotation_matrix", (M,), ((),), out_bool=True,
          ref=lambda m: rotation_deviation(m) <= eigrot.ROTATION_ATOL),
-    Spec("orthonormalize", (M,), ((3, 3),), ref=nearest_rotation),
+    Spec("orthonormalize", (M,), ((3, 3),), verify=lambda inp, res, tol: check_nearest(
+        inp[0], res, tol)),
     # Euler angles and omega-phi-kappa (skipped until eigrot has them)
     Spec("euler_to_matrix", (EA,), ((3, 3),), after=("zyx",), seq=True,
          ref=lambda a: euler_to_m(a, "zyx")),

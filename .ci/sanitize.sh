@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# AddressSanitizer + UndefinedBehaviorSanitizer run, separate from the normal
+# (optimised) build:
+#   1. the extension built with -fsanitize=address,undefined into build/asan,
+#      installed into its own venv (build/asan-venv, or $ASAN_VENV);
+#   2. the Python suite (tests/, leak tests excluded: ASan's allocator makes RSS
+#      meaningless) and a short hypothesis-driven fuzz run of the bindings,
+#      with libasan preloaded into the uninstrumented interpreter;
+#   3. the C++ unit tests (ctest) under the same flags, if tests/cpp exists.
+# Python leaks by design at exit, so detect_leaks=0; any UB report is fatal.
+# Bounded: a few minutes on 2 cores. FUZZ_SECONDS (default 30) sets step 2's fuzzing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT="$PWD"
+export PIP_DISABLE_PIP_VERSION_CHECK=1
+BASE_PY="${PYTHON:-python3}"
+VENV="${ASAN_VENV:-$ROOT/build/asan-venv}"
+SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+CXX="${CXX:-c++}"
+t0=$(date +%s)
+
+# --- 1. build --------------------------------------------------------------
+if [ ! -x "$VENV/bin/python" ]; then
+  "$BASE_PY" -m venv "$VENV"
+fi
+PY="$VENV/bin/python"
+"$PY" -m pip install -q numpy scipy pytest hypothesis pybind11 scikit-build-core cmeel-eigen \
+  ninja cmake
+"$PY" -m pip install -q --no-build-isolation -Cbuild-dir=build/asan \
+  -Ccmake.build-type=RelWithDebInfo \
+  -Ccmake.define.CMAKE_CXX_FLAGS="$SAN -O1 -g" \
+  -Ccmake.define.CMAKE_MODULE_LINKER_FLAGS="$SAN" \
+  -Ccmake.define.CMAKE_SHARED_LINKER_FLAGS="$SAN" \
+  .
+t1=$(date +%s)
+echo "sanitize.sh: built the ASan/UBSan extension in $((t1 - t0)) s"
+
+LIBASAN="$("$CXX" -print-file-name=libasan.so)"
+if [ ! -e "$LIBASAN" ]; then
+  echo "sanitize.sh: libasan.so not found (looked for $LIBASAN)" >&2
+  exit 1
+fi
+# libstdc++ must be loaded before ASan initialises, else its __cxa_throw
+# interceptor has no real function to call and the first C++ exception (every
+# ValueError the bindings raise) aborts the interpreter.
+LIBSTDCXX="$("$CXX" -print-file-name=libstdc++.so)"
+PRELOAD="$LIBASAN $LIBSTDCXX"
+export ASAN_OPTIONS="detect_leaks=0:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+export PYTHONMALLOC=malloc  # let ASan see the Python objects' memory too
+
+# The extension really is instrumented (else the run below proves nothing).
+SO="$(cd /tmp && LD_PRELOAD="$PRELOAD" "$PY" -c 'import eigrot._core as c; print(c.__file__)')"
+NSYM="$(nm -D "$SO" | grep -c __asan_report || true)"
+if [ "${NSYM:-0}" -eq 0 ]; then
+  echo "sanitize.sh: $SO is not instrumented" >&2
+  exit 1
+fi
+
+# --- 2. Python suite and fuzzing under the sanitizers ------------------------
+# Run from a directory that does not shadow the installed package.
+cd "$ROOT/build"
+LD_PRELOAD="$PRELOAD" "$PY" -m pytest "$ROOT/tests" -q -p no:cacheprovider \
+  --rootdir="$ROOT" -c "$ROOT/pyproject.toml" \
+  -o addopts="" -rfE --ignore="$ROOT/tests/robust/test_robust_leaks.py" -x
+t2=$(date +%s)
+echo "sanitize.sh: Python suite clean under ASan/UBSan in $((t2 - t1)) s"
+LD_PRELOAD="$PRELOAD" "$PY" "$ROOT/tests/robust/fuzz_bindings.py" --hypothesis "${FUZZ_SECONDS:-30}"
+t3=$(date +%s)
+echo "sanitize.sh: fuzzing clean under ASan/UBSan in $((t3 - t2)) s"
+cd "$ROOT"
+
+# --- 3. C++ unit tests -----------------------------------------------------
+if [ -f tests/cpp/CMakeLists.txt ]; then
+  PREFIX="$("$PY" -m cmeel cmake)"
+  "$VENV/bin/cmake" -S . -B build/asan-cpp -G Ninja -DCMAKE_MAKE_PROGRAM="$VENV/bin/ninja" \
+    -DEIGROT_BUILD_TESTS=ON -DEIGROT_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS="$SAN -O1 -g" -DCMAKE_EXE_LINKER_FLAGS="$SAN" \
+    -DCMAKE_PREFIX_PATH="$PREFIX" -DPython_EXECUTABLE="$PY"
+  "$VENV/bin/cmake" --build build/asan-cpp -j "$(nproc)"
+  (cd build/asan-cpp && "$VENV/bin/ctest" --output-on-failure -j "$(nproc)" --timeout 300)
+  echo "sanitize.sh: C++ tests clean under ASan/UBSan in $(($(date +%s) - t3)) s"
+else
+  echo "sanitize.sh: tests/cpp/CMakeLists.txt not found; skipping the C++ tests"
+fi
+echo "sanitize.sh: all clean, $(($(date +%s) - t0)) s in total"
