@@ -58,7 +58,9 @@ def _deg(angle: ArrayLike, degrees: bool) -> ArrayLike:
         return angle
     elif a.dtype.itemsize < 4:  # float16: convert in float32, as without degrees
         a = a.astype(np.float32)
-    return np.deg2rad(a)
+    r = np.deg2rad(a)
+    # numpy scalars stay scalars; arrays (0-d included) stay arrays, as without degrees
+    return r if isinstance(angle, np.generic) else np.asarray(r)
 
 
 def axis_angle_to_matrix(axis: ArrayLike, angle: ArrayLike, *, degrees: bool = False,

@@ -558,3 +558,44 @@ def test_gimbal_lock_modes(spec):
         call_checked(spec, *x, gimbal="warn")
     with pytest.raises(eigrot.GimbalLockError):
         call_checked(spec, *x, gimbal="raise")
+
+
+# ---------------------------------------------------------------------------
+# degrees=True keeps the dtype contract and the precision
+
+
+DEG_SPECS = ["axis_angle_to_matrix", "axis_angle_to_quat", "rotvec_to_matrix", "rotvec_to_quat",
+             "elementary_matrix"]
+
+
+@pytest.mark.parametrize("spec", param(pred=lambda s: s.name in DEG_SPECS))
+@pytest.mark.parametrize("dt", [np.int8, np.int16, np.bool_, np.float16, np.float32,
+                                np.float64], ids=lambda d: np.dtype(d).name)
+def test_degrees_dtype_and_precision(spec, dt, rng):
+    """np.deg2rad alone computes int8/bool/float16 in float16: 90 degrees came
+    out as 1.5703 rad (cos = 4.8e-4 instead of 6e-17) and ints gave float32."""
+    x = inputs(spec, (4,), rng)
+    i = len(spec.args) - 1  # the angle (or rotation vector) argument
+    deg = np.round(np.rad2deg(x[i])).clip(-120, 120).astype(dt)
+    res = call_checked(spec, *_with(x, i, deg), degrees=True)
+    rad = np.deg2rad(deg.astype(np.float32 if dt in (np.float16, np.float32) else np.float64))
+    ref = call_checked(spec, *_with(x, i, rad))
+    for o, r in zip(outputs(res, spec), outputs(ref, spec)):
+        assert o.dtype == r.dtype
+        np.testing.assert_allclose(o, r, rtol=0, atol=1e-6 if r.dtype == np.float32 else 1e-15)
+
+
+def test_degrees_scalar_kinds_keep_dtype():
+    ax32 = np.ones(3, np.float32)
+    for angle in (90, 90.0, np.float64(90)):  # weak scalars: float32 stays float32
+        assert eigrot.axis_angle_to_quat(ax32, angle, degrees=True).dtype == np.float32
+    for angle in (np.array(90.0), np.array([90.0]), [90.0]):  # arrays decide: float64
+        assert eigrot.axis_angle_to_quat(ax32, angle, degrees=True).dtype == np.float64
+    c = np.cos(np.pi / 2)
+    assert eigrot.elementary_matrix("x", np.int8(90), degrees=True)[1, 1] == c
+
+
+@pytest.mark.parametrize("bad", [None, "90", [[1.0], [1.0, 2.0]], np.ones(2, complex)], ids=repr)
+def test_degrees_bad_input_errors_name_the_function(bad):
+    with pytest.raises((TypeError, ValueError), match=r"^axis_angle_to_matrix: argument 'angle'"):
+        eigrot.axis_angle_to_matrix([1.0, 0, 0], bad, degrees=True)
