@@ -31,9 +31,10 @@ def _bad_input(spec, x):
         y[i][0] = 0
     elif spec.refuses == "not_rotation":
         y[0] = -y[0]
+    elif spec.args[0].core:
+        y[0] = np.ones((*np.shape(y[0])[:-1], 7))  # wrong trailing shape
     else:
-        a = next(k for k, a in enumerate(spec.args) if a.core or True)
-        y[a] = np.ones((*np.shape(y[a])[:-1], 7)) if spec.args[a].core else "bad"
+        y[0] = "bad"  # elementary_matrix's angle: not numbers
     return y
 
 

@@ -74,11 +74,8 @@ def test_threads_shared_inputs(spec):
 @pytest.mark.parametrize("spec", param(pred=lambda s: s.refuses is not None))
 def test_threads_errors(spec):
     """Errors raised concurrently carry their own counts and indices."""
-    rng = np.random.default_rng(4)
-
     def work(k):
-        x = inputs(spec, (100,), rng if False else np.random.default_rng(k))
-        i = 0
+        x = inputs(spec, (100,), np.random.default_rng(k))
         if spec.refuses == "zero_quat":
             i = [a.kind for a in spec.args].index("quat")
             x[i][k::N_THREADS + 1] = 0
