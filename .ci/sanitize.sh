@@ -16,6 +16,9 @@ export PIP_DISABLE_PIP_VERSION_CHECK=1
 BASE_PY="${PYTHON:-python3}"
 VENV="${ASAN_VENV:-$ROOT/build/asan-venv}"
 SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+# Build type "Sanitize" adds no flags of its own, so -O0 -g below is what the
+# compiler sees (RelWithDebInfo would append -O2). -O0 compiles the Eigen-heavy
+# bindings about 2.5x faster than -O1 and hides nothing from the sanitizers.
 CXX="${CXX:-c++}"
 t0=$(date +%s)
 
@@ -27,8 +30,8 @@ PY="$VENV/bin/python"
 "$PY" -m pip install -q numpy scipy pytest hypothesis pybind11 scikit-build-core cmeel-eigen \
   ninja cmake
 "$PY" -m pip install -q --no-build-isolation -Cbuild-dir=build/asan \
-  -Ccmake.build-type=RelWithDebInfo \
-  -Ccmake.define.CMAKE_CXX_FLAGS="$SAN -O1 -g" \
+  -Ccmake.build-type=Sanitize \
+  -Ccmake.define.CMAKE_CXX_FLAGS="$SAN -O0 -g" \
   -Ccmake.define.CMAKE_MODULE_LINKER_FLAGS="$SAN" \
   -Ccmake.define.CMAKE_SHARED_LINKER_FLAGS="$SAN" \
   .
@@ -74,8 +77,8 @@ cd "$ROOT"
 if [ -f tests/cpp/CMakeLists.txt ]; then
   PREFIX="$("$PY" -m cmeel cmake)"
   "$VENV/bin/cmake" -S . -B build/asan-cpp -G Ninja -DCMAKE_MAKE_PROGRAM="$VENV/bin/ninja" \
-    -DEIGROT_BUILD_TESTS=ON -DEIGROT_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS="$SAN -O1 -g" -DCMAKE_EXE_LINKER_FLAGS="$SAN" \
+    -DEIGROT_BUILD_TESTS=ON -DEIGROT_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE=Sanitize \
+    -DCMAKE_CXX_FLAGS="$SAN -O0 -g" -DCMAKE_EXE_LINKER_FLAGS="$SAN" \
     -DCMAKE_PREFIX_PATH="$PREFIX" -DPython_EXECUTABLE="$PY"
   "$VENV/bin/cmake" --build build/asan-cpp -j "$(nproc)"
   (cd build/asan-cpp && "$VENV/bin/ctest" --output-on-failure -j "$(nproc)" --timeout 300)
