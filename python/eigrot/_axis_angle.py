@@ -13,6 +13,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from . import _core
+from ._util import radians_in as _deg
 
 if TYPE_CHECKING:
     import numpy as np
@@ -28,39 +29,6 @@ __all__ = [
     "rotvec_to_matrix",
     "rotvec_to_quat",
 ]
-
-
-def _deg(angle: ArrayLike, degrees: bool) -> ArrayLike:
-    """Degrees to radians for ``degrees=True``, keeping the dtype contract.
-
-    Integers and bools become float64 and float16 becomes float32 first
-    (``np.deg2rad`` alone would compute int8, bool and float16 in float16, so
-    90 degrees would come out as 1.5703, and ints would give float32). Python floats and ints stay Python floats (they do not
-    decide the precision). Anything that is not real numbers is passed through
-    unchanged so that ``_core`` raises its error naming the function and the
-    argument.
-    """
-    if not degrees:
-        return angle
-    import math
-
-    import numpy as np
-
-    if isinstance(angle, (int, float)) and not isinstance(angle, np.generic):
-        return math.radians(angle)
-    try:
-        a = np.asarray(angle)
-    except (TypeError, ValueError):
-        return angle
-    if a.dtype.kind in "biu":
-        a = a.astype(np.float64)
-    elif a.dtype.kind != "f":
-        return angle
-    elif a.dtype.itemsize < 4:  # float16: convert in float32, as without degrees
-        a = a.astype(np.float32)
-    r = np.deg2rad(a)
-    # numpy scalars stay scalars; arrays (0-d included) stay arrays, as without degrees
-    return r if isinstance(angle, np.generic) else np.asarray(r)
 
 
 def axis_angle_to_matrix(axis: ArrayLike, angle: ArrayLike, *, degrees: bool = False,

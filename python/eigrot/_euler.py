@@ -38,6 +38,7 @@ from numpy.typing import ArrayLike
 
 from . import _core
 from ._errors import GimbalLockError, GimbalLockWarning
+from ._util import radians_in
 
 __all__ = [
     "GIMBAL_ATOL",
@@ -80,26 +81,6 @@ def _check_gimbal(fn: str, gimbal: object) -> None:
         raise ValueError(
             f"{fn}: argument 'gimbal' must be one of 'warn', 'raise' or 'ignore', got {gimbal!r}"
         )
-
-
-def _radians_in(x: ArrayLike, degrees: bool) -> ArrayLike:
-    """Degrees to radians, keeping float32 as float32 (float16 -> float32,
-    integers, bools and longdouble -> float64, as the kernels would). Anything
-    else is passed through for the kernel to reject with its own message."""
-    if not degrees:
-        return x
-    try:
-        a = np.asarray(x)
-    except (ValueError, TypeError):
-        return x
-    kind = a.dtype.kind
-    if kind == "f":
-        a = a.astype(np.float32 if a.dtype.itemsize <= 4 else np.float64, copy=False)
-    elif kind in "iub":
-        a = a.astype(np.float64)
-    else:
-        return x
-    return np.deg2rad(a)
 
 
 def _angles_out(fn: str, res: tuple, gimbal: str, degrees: bool, what: str) -> np.ndarray:
@@ -171,7 +152,7 @@ def euler_to_matrix(
     >>> eigrot.euler_to_matrix(np.zeros((5, 2, 3)), "ZYX").shape
     (5, 2, 3, 3)
     """
-    return _core.euler_to_matrix(_radians_in(angles, degrees), seq, passive, out)
+    return _core.euler_to_matrix(radians_in(angles, degrees), seq, passive, out)
 
 
 def matrix_to_euler(
@@ -282,7 +263,7 @@ def euler_to_quat(
     >>> np.round(eigrot.euler_to_quat([0, 0, 180], "xyz", degrees=True), 12) + 0.0
     array([0., 0., 0., 1.])
     """
-    return _core.euler_to_quat(_radians_in(angles, degrees), seq, passive, out)
+    return _core.euler_to_quat(radians_in(angles, degrees), seq, passive, out)
 
 
 def quat_to_euler(
@@ -368,7 +349,7 @@ def opk_to_matrix(
     >>> round(float(M[2, 0]), 12)   # m31 = sin(phi)
     0.5
     """
-    return _core.opk_to_matrix(_radians_in(opk, degrees), out)
+    return _core.opk_to_matrix(radians_in(opk, degrees), out)
 
 
 def matrix_to_opk(
@@ -445,7 +426,7 @@ def opk_to_quat(
     >>> np.round(eigrot.opk_to_quat([0, 0, 60], degrees=True), 7)   # M_z(60) = R_z(-60)
     array([ 0.8660254,  0.       ,  0.       , -0.5      ])
     """
-    return _core.opk_to_quat(_radians_in(opk, degrees), out)
+    return _core.opk_to_quat(radians_in(opk, degrees), out)
 
 
 def quat_to_opk(

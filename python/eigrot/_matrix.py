@@ -10,6 +10,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from . import _core
+from ._util import radians_in
 
 if TYPE_CHECKING:
     import numpy as np
@@ -62,9 +63,7 @@ def elementary_matrix(axis: str, angle: ArrayLike, *, passive: bool = False,
            [ 0.,  0.,  1.],
            [ 0., -1.,  0.]])
     """
-    from ._axis_angle import _deg
-
-    return _core.elementary_matrix(axis, _deg(angle, degrees), passive, out)
+    return _core.elementary_matrix(axis, radians_in(angle, degrees), passive, out)
 
 
 def is_rotation_matrix(M: ArrayLike, *, atol: float = ROTATION_ATOL,
