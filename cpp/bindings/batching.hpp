@@ -8,6 +8,16 @@
 // against outputs that alias inputs, releases the GIL around the kernel and
 // turns the kernel's BatchStatus into a ValueError that says how many
 // elements failed and the first index.
+//
+// Speed: a call on one rotation costs a few hundred nanoseconds, nearly all
+// of it CPython and numpy object handling. The hot path therefore does no heap
+// allocation of its own (shapes live in fixed-size inline buffers, see
+// SmallShape), reads array metadata straight from the numpy structs, takes
+// inputs that already are C-contiguous, aligned, native-endian arrays of the
+// right dtype as they are (no PyArray_FromAny round trip), creates the output
+// with one PyArray_NewFromDescr, and releases the GIL only for batches big
+// enough for that to matter (kGilReleaseMin). The slow cases (conversion,
+// broadcasting copies, aliasing, errors) go through the general code.
 #pragma once
 
 #include <pybind11/numpy.h>
@@ -15,8 +25,11 @@
 
 #include <array>
 #include <cstddef>
+#include <initializer_list>
+#include <stdexcept>
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -26,6 +39,90 @@ namespace eigrot_py {
 
 namespace py = pybind11;
 using shape_t = std::vector<py::ssize_t>;
+
+/// A shape with inline storage for up to `Cap` dimensions: the call path
+/// builds and compares shapes without touching the heap. Converts to and
+/// from shape_t (used by error messages).
+template <int Cap>
+class SmallShape {
+ public:
+  SmallShape() noexcept = default;
+  SmallShape(std::initializer_list<py::ssize_t> l) { assign(l.begin(), l.end()); }
+  SmallShape(const shape_t& v) { assign(v.data(), v.data() + v.size()); }  // NOLINT
+  SmallShape(const py::ssize_t* b, const py::ssize_t* e) { assign(b, e); }
+  template <int C2>
+  SmallShape(const SmallShape<C2>& o) {  // NOLINT
+    assign(o.begin(), o.end());
+  }
+  SmallShape(const SmallShape& o) noexcept { copy_from(o); }
+  SmallShape& operator=(const SmallShape& o) noexcept {
+    copy_from(o);
+    return *this;
+  }
+
+  void assign(const py::ssize_t* b, const py::ssize_t* e) {
+    if (e - b > Cap) throw std::length_error("eigrot: too many dimensions");
+    n_ = static_cast<int>(e - b);
+    for (int k = 0; k < n_; ++k) d_[k] = b[k];
+  }
+  void push_back(py::ssize_t v) {
+    if (n_ == Cap) throw std::length_error("eigrot: too many dimensions");
+    d_[n_++] = v;
+  }
+  std::size_t size() const noexcept { return static_cast<std::size_t>(n_); }
+  bool empty() const noexcept { return n_ == 0; }
+  py::ssize_t operator[](std::size_t k) const noexcept { return d_[k]; }
+  py::ssize_t& operator[](std::size_t k) noexcept { return d_[k]; }
+  const py::ssize_t* begin() const noexcept { return d_; }
+  const py::ssize_t* end() const noexcept { return d_ + n_; }
+  const py::ssize_t* data() const noexcept { return d_; }
+  py::ssize_t prod() const noexcept {
+    py::ssize_t p = 1;
+    for (int k = 0; k < n_; ++k) p *= d_[k];
+    return p;
+  }
+  operator shape_t() const { return shape_t(begin(), end()); }  // NOLINT
+  template <int C2>
+  bool operator==(const SmallShape<C2>& o) const noexcept {
+    if (size() != o.size()) return false;
+    for (std::size_t k = 0; k < size(); ++k)
+      if (d_[k] != o[k]) return false;
+    return true;
+  }
+
+ private:
+  void copy_from(const SmallShape& o) noexcept {
+    n_ = o.n_;
+    for (int k = 0; k < n_; ++k) d_[k] = o.d_[k];
+  }
+  int n_ = 0;
+  py::ssize_t d_[Cap];  // only the first n_ are set
+};
+
+/// A py::array that holds nothing. (pybind11's default constructor
+/// `py::array()` allocates an empty numpy array: several per call when used
+/// for members, which cost more than the kernel itself.)
+inline py::array null_array() noexcept {
+  return py::reinterpret_steal<py::array>(py::handle());
+}
+template <std::size_t K, std::size_t... I>
+std::array<py::array, K> null_arrays(std::index_sequence<I...>) noexcept {
+  return {{(static_cast<void>(I), null_array())...}};
+}
+template <std::size_t K>
+std::array<py::array, K> null_arrays() noexcept {
+  return null_arrays<K>(std::make_index_sequence<K>{});
+}
+
+/// The trailing ("core") shape of an argument or output: (3, 3), (4,), ().
+using Core = SmallShape<4>;
+/// Any array shape (numpy 2 allows up to 64 dimensions, numpy 1 32).
+using Shape = SmallShape<64>;
+
+/// Batches smaller than this run with the GIL held: releasing and re-taking
+/// it costs more than such a kernel (tens of nanoseconds per element at the
+/// most), and no other thread could do anything useful in between.
+inline constexpr py::ssize_t kGilReleaseMin = 256;
 
 std::string shape_str(const shape_t& s);
 /// "(..., 3, 3)" for core {3, 3}; "(...)" for a scalar core.
@@ -37,7 +134,7 @@ std::string index_str(py::ssize_t flat, const shape_t& batch);
 struct In {
   py::handle obj;
   const char* name;
-  shape_t core;
+  Core core;
 };
 
 /// Bits of the dtype decision for one argument.
@@ -51,7 +148,7 @@ class Batch {
   Batch(const char* fn, const std::array<In, K>& ins);
 
   bool is_f32() const noexcept { return f32_; }
-  const shape_t& batch_shape() const noexcept { return batch_; }
+  shape_t batch_shape() const { return batch_; }
   py::ssize_t size() const noexcept { return n_; }
   const char* fn() const noexcept { return fn_; }
 
@@ -61,15 +158,15 @@ class Batch {
   /// runs without the GIL. A non-empty status raises ValueError with
   /// `what` ("zero-norm quaternion in 'q'") in its message.
   template <class F>
-  py::object run(py::handle out, const shape_t& out_core, const char* what, F&& kernel);
+  py::object run(py::handle out, const Core& out_core, const char* what, F&& kernel);
 
   /// Same with two outputs (no out=): `kernel(T* o1, T* o2, in, step, n)`.
   template <class F>
-  py::tuple run2(const shape_t& core1, const shape_t& core2, const char* what, F&& kernel);
+  py::tuple run2(const Core& core1, const Core& core2, const char* what, F&& kernel);
 
   /// One output of dtype bool (is_rotation_matrix): `kernel(bool*, in, step, n)`.
   template <class F>
-  py::object run_bool(py::handle out, const shape_t& out_core, F&& kernel);
+  py::object run_bool(py::handle out, const Core& out_core, F&& kernel);
 
   /// Raise the ValueError for a failed status (also for custom use).
   [[noreturn]] void fail(const eigrot::BatchStatus& st, const char* what) const;
@@ -84,19 +181,19 @@ class Batch {
   eigrot::index_t step(std::size_t i) const noexcept { return step_[i]; }
 
  private:
-  shape_t full_shape(const shape_t& core) const;
-  py::array make_output(py::handle out, const shape_t& core, const py::dtype& dt) const;
+  Shape full_shape(const Core& core) const;
+  py::array make_output(py::handle out, const Core& core, int type_num) const;
   template <class T>
   void unalias(const py::array& out);
 
   const char* fn_;
   std::array<const char*, K> names_{};
-  std::array<shape_t, K> cores_{};
-  std::array<py::array, K> arr_{};
-  std::array<py::array, K> conv_{};
-  std::array<shape_t, K> batches_{};
+  std::array<Core, K> cores_;
+  std::array<py::array, K> arr_ = null_arrays<K>();
+  std::array<py::array, K> conv_ = null_arrays<K>();
+  std::array<Shape, K> batches_;
   std::array<eigrot::index_t, K> step_{};
-  shape_t batch_;
+  Shape batch_;
   py::ssize_t n_ = 0;
   bool f32_ = false;
 };
@@ -110,12 +207,39 @@ py::array to_array(py::handle obj, const char* fn, const char* arg, Precision& p
 /// Copy/convert to a C-contiguous, aligned, native-endian array of dtype `dt`
 /// (no copy when it already is one).
 py::array to_contiguous(const py::array& a, const py::dtype& dt);
-/// np.broadcast_to(a, shape) followed by a contiguous copy.
+/// np.broadcast_to(a, shape) followed by a contiguous copy of dtype `dt`.
 py::array broadcast_copy(const py::array& a, const shape_t& shape, const py::dtype& dt);
 /// Broadcast batch shapes; raises ValueError naming the arguments.
 shape_t broadcast_shapes(const char* fn, const std::vector<std::pair<const char*, shape_t>>& b);
+/// The same for fixed-size shapes, without heap allocation unless it fails.
+Shape broadcast_shapes(const char* fn, const char* const* names, const Shape* shapes,
+                       std::size_t k);
+/// The ValueError for an argument whose trailing shape is not `core`.
+[[noreturn]] void fail_core_shape(const char* fn, const char* arg, const Core& core,
+                                  const py::array& a);
+/// numpy type number of T (NPY_FLOAT or NPY_DOUBLE).
+template <class T>
+constexpr int npy_type_num() noexcept {
+  return std::is_same<T, float>::value ? py::detail::npy_api::NPY_FLOAT_
+                                       : py::detail::npy_api::NPY_DOUBLE_;
+}
+/// True when `a` can be handed to a kernel as it is: an exact ndarray of
+/// type `type_num`, native byte order, C-contiguous and aligned.
+inline bool kernel_ready(const py::array& a, int type_num) noexcept {
+  const auto* p = py::detail::array_proxy(a.ptr());
+  const auto* d = py::detail::array_descriptor_proxy(p->descr);
+  constexpr int need =
+      py::detail::npy_api::NPY_ARRAY_C_CONTIGUOUS_ | py::detail::npy_api::NPY_ARRAY_ALIGNED_;
+  return Py_TYPE(a.ptr()) == py::detail::npy_api::get().PyArray_Type_ &&
+         d->type_num == type_num && (d->byteorder == '=' || d->byteorder == '|') &&
+         (p->flags & need) == need;
+}
+/// A new uninitialised C-contiguous array of type `type_num` and shape `shape`.
+py::array new_array(int type_num, const Shape& shape);
 /// Validate a user-provided out= array.
 void check_out(const char* fn, const py::array& out, const shape_t& shape, const py::dtype& dt);
+/// The same against a fixed-size shape; fast when everything matches.
+void check_out(const char* fn, const py::array& out, const Shape& shape, int type_num);
 /// True when the byte ranges of two arrays overlap.
 bool overlaps(const py::array& a, const py::array& b);
 
@@ -130,8 +254,6 @@ inline constexpr const char* kNotRotation =
 template <std::size_t K>
 Batch<K>::Batch(const char* fn, const std::array<In, K>& ins) : fn_(fn) {
   bool any_f64 = false, any_f32 = false;
-  std::vector<std::pair<const char*, shape_t>> bs;
-  bs.reserve(K);
   for (std::size_t i = 0; i < K; ++i) {
     names_[i] = ins[i].name;
     cores_[i] = ins[i].core;
@@ -139,56 +261,48 @@ Batch<K>::Batch(const char* fn, const std::array<In, K>& ins) : fn_(fn) {
     arr_[i] = to_array(ins[i].obj, fn, ins[i].name, p);
     any_f64 |= p == Precision::f64;
     any_f32 |= p == Precision::f32;
-    const auto nd = static_cast<std::size_t>(arr_[i].ndim());
+    const auto* ap = py::detail::array_proxy(arr_[i].ptr());
+    const auto nd = static_cast<std::size_t>(ap->nd);
     const std::size_t nc = cores_[i].size();
     bool ok = nd >= nc;
-    for (std::size_t k = 0; ok && k < nc; ++k)
-      ok = arr_[i].shape(static_cast<py::ssize_t>(nd - nc + k)) == cores_[i][k];
-    if (!ok) {
-      shape_t got(arr_[i].shape(), arr_[i].shape() + nd);
-      throw py::value_error(std::string(fn) + ": argument '" + ins[i].name +
-                            "' must have shape " + core_str(cores_[i]) + ", got shape " +
-                            shape_str(got));
-    }
-    batches_[i] = shape_t(arr_[i].shape(), arr_[i].shape() + (nd - nc));
-    bs.emplace_back(ins[i].name, batches_[i]);
+    for (std::size_t k = 0; ok && k < nc; ++k) ok = ap->dimensions[nd - nc + k] == cores_[i][k];
+    if (!ok) fail_core_shape(fn, ins[i].name, cores_[i], arr_[i]);
+    batches_[i].assign(ap->dimensions, ap->dimensions + (nd - nc));
   }
   f32_ = any_f32 && !any_f64;
   if (K == 1) {
     batch_ = batches_[0];
   } else {
-    batch_ = broadcast_shapes(fn, bs);
+    batch_ = broadcast_shapes(fn, names_.data(), batches_.data(), K);
   }
-  n_ = 1;
-  for (auto d : batch_) n_ *= d;
+  n_ = batch_.prod();
 }
 
 template <std::size_t K>
-shape_t Batch<K>::full_shape(const shape_t& core) const {
-  shape_t s = batch_;
-  s.insert(s.end(), core.begin(), core.end());
+Shape Batch<K>::full_shape(const Core& core) const {
+  Shape s = batch_;
+  for (auto d : core) s.push_back(d);
   return s;
 }
 
 template <std::size_t K>
 template <class T>
 void Batch<K>::prepare(const std::vector<const void*>&) {
-  const py::dtype dt = py::dtype::of<T>();
+  constexpr int tn = npy_type_num<T>();
   for (std::size_t i = 0; i < K; ++i) {
-    py::ssize_t core_size = 1;
-    for (auto d : cores_[i]) core_size *= d;
-    py::ssize_t nb = 1;
-    for (auto d : batches_[i]) nb *= d;
+    const py::ssize_t core_size = cores_[i].prod();
+    const py::ssize_t nb = batches_[i].prod();
+    const bool ready = kernel_ready(arr_[i], tn);
     if (nb == n_) {
       // Same number of elements as the broadcast batch: its shape is the
       // batch shape up to leading 1s, so the layout is the same.
-      conv_[i] = to_contiguous(arr_[i], dt);
+      conv_[i] = ready ? arr_[i] : to_contiguous(arr_[i], py::dtype::of<T>());
       step_[i] = static_cast<eigrot::index_t>(core_size);
     } else if (nb == 1) {
-      conv_[i] = to_contiguous(arr_[i], dt);
+      conv_[i] = ready ? arr_[i] : to_contiguous(arr_[i], py::dtype::of<T>());
       step_[i] = 0;
     } else {
-      conv_[i] = broadcast_copy(arr_[i], full_shape(cores_[i]), dt);
+      conv_[i] = broadcast_copy(arr_[i], shape_t(full_shape(cores_[i])), py::dtype::of<T>());
       step_[i] = static_cast<eigrot::index_t>(core_size);
     }
   }
@@ -215,39 +329,42 @@ void Batch<K>::unalias(const py::array& out) {
 }
 
 template <std::size_t K>
-py::array Batch<K>::make_output(py::handle out, const shape_t& core, const py::dtype& dt) const {
-  const shape_t shape = full_shape(core);
-  if (out.is_none()) return py::array(dt, shape);
+py::array Batch<K>::make_output(py::handle out, const Core& core, int type_num) const {
+  const Shape shape = full_shape(core);
+  if (out.is_none()) return new_array(type_num, shape);
   if (!py::isinstance<py::array>(out))
     throw py::value_error(std::string(fn_) + ": out= must be a numpy.ndarray, got " +
                           std::string(py::str(py::type::handle_of(out).attr("__name__"))));
   auto a = py::reinterpret_borrow<py::array>(out);
-  check_out(fn_, a, shape, dt);
+  check_out(fn_, a, shape, type_num);
   return a;
 }
 
 template <std::size_t K>
 void Batch<K>::fail(const eigrot::BatchStatus& st, const char* what) const {
   std::string msg = std::string(fn_) + ": " + what + " (" + std::to_string(st.count) + " of " +
-                    std::to_string(n_) + ", first at index " + index_str(st.first, batch_) + ")";
+                    std::to_string(n_) + ", first at index " +
+                    index_str(st.first, shape_t(batch_)) + ")";
   throw py::value_error(msg);
 }
 
 template <std::size_t K>
 template <class F>
-py::object Batch<K>::run(py::handle out, const shape_t& out_core, const char* what,
+py::object Batch<K>::run(py::handle out, const Core& out_core, const char* what,
                          F&& kernel) {
   auto go = [&](auto tag) -> py::object {
     using T = decltype(tag);
     prepare<T>();
-    py::array o = make_output(out, out_core, py::dtype::of<T>());
-    unalias<T>(o);
+    py::array o = make_output(out, out_core, npy_type_num<T>());
+    if (!out.is_none()) unalias<T>(o);
     std::array<const T*, K> in{};
     for (std::size_t i = 0; i < K; ++i) in[i] = ptr<T>(i);
     T* op = static_cast<T*>(o.mutable_data());
     eigrot::BatchStatus st;
-    if (n_ > 0) {
+    if (n_ >= kGilReleaseMin) {
       py::gil_scoped_release nogil;
+      st = kernel(op, in, step_, static_cast<eigrot::index_t>(n_));
+    } else if (n_ > 0) {
       st = kernel(op, in, step_, static_cast<eigrot::index_t>(n_));
     }
     if (st) fail(st, what);
@@ -263,20 +380,23 @@ py::object Batch<K>::run(py::handle out, const shape_t& out_core, const char* wh
 
 template <std::size_t K>
 template <class F>
-py::tuple Batch<K>::run2(const shape_t& core1, const shape_t& core2, const char* what,
+py::tuple Batch<K>::run2(const Core& core1, const Core& core2, const char* what,
                          F&& kernel) {
   auto go = [&](auto tag) -> py::tuple {
     using T = decltype(tag);
     prepare<T>();
-    py::array o1(py::dtype::of<T>(), full_shape(core1));
-    py::array o2(py::dtype::of<T>(), full_shape(core2));
+    py::array o1 = new_array(npy_type_num<T>(), full_shape(core1));
+    py::array o2 = new_array(npy_type_num<T>(), full_shape(core2));
     std::array<const T*, K> in{};
     for (std::size_t i = 0; i < K; ++i) in[i] = ptr<T>(i);
     eigrot::BatchStatus st;
-    if (n_ > 0) {
+    T* p1 = static_cast<T*>(o1.mutable_data());
+    T* p2 = static_cast<T*>(o2.mutable_data());
+    if (n_ >= kGilReleaseMin) {
       py::gil_scoped_release nogil;
-      st = kernel(static_cast<T*>(o1.mutable_data()), static_cast<T*>(o2.mutable_data()), in,
-                  step_, static_cast<eigrot::index_t>(n_));
+      st = kernel(p1, p2, in, step_, static_cast<eigrot::index_t>(n_));
+    } else if (n_ > 0) {
+      st = kernel(p1, p2, in, step_, static_cast<eigrot::index_t>(n_));
     }
     if (st) fail(st, what);
     py::object r2 = core2.empty() && batch_.empty() ? py::object(o2[py::tuple()]) : py::object(o2);
@@ -288,16 +408,18 @@ py::tuple Batch<K>::run2(const shape_t& core1, const shape_t& core2, const char*
 
 template <std::size_t K>
 template <class F>
-py::object Batch<K>::run_bool(py::handle out, const shape_t& out_core, F&& kernel) {
+py::object Batch<K>::run_bool(py::handle out, const Core& out_core, F&& kernel) {
   auto go = [&](auto tag) -> py::object {
     using T = decltype(tag);
     prepare<T>();
-    py::array o = make_output(out, out_core, py::dtype::of<bool>());
+    py::array o = make_output(out, out_core, py::detail::npy_api::NPY_BOOL_);
     std::array<const T*, K> in{};
     for (std::size_t i = 0; i < K; ++i) in[i] = ptr<T>(i);
     bool* op = static_cast<bool*>(o.mutable_data());
-    if (n_ > 0) {
+    if (n_ >= kGilReleaseMin) {
       py::gil_scoped_release nogil;
+      kernel(op, in, step_, static_cast<eigrot::index_t>(n_));
+    } else if (n_ > 0) {
       kernel(op, in, step_, static_cast<eigrot::index_t>(n_));
     }
     if (batch_.empty() && out.is_none() && out_core.empty()) return o[py::tuple()];

@@ -48,7 +48,7 @@ std::string type_name(py::handle obj) {
 }  // namespace
 
 py::array to_array(py::handle obj, const char* fn, const char* arg, Precision& prec) {
-  py::array a;
+  py::array a = null_array();
   const bool is_array = py::isinstance<py::array>(obj);
   if (is_array) {
     a = py::reinterpret_borrow<py::array>(obj);
@@ -103,14 +103,18 @@ py::array to_contiguous(const py::array& a, const py::dtype& dt) {
 }
 
 py::array broadcast_copy(const py::array& a, const shape_t& shape, const py::dtype& dt) {
-  static py::object broadcast_to = py::module_::import("numpy").attr("broadcast_to");
-  py::tuple t(shape.size());
-  for (std::size_t i = 0; i < shape.size(); ++i) t[i] = py::int_(shape[i]);
-  py::array b = broadcast_to(a, t);
-  py::array c(dt, shape);
-  // np.copyto(c, b) through the C-API-free route: assignment via Python.
-  static py::object copyto = py::module_::import("numpy").attr("copyto");
-  copyto(c, b, py::arg("casting") = "unsafe");
+  // np.copyto(np.empty(shape, dt), a, casting="unsafe") in C: PyArray_CopyInto
+  // broadcasts `a` to the destination and casts unsafely. (This used to call
+  // numpy.broadcast_to and numpy.copyto through Python objects cached in
+  // function-local statics, whose destructors ran after the interpreter had
+  // finalised and aborted the process at exit.)
+  PyObject* r = api().PyArray_NewFromDescr_(
+      api().PyArray_Type_, dt.inc_ref().ptr(), static_cast<int>(shape.size()),
+      const_cast<Py_intptr_t*>(reinterpret_cast<const Py_intptr_t*>(shape.data())), nullptr,
+      nullptr, 0, nullptr);
+  if (!r) throw py::error_already_set();
+  auto c = py::reinterpret_steal<py::array>(r);
+  if (api().PyArray_CopyInto_(c.ptr(), a.ptr()) < 0) throw py::error_already_set();
   return c;
 }
 
@@ -136,6 +140,61 @@ shape_t broadcast_shapes(const char* fn,
     }
   }
   return out;
+}
+
+Shape broadcast_shapes(const char* fn, const char* const* names, const Shape* shapes,
+                       std::size_t k) {
+  std::size_t nd = 0;
+  for (std::size_t j = 0; j < k; ++j) nd = std::max(nd, shapes[j].size());
+  Shape out;
+  for (std::size_t d = 0; d < nd; ++d) out.push_back(1);
+  for (std::size_t j = 0; j < k; ++j) {
+    const std::size_t off = nd - shapes[j].size();
+    for (std::size_t i = 0; i < shapes[j].size(); ++i) {
+      const auto d = shapes[j][i];
+      auto& o = out[off + i];
+      if (d == o || d == 1) continue;
+      if (o == 1) {
+        o = d;
+        continue;
+      }
+      // Mismatch: the general version builds the message.
+      std::vector<std::pair<const char*, shape_t>> b;
+      for (std::size_t m = 0; m < k; ++m) b.emplace_back(names[m], shape_t(shapes[m]));
+      return broadcast_shapes(fn, b);  // throws
+    }
+  }
+  return out;
+}
+
+void fail_core_shape(const char* fn, const char* arg, const Core& core, const py::array& a) {
+  shape_t got(a.shape(), a.shape() + a.ndim());
+  throw py::value_error(std::string(fn) + ": argument '" + arg + "' must have shape " +
+                        core_str(core) + ", got shape " + shape_str(got));
+}
+
+py::array new_array(int type_num, const Shape& shape) {
+  PyObject* r = api().PyArray_NewFromDescr_(
+      api().PyArray_Type_, api().PyArray_DescrFromType_(type_num), static_cast<int>(shape.size()),
+      const_cast<Py_intptr_t*>(reinterpret_cast<const Py_intptr_t*>(shape.data())), nullptr,
+      nullptr, 0, nullptr);
+  if (!r) throw py::error_already_set();
+  return py::reinterpret_steal<py::array>(r);
+}
+
+void check_out(const char* fn, const py::array& out, const Shape& shape, int type_num) {
+  const auto* p = py::detail::array_proxy(out.ptr());
+  const auto* d = py::detail::array_descriptor_proxy(p->descr);
+  constexpr int need = py::detail::npy_api::NPY_ARRAY_C_CONTIGUOUS_ |
+                       py::detail::npy_api::NPY_ARRAY_ALIGNED_ |
+                       py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  bool ok = static_cast<std::size_t>(p->nd) == shape.size() && d->type_num == type_num &&
+            d->byteorder != '>' && (p->flags & need) == need;
+  for (std::size_t k = 0; ok && k < shape.size(); ++k) ok = p->dimensions[k] == shape[k];
+  if (ok) return;
+  // Something is wrong: the general version finds what and says so.
+  check_out(fn, out, shape_t(shape),
+            py::reinterpret_steal<py::dtype>(api().PyArray_DescrFromType_(type_num)));
 }
 
 void check_out(const char* fn, const py::array& out, const shape_t& shape, const py::dtype& dt) {
