@@ -12,7 +12,19 @@
 // violates a precondition (zero quaternion, zero axis with a non-zero angle,
 // a matrix that is no rotation) get NaN and are counted in the returned
 // BatchStatus, with the first index, for the caller to report.
+//
+// Speed. The hot kernels (quat_to_matrix, quat_rotate, and the rotation test
+// of the matrix_to_* kernels) work on blocks of kBlock elements: load the block
+// into structure-of-arrays locals, run a branch-free loop over it that the
+// compiler vectorises (the AoS layouts, 4 in and 9 out per element, defeat
+// loop vectorisation otherwise), store it back, and only then deal with the
+// rare bad elements in a scalar fix-up pass over the block. The vectorised
+// loops do exactly the arithmetic of the scalar functions in the same order
+// (no reassociation, no FMA contraction in the portable build), so results
+// are bit for bit those of the element-wise code.
 #pragma once
+
+#include <algorithm>
 
 #include "axis_angle.hpp"
 #include "matrix.hpp"
@@ -25,6 +37,102 @@ namespace detail {
 template <class T>
 inline void store_nan(T* p, int k) noexcept {
   for (int i = 0; i < k; ++i) p[i] = nan_v<T>;
+}
+
+/// Elements per block of the blocked kernels (see the file comment).
+inline constexpr index_t kBlock = 16;
+
+/// Eigen's quaternion squared norm, q.coeffs().squaredNorm(), written out in
+/// the order Eigen's SSE reduction adds (coeffs are [x, y, z, w]; the packets
+/// [x, y] + [z, w] are summed, then their two lanes): (x^2 + z^2) + (y^2 + w^2).
+/// Only used where the result must match quat_squared_norm bit for bit.
+template <class T>
+inline T eigen_squared_norm(T w, T x, T y, T z) noexcept {
+  return (x * x + z * z) + (y * y + w * w);
+}
+
+/// A cheap vectorisable upper estimate of rotation_deviation for a block: the
+/// largest |M M^T - I|, |M^T M - I| and |cof(M) - M| entry, computed in any
+/// order. `accept[j]` is true when that is below half the tolerance of
+/// acceptable_rotation; rounding differences between this and the exact
+/// function are a few ulps of the entries, far below the margin, so such an
+/// element is certainly accepted. Everything else (near or above the
+/// tolerance, NaN, inf) is decided by acceptable_rotation itself.
+template <class T>
+inline void fast_accept_block(const T (&a)[9][kBlock], bool (&accept)[kBlock]) noexcept {
+  const T lim = T(0.5) * matrix_check_tolerance<T>;
+  T ok[kBlock];
+  for (index_t j = 0; j < kBlock; ++j) {
+    const T m00 = a[0][j], m01 = a[1][j], m02 = a[2][j];
+    const T m10 = a[3][j], m11 = a[4][j], m12 = a[5][j];
+    const T m20 = a[6][j], m21 = a[7][j], m22 = a[8][j];
+    T d = T(0);
+    auto acc = [&d](T v) { d = std::max(d, std::abs(v)); };
+    // M M^T - I (rows orthonormal)
+    acc(m00 * m00 + m01 * m01 + m02 * m02 - T(1));
+    acc(m10 * m10 + m11 * m11 + m12 * m12 - T(1));
+    acc(m20 * m20 + m21 * m21 + m22 * m22 - T(1));
+    acc(m00 * m10 + m01 * m11 + m02 * m12);
+    acc(m00 * m20 + m01 * m21 + m02 * m22);
+    acc(m10 * m20 + m11 * m21 + m12 * m22);
+    // M^T M - I (columns orthonormal)
+    acc(m00 * m00 + m10 * m10 + m20 * m20 - T(1));
+    acc(m01 * m01 + m11 * m11 + m21 * m21 - T(1));
+    acc(m02 * m02 + m12 * m12 + m22 * m22 - T(1));
+    acc(m00 * m01 + m10 * m11 + m20 * m21);
+    acc(m00 * m02 + m10 * m12 + m20 * m22);
+    acc(m01 * m02 + m11 * m12 + m21 * m22);
+    // cof(M) - M
+    acc(m11 * m22 - m12 * m21 - m00);
+    acc(m12 * m20 - m10 * m22 - m01);
+    acc(m10 * m21 - m11 * m20 - m02);
+    acc(m21 * m02 - m22 * m01 - m10);
+    acc(m22 * m00 - m20 * m02 - m11);
+    acc(m20 * m01 - m21 * m00 - m12);
+    acc(m01 * m12 - m02 * m11 - m20);
+    acc(m02 * m10 - m00 * m12 - m21);
+    acc(m00 * m11 - m01 * m10 - m22);
+    // NaN anywhere makes some term NaN, std::max(d, NaN) keeps d: so also
+    // require every entry to be finite and small (|m| <= 2 compares false for NaN).
+    T big = T(0);
+    for (int k = 0; k < 9; ++k) big = std::max(big, std::abs(a[k][j]));
+    ok[j] = (d < lim && big <= T(2)) ? T(1) : T(0);
+  }
+  for (index_t j = 0; j < kBlock; ++j) accept[j] = ok[j] != T(0);
+}
+
+/// acceptable_rotation for each element of a block of n <= kBlock matrices
+/// stored row-major at m (the fast test first, the exact one where it is unsure).
+template <class T>
+inline void acceptable_block(const T* m, index_t cnt, bool (&accept)[kBlock]) noexcept {
+  T a[9][kBlock];
+  for (index_t j = 0; j < cnt; ++j)
+    for (int k = 0; k < 9; ++k) a[k][j] = m[9 * j + k];
+  for (index_t j = cnt; j < kBlock; ++j)
+    for (int k = 0; k < 9; ++k) a[k][j] = (k % 4 == 0) ? T(1) : T(0);
+  fast_accept_block(a, accept);
+  for (index_t j = 0; j < cnt; ++j)
+    if (!accept[j]) accept[j] = acceptable_rotation(load_mat(m + 9 * j));
+}
+
+/// Call f(i, M_i, ok_i) for i = 0..n-1 in order, ok_i = !check ||
+/// acceptable_rotation(M_i), the tests done a block at a time. Each block's
+/// matrices are loaded before f writes anything for them (in-place safety).
+template <class T, class F>
+inline void for_each_checked(const T* m, index_t n, bool check, F&& f) noexcept {
+  constexpr index_t B = kBlock;
+  bool accept[B];
+  Mat3<T> a[B];
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    if (check) {
+      acceptable_block(m + 9 * i0, cnt, accept);
+    } else {
+      for (index_t j = 0; j < B; ++j) accept[j] = true;
+    }
+    for (index_t j = 0; j < cnt; ++j) a[j] = load_mat(m + 9 * (i0 + j));
+    for (index_t j = 0; j < cnt; ++j) f(i0 + j, a[j], accept[j]);
+  }
 }
 }  // namespace detail
 
@@ -95,18 +203,48 @@ void quat_dot(const T* p, index_t p_step, const T* q, index_t q_step, T* out,
     out[i] = eigrot::quat_dot(load_quat(p + i * p_step), load_quat(q + i * q_step));
 }
 
+/// Blocked (see the file comment); per element exactly eigrot::quat_rotate.
 template <class T>
 BatchStatus quat_rotate(const T* q, index_t q_step, const T* v, index_t v_step, T* out,
                         index_t n) noexcept {
   BatchStatus st;
-  for (index_t i = 0; i < n; ++i) {
-    const Quat<T> a = load_quat(q + i * q_step);
-    if (quat_squared_norm(a) == T(0)) {
-      st.flag(i);
-      detail::store_nan(out + 3 * i, 3);
-      continue;
+  constexpr index_t B = detail::kBlock;
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    T qw[B], qx[B], qy[B], qz[B], vx[B], vy[B], vz[B];
+    for (index_t j = 0; j < cnt; ++j) {
+      const T* a = q + (i0 + j) * q_step;
+      const T* b = v + (i0 + j) * v_step;
+      qw[j] = a[0], qx[j] = a[1], qy[j] = a[2], qz[j] = a[3];
+      vx[j] = b[0], vy[j] = b[1], vz[j] = b[2];
     }
-    store_vec(eigrot::quat_rotate(a, load_vec(v + i * v_step)), out + 3 * i);
+    for (index_t j = cnt; j < B; ++j) qw[j] = T(1), qx[j] = qy[j] = qz[j] = vx[j] = vy[j] = vz[j] = T(0);
+    T ox[B], oy[B], oz[B], nz[B];
+    for (index_t j = 0; j < B; ++j) {
+      // eigrot::quat_rotate: t = 2 (u x v); v + (s t + u x t) / |q|^2
+      const T x = qx[j], y = qy[j], z = qz[j], w = qw[j];
+      const T nn = detail::eigen_squared_norm(w, x, y, z);
+      const T tx = T(2) * (y * vz[j] - z * vy[j]);
+      const T ty = T(2) * (z * vx[j] - x * vz[j]);
+      const T tz = T(2) * (x * vy[j] - y * vx[j]);
+      ox[j] = vx[j] + (w * tx + (y * tz - z * ty)) / nn;
+      oy[j] = vy[j] + (w * ty + (z * tx - x * tz)) / nn;
+      oz[j] = vz[j] + (w * tz + (x * ty - y * tx)) / nn;
+      nz[j] = nn == T(0) ? T(1) : T(0);
+    }
+    T anyz = T(0);
+    for (index_t j = 0; j < B; ++j) anyz += nz[j];
+    for (index_t j = 0; j < cnt; ++j) {
+      T* o = out + 3 * (i0 + j);
+      o[0] = ox[j], o[1] = oy[j], o[2] = oz[j];
+    }
+    if (anyz != T(0)) {
+      for (index_t j = 0; j < cnt; ++j)
+        if (nz[j] != T(0)) {
+          st.flag(i0 + j);
+          detail::store_nan(out + 3 * (i0 + j), 3);
+        }
+    }
   }
   return st;
 }
@@ -124,17 +262,46 @@ void xyzw_to_wxyz(const T* q, T* out, index_t n) noexcept {
 // --------------------------------------------------------------------------
 // Quaternion <-> matrix
 
+/// Blocked (see the file comment); per element exactly eigrot::quat_to_matrix.
 template <class T>
 BatchStatus quat_to_matrix(const T* q, T* out, index_t n) noexcept {
   BatchStatus st;
-  for (index_t i = 0; i < n; ++i) {
-    const Quat<T> a = load_quat(q + 4 * i);
-    if (quat_squared_norm(a) == T(0)) {
-      st.flag(i);
-      detail::store_nan(out + 9 * i, 9);
-      continue;
+  constexpr index_t B = detail::kBlock;
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    T qw[B], qx[B], qy[B], qz[B];
+    for (index_t j = 0; j < cnt; ++j) {
+      const T* a = q + 4 * (i0 + j);
+      qw[j] = a[0], qx[j] = a[1], qy[j] = a[2], qz[j] = a[3];
     }
-    store_mat(eigrot::quat_to_matrix(a), out + 9 * i);
+    for (index_t j = cnt; j < B; ++j) qw[j] = T(1), qx[j] = qy[j] = qz[j] = T(0);
+    T o[9][B], nz[B];
+    for (index_t j = 0; j < B; ++j) {
+      const T w = qw[j], x = qx[j], y = qy[j], z = qz[j];
+      const T n2 = w * w + x * x + y * y + z * z;
+      // Zero iff quat_squared_norm is zero (a sum of squares, in any order).
+      nz[j] = n2 == T(0) ? T(1) : T(0);
+      const T f = T(2) / n2;
+      const T xx = f * x * x, yy = f * y * y, zz = f * z * z;
+      const T xy = f * x * y, xz = f * x * z, yz = f * y * z;
+      const T wx = f * w * x, wy = f * w * y, wz = f * w * z;
+      o[0][j] = T(1) - (yy + zz), o[1][j] = xy - wz, o[2][j] = xz + wy;
+      o[3][j] = xy + wz, o[4][j] = T(1) - (xx + zz), o[5][j] = yz - wx;
+      o[6][j] = xz - wy, o[7][j] = yz + wx, o[8][j] = T(1) - (xx + yy);
+    }
+    T anyz = T(0);
+    for (index_t j = 0; j < B; ++j) anyz += nz[j];
+    for (index_t j = 0; j < cnt; ++j) {
+      T* m = out + 9 * (i0 + j);
+      for (int k = 0; k < 9; ++k) m[k] = o[k][j];
+    }
+    if (anyz != T(0)) {
+      for (index_t j = 0; j < cnt; ++j)
+        if (nz[j] != T(0)) {
+          st.flag(i0 + j);
+          detail::store_nan(out + 9 * (i0 + j), 9);
+        }
+    }
   }
   return st;
 }
@@ -144,15 +311,14 @@ BatchStatus quat_to_matrix(const T* q, T* out, index_t n) noexcept {
 template <class T>
 BatchStatus matrix_to_quat(const T* m, T* out, index_t n, bool check = true) noexcept {
   BatchStatus st;
-  for (index_t i = 0; i < n; ++i) {
-    const Mat3<T> a = load_mat(m + 9 * i);
-    if (check && !acceptable_rotation(a)) {
+  detail::for_each_checked(m, n, check, [&](index_t i, const Mat3<T>& a, bool ok) {
+    if (!ok) {
       st.flag(i);
       detail::store_nan(out + 4 * i, 4);
-      continue;
+      return;
     }
     store_quat(eigrot::matrix_to_quat(a), out + 4 * i);
-  }
+  });
   return st;
 }
 
@@ -205,20 +371,19 @@ template <class T>
 BatchStatus matrix_to_axis_angle(const T* m, T* axis_out, T* angle_out, index_t n,
                                  bool check = true) noexcept {
   BatchStatus st;
-  for (index_t i = 0; i < n; ++i) {
-    const Mat3<T> a = load_mat(m + 9 * i);
-    if (check && !acceptable_rotation(a)) {
+  detail::for_each_checked(m, n, check, [&](index_t i, const Mat3<T>& a, bool ok) {
+    if (!ok) {
       st.flag(i);
       detail::store_nan(axis_out + 3 * i, 3);
       angle_out[i] = nan_v<T>;
-      continue;
+      return;
     }
     Vec3<T> u;
     T t;
     eigrot::matrix_to_axis_angle(a, u, t);
     store_vec(u, axis_out + 3 * i);
     angle_out[i] = t;
-  }
+  });
   return st;
 }
 
@@ -257,15 +422,14 @@ void rotvec_to_quat(const T* r, T* out, index_t n) noexcept {
 template <class T>
 BatchStatus matrix_to_rotvec(const T* m, T* out, index_t n, bool check = true) noexcept {
   BatchStatus st;
-  for (index_t i = 0; i < n; ++i) {
-    const Mat3<T> a = load_mat(m + 9 * i);
-    if (check && !acceptable_rotation(a)) {
+  detail::for_each_checked(m, n, check, [&](index_t i, const Mat3<T>& a, bool ok) {
+    if (!ok) {
       st.flag(i);
       detail::store_nan(out + 3 * i, 3);
-      continue;
+      return;
     }
     store_vec(eigrot::matrix_to_rotvec(a), out + 3 * i);
-  }
+  });
   return st;
 }
 
