@@ -1,0 +1,791 @@
+#!/usr/bin/env python
+"""eigrot vs scipy.spatial.transform.Rotation vs hand-written numpy, side by side.
+
+Usage::
+
+    python benchmarks/bench.py            # full run (a few minutes on 2 cores)
+    python benchmarks/bench.py --quick    # fewer repeats, N up to 1e5
+    python benchmarks/bench.py --json out.json --ops quat_to_matrix,quat_multiply
+
+What is timed (every row is the whole user-visible operation, arrays in and out):
+
+* eigrot: the public function, e.g. ``eigrot.quat_to_matrix(q)``, and the same
+  with a preallocated ``out=``.
+* scipy: ``Rotation.from_X(...)`` followed by ``.as_Y()``, e.g.
+  ``Rotation.from_quat(q, scalar_first=True).as_matrix()``; composition is
+  ``(Rotation.from_quat(p) * Rotation.from_quat(q)).as_quat()`` and rotating
+  vectors ``Rotation.from_quat(q).apply(v)``. The rows marked "(prebuilt)"
+  time only ``r1 * r2`` / ``r.apply(v)`` on Rotation objects built beforehand.
+  scipy always computes in float64, so its float32 rows are float64 work.
+* numpy: a vectorised closed form written with numpy ufuncs (below, in
+  ``np_*``); each one is checked against eigrot before it is timed.
+* bound: numpy copying the same number of bytes the operation moves. An
+  operation that reads ``a`` and writes ``b`` bytes per rotation is compared
+  with ``np.copyto(dst, src)`` of ``(a + b) / 2`` bytes per rotation (read
+  ``(a+b)/2``, write ``(a+b)/2``) between existing arrays ("bound", the
+  target for ``out=``). The "fresh bound" (the target without ``out=``) is
+  that copy plus what a fresh output costs: ``np.empty`` of the output's
+  ``b`` bytes per rotation with one byte written in every 4 KiB page, so the
+  allocation, page faults and zeroing are those of the real output (same
+  size, hence the same malloc/mmap path and huge-page behaviour).
+
+Each timing is repeated (7 times, 3 with --quick) after a warm-up call; every
+repeat runs enough calls to last >= 50 ms (20 ms with --quick). Reported: the
+median and the minimum time per call (N = 1, in microseconds) or per rotation
+(N > 1, in nanoseconds). Ratios are of medians. Results go to
+benchmarks/results/latest.json unless --json says otherwise.
+
+OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE, when set, only affect numpy's BLAS (which
+none of the timed numpy code uses); they are printed with the machine info.
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import threading
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+import eigrot
+
+try:
+    from scipy.spatial.transform import Rotation as R
+    import scipy
+except ImportError:  # pragma: no cover
+    R = None
+    scipy = None
+
+HERE = Path(__file__).resolve().parent
+HAVE_EULER = all(hasattr(eigrot, f) for f in
+                 ("euler_to_matrix", "matrix_to_euler", "opk_to_matrix", "matrix_to_opk"))
+
+# ---------------------------------------------------------------------------
+# Hand-written vectorised numpy versions (the "numpy" column).
+
+
+def np_quat_to_matrix(q):
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    f = 2 / (w * w + x * x + y * y + z * z)
+    xx, yy, zz = f * x * x, f * y * y, f * z * z
+    xy, xz, yz = f * x * y, f * x * z, f * y * z
+    wx, wy, wz = f * w * x, f * w * y, f * w * z
+    M = np.empty(q.shape[:-1] + (3, 3), q.dtype)
+    M[..., 0, 0] = 1 - (yy + zz)
+    M[..., 0, 1] = xy - wz
+    M[..., 0, 2] = xz + wy
+    M[..., 1, 0] = xy + wz
+    M[..., 1, 1] = 1 - (xx + zz)
+    M[..., 1, 2] = yz - wx
+    M[..., 2, 0] = xz - wy
+    M[..., 2, 1] = yz + wx
+    M[..., 2, 2] = 1 - (xx + yy)
+    return M
+
+
+def _canonical(q):
+    return np.where(q[..., :1] < 0, -q, q)
+
+
+def np_matrix_to_quat(M):
+    """Shepperd's method, vectorised with one boolean mask per pivot."""
+    batch = M.shape[:-2]
+    M = M.reshape(-1, 3, 3)
+    m00, m11, m22 = M[:, 0, 0], M[:, 1, 1], M[:, 2, 2]
+    tr = m00 + m11 + m22
+    k = np.argmax(np.stack([tr, m00, m11, m22], axis=-1), axis=-1)
+    q = np.empty((M.shape[0], 4), M.dtype)
+    for c in range(4):
+        i = np.nonzero(k == c)[0]
+        m = M[i]
+        if c == 0:
+            r = np.sqrt(1 + m[:, 0, 0] + m[:, 1, 1] + m[:, 2, 2])
+            f = 0.5 / r
+            q[i, 0] = 0.5 * r
+            q[i, 1] = (m[:, 2, 1] - m[:, 1, 2]) * f
+            q[i, 2] = (m[:, 0, 2] - m[:, 2, 0]) * f
+            q[i, 3] = (m[:, 1, 0] - m[:, 0, 1]) * f
+        elif c == 1:
+            r = np.sqrt(1 + m[:, 0, 0] - m[:, 1, 1] - m[:, 2, 2])
+            f = 0.5 / r
+            q[i, 1] = 0.5 * r
+            q[i, 0] = (m[:, 2, 1] - m[:, 1, 2]) * f
+            q[i, 2] = (m[:, 0, 1] + m[:, 1, 0]) * f
+            q[i, 3] = (m[:, 0, 2] + m[:, 2, 0]) * f
+        elif c == 2:
+            r = np.sqrt(1 - m[:, 0, 0] + m[:, 1, 1] - m[:, 2, 2])
+            f = 0.5 / r
+            q[i, 2] = 0.5 * r
+            q[i, 0] = (m[:, 0, 2] - m[:, 2, 0]) * f
+            q[i, 1] = (m[:, 0, 1] + m[:, 1, 0]) * f
+            q[i, 3] = (m[:, 1, 2] + m[:, 2, 1]) * f
+        else:
+            r = np.sqrt(1 - m[:, 0, 0] - m[:, 1, 1] + m[:, 2, 2])
+            f = 0.5 / r
+            q[i, 3] = 0.5 * r
+            q[i, 0] = (m[:, 1, 0] - m[:, 0, 1]) * f
+            q[i, 1] = (m[:, 0, 2] + m[:, 2, 0]) * f
+            q[i, 2] = (m[:, 1, 2] + m[:, 2, 1]) * f
+    q /= np.sqrt(np.einsum("ij,ij->i", q, q))[:, None]
+    return _canonical(q).reshape(batch + (4,))
+
+
+def np_quat_multiply(p, q):
+    pw, px, py, pz = p[..., 0], p[..., 1], p[..., 2], p[..., 3]
+    qw, qx, qy, qz = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    out = np.empty(np.broadcast_shapes(p.shape, q.shape), np.result_type(p, q))
+    out[..., 0] = pw * qw - px * qx - py * qy - pz * qz
+    out[..., 1] = pw * qx + px * qw + py * qz - pz * qy
+    out[..., 2] = pw * qy - px * qz + py * qw + pz * qx
+    out[..., 3] = pw * qz + px * qy - py * qx + pz * qw
+    return out
+
+
+def np_quat_rotate(q, v):
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    vx, vy, vz = v[..., 0], v[..., 1], v[..., 2]
+    n = w * w + x * x + y * y + z * z
+    tx = 2 * (y * vz - z * vy)
+    ty = 2 * (z * vx - x * vz)
+    tz = 2 * (x * vy - y * vx)
+    out = np.empty(np.broadcast_shapes(q.shape[:-1], v.shape[:-1]) + (3,),
+                   np.result_type(q, v))
+    out[..., 0] = vx + (w * tx + (y * tz - z * ty)) / n
+    out[..., 1] = vy + (w * ty + (z * tx - x * tz)) / n
+    out[..., 2] = vz + (w * tz + (x * ty - y * tx)) / n
+    return out
+
+
+def np_quat_inverse(q):
+    n = np.einsum("...i,...i->...", q, q)[..., None]
+    out = q / n
+    out[..., 1:] *= -1
+    return out
+
+
+def _rodrigues(u, theta):
+    c, s = np.cos(theta), np.sin(theta)
+    h = np.sin(0.5 * theta)
+    k = 2 * h * h
+    x, y, z = u[..., 0], u[..., 1], u[..., 2]
+    M = np.empty(u.shape[:-1] + (3, 3), u.dtype)
+    M[..., 0, 0] = c + k * x * x
+    M[..., 0, 1] = k * x * y - s * z
+    M[..., 0, 2] = k * x * z + s * y
+    M[..., 1, 0] = k * x * y + s * z
+    M[..., 1, 1] = c + k * y * y
+    M[..., 1, 2] = k * y * z - s * x
+    M[..., 2, 0] = k * x * z - s * y
+    M[..., 2, 1] = k * y * z + s * x
+    M[..., 2, 2] = c + k * z * z
+    return M
+
+
+def np_rotvec_to_matrix(r):
+    theta = np.sqrt(np.einsum("...i,...i->...", r, r))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        u = np.where(theta[..., None] > 0, r / theta[..., None], 0)
+    return _rodrigues(u.astype(r.dtype, copy=False), theta)
+
+
+def np_axis_angle_to_matrix(axis, angle):
+    u = axis / np.sqrt(np.einsum("...i,...i->...", axis, axis))[..., None]
+    return _rodrigues(u, angle)
+
+
+def np_rotvec_to_quat(r):
+    theta = np.sqrt(np.einsum("...i,...i->...", r, r))
+    h = 0.5 * theta
+    with np.errstate(invalid="ignore", divide="ignore"):
+        f = np.where(theta > 0, np.sin(h) / theta, 0.5).astype(r.dtype, copy=False)
+    q = np.empty(r.shape[:-1] + (4,), r.dtype)
+    q[..., 0] = np.cos(h)
+    q[..., 1:] = f[..., None] * r
+    return _canonical(q)
+
+
+def np_quat_to_axis_angle(q):
+    q = _canonical(q)
+    v = q[..., 1:]
+    nv = np.sqrt(np.einsum("...i,...i->...", v, v))
+    angle = 2 * np.arctan2(nv, q[..., 0])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        axis = np.where(nv[..., None] > 0, v / nv[..., None], np.array([1, 0, 0], q.dtype))
+    return axis, angle
+
+
+def np_quat_to_rotvec(q):
+    axis, angle = np_quat_to_axis_angle(q)
+    return axis * angle[..., None]
+
+
+def np_matrix_to_rotvec(M):
+    return np_quat_to_rotvec(np_matrix_to_quat(M))
+
+
+def np_matrix_to_axis_angle(M):
+    return np_quat_to_axis_angle(np_matrix_to_quat(M))
+
+
+def np_euler_zyx_to_matrix(yaw, pitch, roll):
+    """Intrinsic Z-Y'-X'' (= extrinsic x-y-z with the angles reversed), closed form."""
+    cy, sy = np.cos(yaw), np.sin(yaw)
+    cp, sp = np.cos(pitch), np.sin(pitch)
+    cr, sr = np.cos(roll), np.sin(roll)
+    M = np.empty(np.shape(yaw) + (3, 3), np.result_type(yaw))
+    M[..., 0, 0] = cp * cy
+    M[..., 0, 1] = sr * sp * cy - cr * sy
+    M[..., 0, 2] = cr * sp * cy + sr * sy
+    M[..., 1, 0] = cp * sy
+    M[..., 1, 1] = sr * sp * sy + cr * cy
+    M[..., 1, 2] = cr * sp * sy - sr * cy
+    M[..., 2, 0] = -sp
+    M[..., 2, 1] = sr * cp
+    M[..., 2, 2] = cr * cp
+    return M
+
+
+def np_matrix_to_euler_zyx(M):
+    pitch = np.arcsin(np.clip(-M[..., 2, 0], -1, 1))
+    yaw = np.arctan2(M[..., 1, 0], M[..., 0, 0])
+    roll = np.arctan2(M[..., 2, 1], M[..., 2, 2])
+    return yaw, pitch, roll
+
+
+def np_euler_to_matrix(a, seq):
+    if seq == "ZYX":
+        return np_euler_zyx_to_matrix(a[..., 0], a[..., 1], a[..., 2])
+    if seq == "xyz":  # extrinsic x, y, z = intrinsic Z, Y, X with the angles reversed
+        return np_euler_zyx_to_matrix(a[..., 2], a[..., 1], a[..., 0])
+    raise ValueError(seq)
+
+
+def np_matrix_to_euler(M, seq):
+    y, p, r = np_matrix_to_euler_zyx(M)
+    return np.stack([y, p, r] if seq == "ZYX" else [r, p, y], axis=-1)
+
+
+def np_opk_to_matrix(opk):
+    """Wolf's omega-phi-kappa matrix M = M_z(kappa) M_y(phi) M_x(omega)."""
+    so, co = np.sin(opk[..., 0]), np.cos(opk[..., 0])
+    sp, cp = np.sin(opk[..., 1]), np.cos(opk[..., 1])
+    sk, ck = np.sin(opk[..., 2]), np.cos(opk[..., 2])
+    M = np.empty(opk.shape[:-1] + (3, 3), opk.dtype)
+    M[..., 0, 0] = cp * ck
+    M[..., 0, 1] = co * sk + so * sp * ck
+    M[..., 0, 2] = so * sk - co * sp * ck
+    M[..., 1, 0] = -cp * sk
+    M[..., 1, 1] = co * ck - so * sp * sk
+    M[..., 1, 2] = so * ck + co * sp * sk
+    M[..., 2, 0] = sp
+    M[..., 2, 1] = -so * cp
+    M[..., 2, 2] = co * cp
+    return M
+
+
+def np_matrix_to_opk(M):
+    omega = np.arctan2(-M[..., 2, 1], M[..., 2, 2])
+    phi = np.arcsin(np.clip(M[..., 2, 0], -1, 1))
+    kappa = np.arctan2(-M[..., 1, 0], M[..., 0, 0])
+    return np.stack([omega, phi, kappa], axis=-1)
+
+
+# ---------------------------------------------------------------------------
+# The operations. Each: inputs(N, dtype, rng) -> tuple of arrays; eigrot(*a),
+# eigrot_out(*a, out=o) or None; scipy(*a) or None; numpy(*a); a comparison.
+
+
+def _unit_quats(n, dt, rng):
+    q = rng.normal(size=(n, 4))
+    q /= np.linalg.norm(q, axis=-1, keepdims=True)
+    return q.astype(dt)
+
+
+def _matrices(n, dt, rng):
+    return eigrot.quat_to_matrix(_unit_quats(n, np.float64, rng)).astype(dt)
+
+
+def _angles3(n, dt, rng):
+    a = rng.uniform(-np.pi, np.pi, size=(n, 3))
+    a[:, 1] *= 0.45  # keep the middle angle away from gimbal lock
+    return a.astype(dt)
+
+
+def _rotvecs(n, dt, rng):
+    return (rng.normal(size=(n, 3)) * 1.2).astype(dt)
+
+
+def _sq(x):  # scipy wants (N, k); eigrot and numpy take any batch shape
+    return x
+
+
+def _as_matrix_from_quat(q):
+    return R.from_quat(q, scalar_first=True).as_matrix()
+
+
+def _same_rotation_q(a, b, tol):
+    a, b = np.asarray(a, np.float64), np.asarray(b, np.float64)
+    d = np.minimum(np.abs(a - b).max(-1), np.abs(a + b).max(-1))
+    assert d.max() <= tol, d.max()
+
+
+def _close(a, b, tol):
+    if isinstance(a, tuple):
+        for x, y in zip(a, b):
+            _close(x, y, tol)
+        return
+    np.testing.assert_allclose(np.asarray(a, np.float64), np.asarray(b, np.float64),
+                               atol=tol, rtol=0)
+
+
+def _euler_close(seq):
+    def cmp(a, b, tol):  # compare the rotations the angles denote
+        _close(np_euler_to_matrix(np.asarray(a, np.float64), seq),
+               np_euler_to_matrix(np.asarray(b, np.float64), seq), tol)
+    return cmp
+
+
+def _opk_close(a, b, tol):
+    _close(np_opk_to_matrix(np.asarray(a, np.float64)), np_opk_to_matrix(np.asarray(b, np.float64)),
+           tol)
+
+
+class Op:
+    def __init__(self, name, inputs, e, np_f, sp=None, out_shape=None, cmp=_close,
+                 memory_bound=False, n1_scipy_10x=False, need=None, sp_prebuilt=None, note=""):
+        self.name, self.inputs, self.e, self.np_f, self.sp = name, inputs, e, np_f, sp
+        self.out_shape, self.cmp, self.memory_bound = out_shape, cmp, memory_bound
+        self.n1_scipy_10x, self.need, self.sp_prebuilt, self.note = (
+            n1_scipy_10x, need, sp_prebuilt, note)
+
+
+def _e(name, *fixed, **kw):
+    def call(*a, **k):
+        return getattr(eigrot, name)(*a, *fixed, **kw, **k)
+    call.__name__ = name
+    return call
+
+
+def build_ops():
+    ops = [
+        Op("quat_to_matrix", lambda n, dt, g: (_unit_quats(n, dt, g),), _e("quat_to_matrix"),
+           np_quat_to_matrix, _as_matrix_from_quat, (3, 3), memory_bound=True),
+        Op("matrix_to_quat", lambda n, dt, g: (_matrices(n, dt, g),), _e("matrix_to_quat"),
+           np_matrix_to_quat, lambda M: R.from_matrix(M).as_quat(scalar_first=True), (4,),
+           cmp=_same_rotation_q, n1_scipy_10x=True),
+    ]
+    for seq in ("ZYX", "xyz"):
+        kind = "intrinsic" if seq.isupper() else "extrinsic"
+        ops.append(Op(f"euler_to_matrix[{seq}]", lambda n, dt, g: (_angles3(n, dt, g),),
+                      _e("euler_to_matrix", seq), lambda a, s=seq: np_euler_to_matrix(a, s),
+                      lambda a, s=seq: R.from_euler(s, a).as_matrix(), (3, 3),
+                      n1_scipy_10x=True, need="euler", note=kind))
+        ops.append(Op(f"matrix_to_euler[{seq}]", lambda n, dt, g: (_matrices(n, dt, g),),
+                      _e("matrix_to_euler", seq), lambda M, s=seq: np_matrix_to_euler(M, s),
+                      lambda M, s=seq: R.from_matrix(M).as_euler(s), None,
+                      cmp=_euler_close(seq), need="euler", note=kind))
+    ops += [
+        Op("opk_to_matrix", lambda n, dt, g: (_angles3(n, dt, g),), _e("opk_to_matrix"),
+           np_opk_to_matrix,
+           lambda a: np.swapaxes(R.from_euler("XYZ", a).as_matrix(), -1, -2), (3, 3),
+           need="euler", note="scipy: from_euler('XYZ').as_matrix() transposed (a view)"),
+        Op("matrix_to_opk", lambda n, dt, g: (_matrices(n, dt, g),), _e("matrix_to_opk"),
+           np_matrix_to_opk,
+           lambda M: R.from_matrix(np.swapaxes(M, -1, -2)).as_euler("XYZ"), None,
+           cmp=_opk_close, need="euler"),
+        Op("rotvec_to_matrix", lambda n, dt, g: (_rotvecs(n, dt, g),), _e("rotvec_to_matrix"),
+           np_rotvec_to_matrix, lambda r: R.from_rotvec(r).as_matrix(), (3, 3),
+           n1_scipy_10x=True),
+        Op("rotvec_to_quat", lambda n, dt, g: (_rotvecs(n, dt, g),), _e("rotvec_to_quat"),
+           np_rotvec_to_quat, lambda r: R.from_rotvec(r).as_quat(scalar_first=True), (4,),
+           cmp=_same_rotation_q, memory_bound=True),
+        Op("quat_to_rotvec", lambda n, dt, g: (_unit_quats(n, dt, g),), _e("quat_to_rotvec"),
+           np_quat_to_rotvec, lambda q: R.from_quat(q, scalar_first=True).as_rotvec(), (3,)),
+        Op("matrix_to_rotvec", lambda n, dt, g: (_matrices(n, dt, g),), _e("matrix_to_rotvec"),
+           np_matrix_to_rotvec, lambda M: R.from_matrix(M).as_rotvec(), (3,)),
+        Op("axis_angle_to_matrix",
+           lambda n, dt, g: (_unit_axes(n, dt, g), g.uniform(0, np.pi, n).astype(dt)),
+           _e("axis_angle_to_matrix"), np_axis_angle_to_matrix,
+           lambda u, t: R.from_rotvec(u * np.asarray(t)[..., None]).as_matrix(), (3, 3),
+           note="scipy: from_rotvec(unit_axis * angle).as_matrix()"),
+        Op("matrix_to_axis_angle", lambda n, dt, g: (_matrices(n, dt, g),),
+           _e("matrix_to_axis_angle"), np_matrix_to_axis_angle, _sp_axis_angle, None,
+           note="scipy: from_matrix().as_rotvec(), then norm and divide"),
+        Op("quat_multiply", lambda n, dt, g: (_unit_quats(n, dt, g), _unit_quats(n, dt, g)),
+           _e("quat_multiply"), np_quat_multiply, _sp_compose, (4,), cmp=_same_rotation_q,
+           memory_bound=True, n1_scipy_10x=True, sp_prebuilt="compose",
+           note="scipy: (from_quat(p) * from_quat(q)).as_quat()"),
+        Op("quat_rotate", lambda n, dt, g: (_unit_quats(n, dt, g), _rotvecs(n, dt, g)),
+           _e("quat_rotate"), np_quat_rotate,
+           lambda q, v: R.from_quat(q, scalar_first=True).apply(v), (3,),
+           memory_bound=True, n1_scipy_10x=True, sp_prebuilt="apply",
+           note="scipy: from_quat(q).apply(v)"),
+        Op("quat_inverse", lambda n, dt, g: (_unit_quats(n, dt, g),), _e("quat_inverse"),
+           np_quat_inverse,
+           lambda q: R.from_quat(q, scalar_first=True).inv().as_quat(scalar_first=True), (4,),
+           cmp=_same_rotation_q, memory_bound=True, note="scipy: from_quat(q).inv().as_quat()"),
+    ]
+    return ops
+
+
+def _unit_axes(n, dt, g):
+    u = g.normal(size=(n, 3))
+    return (u / np.linalg.norm(u, axis=-1, keepdims=True)).astype(dt)
+
+
+def _sp_axis_angle(M):
+    rv = R.from_matrix(M).as_rotvec()
+    angle = np.linalg.norm(rv, axis=-1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return rv / angle[..., None], angle
+
+
+def _sp_compose(p, q):
+    return (R.from_quat(p, scalar_first=True) * R.from_quat(q, scalar_first=True)).as_quat(
+        scalar_first=True)
+
+
+# ---------------------------------------------------------------------------
+# Timing
+
+
+def timeit(f, repeats, min_time):
+    """Median and min seconds per call of f()."""
+    f()
+    loops, dt = 1, 0.0
+    while True:
+        t0 = time.perf_counter()
+        for _ in range(loops):
+            f()
+        dt = time.perf_counter() - t0
+        if dt >= min_time or loops >= 10**6:
+            break
+        loops = min(10**6, loops * max(2, int(1.3 * min_time / max(dt, 1e-9)) + 1))
+    ts = [dt / loops]
+    for _ in range(repeats - 1):
+        t0 = time.perf_counter()
+        for _ in range(loops):
+            f()
+        ts.append((time.perf_counter() - t0) / loops)
+    return statistics.median(ts), min(ts), loops
+
+
+def _nbytes(arrs):
+    return sum(np.asarray(a).nbytes for a in (arrs if isinstance(arrs, tuple) else (arrs,)))
+
+
+def machine_info():
+    info = {"python": sys.version.split()[0], "numpy": np.__version__,
+            "scipy": scipy.__version__ if scipy else None, "eigrot": eigrot.__version__,
+            "platform": platform.platform(), "cores": os.cpu_count()}
+    try:
+        out = subprocess.run(["lscpu"], capture_output=True, text=True, check=True).stdout
+        for line in out.splitlines():
+            k, _, v = line.partition(":")
+            if k.strip() in ("Model name", "Core(s) per socket", "Socket(s)", "CPU(s)"):
+                info[k.strip()] = v.strip()
+    except Exception:  # noqa: BLE001
+        pass
+    info["env"] = {k: v for k, v in os.environ.items()
+                   if k.startswith(("OPENBLAS_", "OMP_", "MKL_"))}
+    return info
+
+
+def import_time(runs):
+    """Seconds that `import mod` adds after numpy, median over fresh interpreters."""
+    code = ("import time, numpy; t = time.perf_counter(); import {m}; "
+            "print(time.perf_counter() - t)")
+    res = {}
+    for mod in ("eigrot", "scipy.spatial.transform"):
+        ts = []
+        for _ in range(runs):
+            out = subprocess.run([sys.executable, "-c", code.format(m=mod)],
+                                 capture_output=True, text=True)
+            if out.returncode == 0:
+                ts.append(float(out.stdout.strip().splitlines()[-1]))
+        res[mod] = {"median": statistics.median(ts), "min": min(ts)} if ts else None
+    return res
+
+
+def thread_test(n, repeats):
+    """Wall time of two threads converting one batch each, vs one thread one batch."""
+    rng = np.random.default_rng(7)
+    res = {}
+    for name, mk, f in [
+        ("rotvec_to_matrix", lambda: _rotvecs(n, np.float64, rng), eigrot.rotvec_to_matrix),
+        ("matrix_to_quat", lambda: _matrices(n, np.float64, rng), eigrot.matrix_to_quat),
+        ("quat_to_matrix", lambda: _unit_quats(n, np.float64, rng), eigrot.quat_to_matrix),
+    ]:
+        a, b = mk(), mk()
+        oa, ob = f(a), f(b)
+
+        def one():
+            f(a, out=oa)
+
+        def two():
+            t = threading.Thread(target=f, args=(b,), kwargs={"out": ob})
+            t.start()
+            f(a, out=oa)
+            t.join()
+
+        t1 = timeit(one, repeats, 0.0)[0]
+        t2 = timeit(two, repeats, 0.0)[0]
+        res[name] = {"one_thread_s": t1, "two_threads_s": t2, "ratio": t2 / t1}
+    return res
+
+
+# ---------------------------------------------------------------------------
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true", help="3 repeats, N up to 1e5")
+    ap.add_argument("--json", default=str(HERE / "results" / "latest.json"))
+    ap.add_argument("--ops", default="", help="comma-separated operation names (prefixes)")
+    ap.add_argument("--sizes", default="", help="comma-separated N, e.g. 1,1000,1000000")
+    ap.add_argument("--dtypes", default="float64,float32")
+    ap.add_argument("--repeats", type=int, default=0)
+    ap.add_argument("--no-scipy", action="store_true")
+    args = ap.parse_args(argv)
+
+    repeats = args.repeats or (3 if args.quick else 7)
+    min_time = 0.02 if args.quick else 0.05
+    sizes = ([int(float(s)) for s in args.sizes.split(",")] if args.sizes
+             else [1, 1000, 100_000] if args.quick else [1, 1000, 1_000_000])
+    dtypes = [np.dtype(d) for d in args.dtypes.split(",")]
+    use_scipy = R is not None and not args.no_scipy
+    ops = build_ops()
+    if args.ops:
+        pref = args.ops.split(",")
+        ops = [o for o in ops if any(o.name.startswith(p) for p in pref)]
+
+    info = machine_info()
+    print(f"# eigrot {eigrot.__version__} benchmark - {info.get('Model name', '?')}, "
+          f"{info.get('cores')} cores; python {info['python']}, numpy {info['numpy']}, "
+          f"scipy {info['scipy']}")
+    if info["env"]:
+        print(f"# environment: {info['env']} (affects numpy's BLAS only; no timed code uses it)")
+    print(f"# {repeats} repeats, >= {min_time * 1e3:.0f} ms each; median (min); "
+          "N=1: us per call, N>1: ns per rotation")
+    if not HAVE_EULER:
+        print("# NOTE: this eigrot has no euler_to_matrix/matrix_to_euler/opk_to_matrix/"
+              "matrix_to_opk yet: the Euler and omega-phi-kappa rows are skipped.")
+
+    records = []
+    bounds_cache = {}
+
+    def bound(n, nbytes_per, fresh_out=0):
+        key = (n, nbytes_per, fresh_out)
+        if key not in bounds_cache:
+            src = np.ones(n * nbytes_per, np.uint8)
+            dst = np.empty_like(src)
+            if fresh_out:
+                def f():
+                    np.copyto(dst, src)
+                    np.empty(n * fresh_out, np.uint8)[::4096].fill(0)
+            else:
+                def f():
+                    np.copyto(dst, src)
+            bounds_cache[key] = timeit(f, repeats, min_time)
+        return bounds_cache[key]
+
+    gc_was = gc.isenabled()
+    gc.disable()
+    try:
+        for dt in dtypes:
+            for n in sizes:
+                rng = np.random.default_rng(12345)
+                print(f"\n## {dt.name}, N = {n:g}")
+                hdr = (f"{'operation':26s} {'eigrot':>15s} {'eigrot out=':>15s} {'scipy':>15s}"
+                       f" {'numpy':>15s} {'bound':>9s} {'fresh bnd':>9s} {'e/scipy':>8s}"
+                       f" {'e/numpy':>8s} {'e/fresh':>8s} {'out/bnd':>8s}")
+                print(hdr)
+                for op in ops:
+                    if op.need == "euler" and not HAVE_EULER:
+                        continue
+                    a = op.inputs(max(n, 1), dt, rng)
+                    if n == 1:
+                        a = tuple(x[0] for x in a)
+                    with warnings.catch_warnings():
+                        warnings.simplefilter("ignore")
+                        r_e = op.e(*a)
+                        r_n = op.np_f(*a)
+                    tol = 1e-9 if dt == np.float64 else 2e-4
+                    op.cmp(r_e, r_n, tol)  # the numpy version must be right
+                    if isinstance(r_e, tuple) or not isinstance(r_e, np.ndarray):
+                        assert all(np.asarray(x).dtype == dt for x in
+                                   (r_e if isinstance(r_e, tuple) else (r_e,)))
+                    else:
+                        assert r_e.dtype == dt, (op.name, r_e.dtype)
+                    row = {"op": op.name, "dtype": dt.name, "N": n, "note": op.note}
+                    per = 1e6 if n == 1 else 1e9 / n
+                    row["eigrot"] = timeit(lambda: op.e(*a), repeats, min_time)[:2]
+                    out = None
+                    if op.out_shape is not None:
+                        out = np.empty(np.shape(r_e), r_e.dtype)
+                        try:
+                            op.e(*a, out=out)
+                            row["eigrot_out"] = timeit(lambda: op.e(*a, out=out), repeats,
+                                                       min_time)[:2]
+                        except TypeError:
+                            pass
+                    if use_scipy and op.sp is not None:
+                        a64 = tuple(np.asarray(x, np.float64) for x in a)
+                        r_s = op.sp(*a64)
+                        op.cmp(r_e, r_s, 1e-9 if dt == np.float64 else 2e-4)
+                        row["scipy"] = timeit(lambda: op.sp(*a64), repeats, min_time)[:2]
+                        if op.sp_prebuilt:
+                            r1 = R.from_quat(a64[0], scalar_first=True)
+                            if op.sp_prebuilt == "compose":
+                                r2 = R.from_quat(a64[1], scalar_first=True)
+                                row["scipy_prebuilt"] = timeit(lambda: r1 * r2, repeats,
+                                                               min_time)[:2]
+                            else:
+                                v = a64[1]
+                                row["scipy_prebuilt"] = timeit(lambda: r1.apply(v), repeats,
+                                                               min_time)[:2]
+                    row["numpy"] = timeit(lambda: op.np_f(*a), repeats, min_time)[:2]
+                    if n > 1:
+                        per_rot = (_nbytes(a) + _nbytes(r_e)) // n
+                        row["bytes_per_rotation"] = per_rot
+                        half = (per_rot + 1) // 2
+                        row["out_bytes_per_rotation"] = _nbytes(r_e) // n
+                        row["bound"] = bound(n, half)[:2]
+                        row["bound_fresh"] = bound(n, half, _nbytes(r_e) // n)[:2]
+                    for k in ("eigrot", "eigrot_out", "scipy", "scipy_prebuilt", "numpy",
+                              "bound", "bound_fresh"):
+                        if k in row:
+                            row[k] = {"median": row[k][0] * per, "min": row[k][1] * per}
+                    records.append(row)
+                    _print_row(row)
+                    if "scipy_prebuilt" in row:
+                        _print_row({"op": f"  {op.name} (prebuilt)", "eigrot": row["eigrot"],
+                                    "eigrot_out": row.get("eigrot_out"),
+                                    "scipy": row["scipy_prebuilt"]})
+    finally:
+        if gc_was:
+            gc.enable()
+
+    print("\n## import time after numpy (fresh interpreters, median of 7)")
+    imp = import_time(3 if args.quick else 7)
+    for k, v in imp.items():
+        if v:
+            print(f"  import {k:26s} {v['median'] * 1e3:8.1f} ms (min {v['min'] * 1e3:.1f})")
+
+    n_thr = 200_000 if args.quick else 2_000_000
+    print(f"\n## two threads, one batch of {n_thr:g} each, vs one thread one batch (out=)")
+    thr = thread_test(n_thr, repeats)
+    for k, v in thr.items():
+        print(f"  {k:22s} one {v['one_thread_s'] * 1e3:7.1f} ms, two {v['two_threads_s'] * 1e3:7.1f}"
+              f" ms: ratio {v['ratio']:.2f} (2.0 = serialised, 1.0 = perfect)")
+
+    targets = check_targets(records, imp, thr)
+    print("\n## targets (float64; issue #4)")
+    for t in targets:
+        print(f"  [{'met' if t['met'] else 'NOT MET'}] {t['what']}: {t['detail']}")
+
+    result = {"machine": info, "repeats": repeats, "min_time_s": min_time, "sizes": sizes,
+              "have_euler": HAVE_EULER, "units": "N=1: microseconds per call; N>1: "
+              "nanoseconds per rotation", "records": records, "import_time_s": imp,
+              "threads": thr, "targets": targets,
+              "date": time.strftime("%Y-%m-%d %H:%M:%S %z")}
+    if args.json:
+        p = Path(args.json)
+        p.parent.mkdir(parents=True, exist_ok=True)
+        p.write_text(json.dumps(result, indent=1))
+        print(f"\nwrote {p}")
+    return result
+
+
+def _fmt(v, n1):
+    if not v:
+        return f"{'-':>15s}"
+    m, lo = v["median"], v["min"]
+    if n1:
+        return f"{m:7.2f} ({lo:5.2f})"
+    return f"{m:7.1f} ({lo:5.1f})" if m < 1000 else f"{m:7.0f} ({lo:5.0f})"
+
+
+def _ratio(a, b):
+    return f"{a['median'] / b['median']:8.3f}" if a and b else f"{'-':>8s}"
+
+
+def _print_row(row):
+    n1 = row.get("N", 2) == 1
+    b = row.get("bound")
+    bf = row.get("bound_fresh")
+    print(f"{row['op']:26s} {_fmt(row.get('eigrot'), n1)} {_fmt(row.get('eigrot_out'), n1)} "
+          f"{_fmt(row.get('scipy'), n1)} {_fmt(row.get('numpy'), n1)} "
+          f"{(b['median'] if b else float('nan')):9.1f} {(bf['median'] if bf else float('nan')):9.1f}"
+          f" {_ratio(row.get('eigrot'), row.get('scipy'))} {_ratio(row.get('eigrot'), row.get('numpy'))}"
+          f" {_ratio(row.get('eigrot'), bf)} {_ratio(row.get('eigrot_out'), b)}")
+
+
+def check_targets(records, imp, thr):
+    t = []
+    f64 = [r for r in records if r["dtype"] == "float64"]
+    one = [r for r in f64 if r["N"] == 1]
+    if one:
+        worst = max(one, key=lambda r: r["eigrot"]["median"])
+        t.append({"what": "N=1: every function <= 1 us per call (median)",
+                  "met": worst["eigrot"]["median"] <= 1.0,
+                  "detail": f"slowest {worst['op']} {worst['eigrot']['median']:.2f} us"})
+        ops10 = {o.name: o for o in build_ops() if o.n1_scipy_10x}
+        for r in one:
+            if r["op"] in ops10 and "scipy" in r:
+                ratio = r["scipy"]["median"] / r["eigrot"]["median"]
+                t.append({"what": f"N=1: {r['op']} >= 10x faster than scipy", "met": ratio >= 10,
+                          "detail": f"{ratio:.1f}x ({r['eigrot']['median']:.2f} vs "
+                                    f"{r['scipy']['median']:.2f} us)"})
+    big_n = max((r["N"] for r in f64), default=0)
+    big = [r for r in f64 if r["N"] == big_n and big_n > 1]
+    mb = {o.name for o in build_ops() if o.memory_bound}
+    for r in big:
+        e = r["eigrot"]["median"]
+        others = [r[k]["median"] for k in ("scipy", "numpy") if k in r]
+        need = 20 if r["op"].startswith(("euler_to_matrix", "opk_to_matrix")) else 5
+        best = min(others)
+        fb = r["bound_fresh"]["median"]
+        ok = e * need <= best or (best / need < fb and e <= 1.5 * fb)
+        sp = f"scipy/e {r['scipy']['median'] / e:.1f}x, " if "scipy" in r else ""
+        t.append({"what": f"N={big_n:g}: {r['op']} >= {need}x faster than scipy and numpy "
+                          "(or <= 1.5x fresh bound)", "met": ok,
+                  "detail": f"{sp}numpy/e {r['numpy']['median'] / e:.1f}x, "
+                            f"e/fresh bound {e / fb:.2f}"})
+        if r["op"] in mb:
+            t.append({"what": f"N={big_n:g}: {r['op']} <= 1.5x fresh bound (no out=)",
+                      "met": e <= 1.5 * fb, "detail": f"{e:.1f} vs {fb:.1f} ns: {e / fb:.2f}x"})
+            if "eigrot_out" in r:
+                eo, b = r["eigrot_out"]["median"], r["bound"]["median"]
+                t.append({"what": f"N={big_n:g}: {r['op']} out= <= 1.5x copy bound",
+                          "met": eo <= 1.5 * b, "detail": f"{eo:.1f} vs {b:.1f} ns: {eo / b:.2f}x"})
+            r32 = [x for x in records if x["dtype"] == "float32" and x["N"] == big_n
+                   and x["op"] == r["op"]]
+            if r32:
+                for k in ("eigrot", "eigrot_out"):
+                    if k in r and k in r32[0]:
+                        s = r[k]["median"] / r32[0][k]["median"]
+                        t.append({"what": f"N={big_n:g}: {r['op']}{' out=' if k != 'eigrot' else ''}"
+                                          " float32 >= 1.5x faster than float64",
+                                  "met": s >= 1.5, "detail": f"{s:.2f}x"})
+    if imp.get("eigrot"):
+        ms = imp["eigrot"]["median"] * 1e3
+        t.append({"what": "import eigrot <= 20 ms after numpy", "met": ms <= 20,
+                  "detail": f"{ms:.1f} ms"})
+    for k, v in thr.items():
+        t.append({"what": f"two threads ({k}) clearly < 2x one thread", "met": v["ratio"] < 1.6,
+                  "detail": f"{v['ratio']:.2f}x"})
+    return t
+
+
+if __name__ == "__main__":
+    main()
