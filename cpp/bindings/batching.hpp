@@ -96,7 +96,7 @@ class SmallShape {
     for (int k = 0; k < n_; ++k) d_[k] = o.d_[k];
   }
   int n_ = 0;
-  py::ssize_t d_[Cap];  // only the first n_ are set
+  py::ssize_t d_[static_cast<std::size_t>(Cap)];  // only the first n_ are set
 };
 
 /// A py::array that holds nothing. (pybind11's default constructor
