@@ -13,8 +13,8 @@
 // a matrix that is no rotation) get NaN and are counted in the returned
 // BatchStatus, with the first index, for the caller to report.
 //
-// Speed. The hot kernels (quat_to_matrix, quat_rotate, and the rotation test
-// of the matrix_to_* kernels) work on blocks of kBlock elements: load the block
+// Speed. The hot kernels (quat_to_matrix and quat_rotate in float, and the
+// rotation test of the matrix_to_* kernels) work on blocks of kBlock elements: load the block
 // into structure-of-arrays locals, run a branch-free loop over it that the
 // compiler vectorises (the AoS layouts, 4 in and 9 out per element, defeat
 // loop vectorisation otherwise), store it back, and only then deal with the
@@ -25,6 +25,7 @@
 #pragma once
 
 #include <algorithm>
+#include <type_traits>
 
 #include "axis_angle.hpp"
 #include "matrix.hpp"
@@ -203,10 +204,30 @@ void quat_dot(const T* p, index_t p_step, const T* q, index_t q_step, T* out,
     out[i] = eigrot::quat_dot(load_quat(p + i * p_step), load_quat(q + i * q_step));
 }
 
+namespace detail {
+/// Element by element (the double version: with two doubles per SSE2
+/// register, Eigen's SLP-vectorised per-element code is as fast at N = 1e6
+/// as the blocked loop, whose scalar transposes then cost more than they save).
+template <class T>
+BatchStatus quat_rotate_each(const T* q, index_t q_step, const T* v, index_t v_step, T* out,
+                             index_t n) noexcept {
+  BatchStatus st;
+  for (index_t i = 0; i < n; ++i) {
+    const Quat<T> a = load_quat(q + i * q_step);
+    if (quat_squared_norm(a) == T(0)) {
+      st.flag(i);
+      store_nan(out + 3 * i, 3);
+      continue;
+    }
+    store_vec(eigrot::quat_rotate(a, load_vec(v + i * v_step)), out + 3 * i);
+  }
+  return st;
+}
+
 /// Blocked (see the file comment); per element exactly eigrot::quat_rotate.
 template <class T>
-BatchStatus quat_rotate(const T* q, index_t q_step, const T* v, index_t v_step, T* out,
-                        index_t n) noexcept {
+BatchStatus quat_rotate_blocked(const T* q, index_t q_step, const T* v, index_t v_step, T* out,
+                                index_t n) noexcept {
   BatchStatus st;
   constexpr index_t B = detail::kBlock;
   for (index_t i0 = 0; i0 < n; i0 += B) {
@@ -242,11 +263,23 @@ BatchStatus quat_rotate(const T* q, index_t q_step, const T* v, index_t v_step, 
       for (index_t j = 0; j < cnt; ++j)
         if (nz[j] != T(0)) {
           st.flag(i0 + j);
-          detail::store_nan(out + 3 * (i0 + j), 3);
+          store_nan(out + 3 * (i0 + j), 3);
         }
     }
   }
   return st;
+}
+}  // namespace detail
+
+/// v' = q v q^-1 for each element; zero q are reported (NaN out).
+/// float: blocked and vectorised 4-wide; double: element by element (faster there).
+template <class T>
+BatchStatus quat_rotate(const T* q, index_t q_step, const T* v, index_t v_step, T* out,
+                        index_t n) noexcept {
+  if constexpr (std::is_same<T, float>::value)
+    return detail::quat_rotate_blocked(q, q_step, v, v_step, out, n);
+  else
+    return detail::quat_rotate_each(q, q_step, v, v_step, out, n);
 }
 
 template <class T>
@@ -262,9 +295,26 @@ void xyzw_to_wxyz(const T* q, T* out, index_t n) noexcept {
 // --------------------------------------------------------------------------
 // Quaternion <-> matrix
 
+namespace detail {
+/// Element by element (used for double, see quat_rotate_each).
+template <class T>
+BatchStatus quat_to_matrix_each(const T* q, T* out, index_t n) noexcept {
+  BatchStatus st;
+  for (index_t i = 0; i < n; ++i) {
+    const Quat<T> a = load_quat(q + 4 * i);
+    if (quat_squared_norm(a) == T(0)) {
+      st.flag(i);
+      store_nan(out + 9 * i, 9);
+      continue;
+    }
+    store_mat(eigrot::quat_to_matrix(a), out + 9 * i);
+  }
+  return st;
+}
+
 /// Blocked (see the file comment); per element exactly eigrot::quat_to_matrix.
 template <class T>
-BatchStatus quat_to_matrix(const T* q, T* out, index_t n) noexcept {
+BatchStatus quat_to_matrix_blocked(const T* q, T* out, index_t n) noexcept {
   BatchStatus st;
   constexpr index_t B = detail::kBlock;
   for (index_t i0 = 0; i0 < n; i0 += B) {
@@ -299,11 +349,22 @@ BatchStatus quat_to_matrix(const T* q, T* out, index_t n) noexcept {
       for (index_t j = 0; j < cnt; ++j)
         if (nz[j] != T(0)) {
           st.flag(i0 + j);
-          detail::store_nan(out + 9 * (i0 + j), 9);
+          store_nan(out + 9 * (i0 + j), 9);
         }
     }
   }
   return st;
+}
+}  // namespace detail
+
+/// Rotation matrix of each quaternion; zero q are reported (NaN out).
+/// float: blocked and vectorised 4-wide; double: element by element (faster there).
+template <class T>
+BatchStatus quat_to_matrix(const T* q, T* out, index_t n) noexcept {
+  if constexpr (std::is_same<T, float>::value)
+    return detail::quat_to_matrix_blocked(q, out, n);
+  else
+    return detail::quat_to_matrix_each(q, out, n);
 }
 
 /// `check`: count (and set to NaN) matrices that are clearly no rotation
