@@ -30,7 +30,10 @@ What is timed (every row is the whole user-visible operation, arrays in and out)
   size, hence the same malloc/mmap path and huge-page behaviour).
 
 Each timing is repeated (7 times, 3 with --quick) after a warm-up call; every
-repeat runs enough calls to last >= 50 ms (20 ms with --quick). Reported: the
+repeat runs enough calls to last >= 50 ms (20 ms with --quick). The candidates
+of one row (eigrot, eigrot out=, scipy, numpy, the bounds) are timed
+round-robin, one repeat of each per round, so that load from other processes
+falls on all of them alike. Reported: the
 median and the minimum time per call (N = 1, in microseconds) or per rotation
 (N > 1, in nanoseconds). Ratios are of medians. Results go to
 benchmarks/results/latest.json unless --json says otherwise.
@@ -324,10 +327,6 @@ def _rotvecs(n, dt, rng):
     return (rng.normal(size=(n, 3)) * 1.2).astype(dt)
 
 
-def _sq(x):  # scipy wants (N, k); eigrot and numpy take any batch shape
-    return x
-
-
 def _as_matrix_from_quat(q):
     return R.from_quat(q, scalar_first=True).as_matrix()
 
@@ -479,6 +478,33 @@ def timeit(f, repeats, min_time):
     return statistics.median(ts), min(ts), loops
 
 
+def timeit_many(fs, repeats, min_time):
+    """Like timeit for several callables, interleaved: each repeat round times
+    every callable once, so load from other processes hits all of them alike."""
+    loops = {}
+    for k, f in fs.items():
+        f()
+        n = 1
+        while True:
+            t0 = time.perf_counter()
+            for _ in range(n):
+                f()
+            dt = time.perf_counter() - t0
+            if dt >= min_time or n >= 10**6:
+                break
+            n = min(10**6, n * max(2, int(1.3 * min_time / max(dt, 1e-9)) + 1))
+        loops[k] = n
+    ts = {k: [] for k in fs}
+    for _ in range(repeats):
+        for k, f in fs.items():
+            n = loops[k]
+            t0 = time.perf_counter()
+            for _ in range(n):
+                f()
+            ts[k].append((time.perf_counter() - t0) / n)
+    return {k: (statistics.median(v), min(v)) for k, v in ts.items()}
+
+
 def _nbytes(arrs):
     return sum(np.asarray(a).nbytes for a in (arrs if isinstance(arrs, tuple) else (arrs,)))
 
@@ -518,9 +544,17 @@ def import_time(runs):
 
 def thread_test(n, repeats):
     """Wall time of two threads converting one batch each, vs one thread one batch."""
+    import hashlib
+
     rng = np.random.default_rng(7)
     res = {}
+    blob = b"x" * (n * 8)
+
+    def sha(x, out=None):  # control: hashlib releases the GIL for big buffers
+        hashlib.sha256(x).digest()
+
     for name, mk, f in [
+        ("control: hashlib.sha256", lambda: blob, sha),
         ("rotvec_to_matrix", lambda: _rotvecs(n, np.float64, rng), eigrot.rotvec_to_matrix),
         ("matrix_to_quat", lambda: _matrices(n, np.float64, rng), eigrot.matrix_to_quat),
         ("quat_to_matrix", lambda: _unit_quats(n, np.float64, rng), eigrot.quat_to_matrix),
@@ -538,8 +572,11 @@ def thread_test(n, repeats):
             t.join()
 
         t1 = timeit(one, repeats, 0.0)[0]
+        c0, w0 = time.process_time(), time.perf_counter()
         t2 = timeit(two, repeats, 0.0)[0]
-        res[name] = {"one_thread_s": t1, "two_threads_s": t2, "ratio": t2 / t1}
+        cpu_per_wall = (time.process_time() - c0) / (time.perf_counter() - w0)
+        res[name] = {"one_thread_s": t1, "two_threads_s": t2, "ratio": t2 / t1,
+                     "cpu_per_wall_two": cpu_per_wall}
     return res
 
 
@@ -555,7 +592,10 @@ def main(argv=None):
     ap.add_argument("--dtypes", default="float64,float32")
     ap.add_argument("--repeats", type=int, default=0)
     ap.add_argument("--no-scipy", action="store_true")
+    ap.add_argument("--markdown", metavar="JSON", help="print README tables from a results file")
     args = ap.parse_args(argv)
+    if args.markdown:
+        return markdown(json.loads(Path(args.markdown).read_text()))
 
     repeats = args.repeats or (3 if args.quick else 7)
     min_time = 0.02 if args.quick else 0.05
@@ -581,22 +621,14 @@ def main(argv=None):
               "matrix_to_opk yet: the Euler and omega-phi-kappa rows are skipped.")
 
     records = []
-    bounds_cache = {}
 
-    def bound(n, nbytes_per, fresh_out=0):
-        key = (n, nbytes_per, fresh_out)
-        if key not in bounds_cache:
-            src = np.ones(n * nbytes_per, np.uint8)
-            dst = np.empty_like(src)
-            if fresh_out:
-                def f():
-                    np.copyto(dst, src)
-                    np.empty(n * fresh_out, np.uint8)[::4096].fill(0)
-            else:
-                def f():
-                    np.copyto(dst, src)
-            bounds_cache[key] = timeit(f, repeats, min_time)
-        return bounds_cache[key]
+    # Warm up (CPU frequency, lazy imports, first-call caches) before the first row.
+    t_end = time.perf_counter() + 0.5
+    q0 = np.array([1.0, 0.0, 0.0, 0.0])
+    while time.perf_counter() < t_end:
+        eigrot.quat_to_matrix(q0)
+        if R is not None:
+            R.from_quat(q0, scalar_first=True).as_matrix()
 
     gc_was = gc.isenabled()
     gc.disable()
@@ -628,39 +660,47 @@ def main(argv=None):
                         assert r_e.dtype == dt, (op.name, r_e.dtype)
                     row = {"op": op.name, "dtype": dt.name, "N": n, "note": op.note}
                     per = 1e6 if n == 1 else 1e9 / n
-                    row["eigrot"] = timeit(lambda: op.e(*a), repeats, min_time)[:2]
+                    fs = {"eigrot": lambda: op.e(*a)}
                     out = None
                     if op.out_shape is not None:
                         out = np.empty(np.shape(r_e), r_e.dtype)
                         try:
                             op.e(*a, out=out)
-                            row["eigrot_out"] = timeit(lambda: op.e(*a, out=out), repeats,
-                                                       min_time)[:2]
+                            fs["eigrot_out"] = lambda: op.e(*a, out=out)
                         except TypeError:
                             pass
                     if use_scipy and op.sp is not None:
                         a64 = tuple(np.asarray(x, np.float64) for x in a)
                         r_s = op.sp(*a64)
                         op.cmp(r_e, r_s, 1e-9 if dt == np.float64 else 2e-4)
-                        row["scipy"] = timeit(lambda: op.sp(*a64), repeats, min_time)[:2]
+                        fs["scipy"] = lambda: op.sp(*a64)
                         if op.sp_prebuilt:
                             r1 = R.from_quat(a64[0], scalar_first=True)
                             if op.sp_prebuilt == "compose":
                                 r2 = R.from_quat(a64[1], scalar_first=True)
-                                row["scipy_prebuilt"] = timeit(lambda: r1 * r2, repeats,
-                                                               min_time)[:2]
+                                fs["scipy_prebuilt"] = lambda: r1 * r2
                             else:
-                                v = a64[1]
-                                row["scipy_prebuilt"] = timeit(lambda: r1.apply(v), repeats,
-                                                               min_time)[:2]
-                    row["numpy"] = timeit(lambda: op.np_f(*a), repeats, min_time)[:2]
+                                fs["scipy_prebuilt"] = lambda: r1.apply(a64[1])
+                    fs["numpy"] = lambda: op.np_f(*a)
                     if n > 1:
                         per_rot = (_nbytes(a) + _nbytes(r_e)) // n
+                        out_per = _nbytes(r_e) // n
                         row["bytes_per_rotation"] = per_rot
+                        row["out_bytes_per_rotation"] = out_per
                         half = (per_rot + 1) // 2
-                        row["out_bytes_per_rotation"] = _nbytes(r_e) // n
-                        row["bound"] = bound(n, half)[:2]
-                        row["bound_fresh"] = bound(n, half, _nbytes(r_e) // n)[:2]
+                        src = np.ones(n * half, np.uint8)
+                        dst = np.empty_like(src)
+
+                        def copy_existing(src=src, dst=dst):
+                            np.copyto(dst, src)
+
+                        def copy_fresh(src=src, dst=dst, nb=n * out_per):
+                            np.copyto(dst, src)
+                            np.empty(nb, np.uint8)[::4096].fill(0)
+
+                        fs["bound"] = copy_existing
+                        fs["bound_fresh"] = copy_fresh
+                    row.update(timeit_many(fs, repeats, min_time))
                     for k in ("eigrot", "eigrot_out", "scipy", "scipy_prebuilt", "numpy",
                               "bound", "bound_fresh"):
                         if k in row:
@@ -685,8 +725,11 @@ def main(argv=None):
     print(f"\n## two threads, one batch of {n_thr:g} each, vs one thread one batch (out=)")
     thr = thread_test(n_thr, repeats)
     for k, v in thr.items():
-        print(f"  {k:22s} one {v['one_thread_s'] * 1e3:7.1f} ms, two {v['two_threads_s'] * 1e3:7.1f}"
-              f" ms: ratio {v['ratio']:.2f} (2.0 = serialised, 1.0 = perfect)")
+        print(f"  {k:24s} one {v['one_thread_s'] * 1e3:7.1f} ms, two {v['two_threads_s'] * 1e3:7.1f}"
+              f" ms: ratio {v['ratio']:.2f} (2.0 = serialised, 1.0 = perfect); "
+              f"CPU/wall with two {v['cpu_per_wall_two']:.2f}")
+    print("  (if the hashlib control, which releases the GIL, is also near 2.0 and CPU/wall"
+          " stays near 1, the machine gave this process only one core: rerun when idle)")
 
     targets = check_targets(records, imp, thr)
     print("\n## targets (float64; issue #4)")
@@ -781,10 +824,53 @@ def check_targets(records, imp, thr):
         ms = imp["eigrot"]["median"] * 1e3
         t.append({"what": "import eigrot <= 20 ms after numpy", "met": ms <= 20,
                   "detail": f"{ms:.1f} ms"})
+    ctl = thr.get("control: hashlib.sha256", {}).get("ratio", 0)
     for k, v in thr.items():
+        if k.startswith("control"):
+            continue
+        note = (f" (control hashlib {ctl:.2f}x: only one core free, inconclusive)"
+                if ctl >= 1.6 else "")
         t.append({"what": f"two threads ({k}) clearly < 2x one thread", "met": v["ratio"] < 1.6,
-                  "detail": f"{v['ratio']:.2f}x"})
+                  "detail": f"{v['ratio']:.2f}x{note}"})
     return t
+
+
+def markdown(res):
+    """The headline tables of benchmarks/README.md from a results file."""
+    recs = res["records"]
+
+    def get(r, k):
+        return r[k]["median"] if k in r else None
+
+    def f(v, nd=2):
+        if v is None:
+            return "-"
+        return f"{v:.{nd}f}" if v < 100 else f"{v:.0f}"
+
+    one = [r for r in recs if r["dtype"] == "float64" and r["N"] == 1]
+    print("float64, N = 1 (us per call, median):\n")
+    print("| operation | eigrot | eigrot out= | scipy | scipy prebuilt | numpy | scipy / eigrot |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
+    for r in one:
+        e, s = get(r, "eigrot"), get(r, "scipy")
+        print(f"| {r['op']} | {f(e)} | {f(get(r, 'eigrot_out'))} | {f(s, 1)} | "
+              f"{f(get(r, 'scipy_prebuilt'), 1)} | {f(get(r, 'numpy'), 1)} | "
+              f"{f(s / e, 0) if s else '-'}x |")
+    big = max(r["N"] for r in recs)
+    for dt in ("float64", "float32"):
+        rows = [r for r in recs if r["dtype"] == dt and r["N"] == big]
+        if not rows:
+            continue
+        print(f"\n{dt}, N = {big:g} (ns per rotation, median):\n")
+        print("| operation | eigrot | eigrot out= | scipy | numpy | bound | fresh bound |"
+              " eigrot / fresh bound | out= / bound |")
+        print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
+        for r in rows:
+            e, eo, b, bf = (get(r, k) for k in ("eigrot", "eigrot_out", "bound", "bound_fresh"))
+            print(f"| {r['op']} | {f(e, 1)} | {f(eo, 1)} | {f(get(r, 'scipy'), 0)} | "
+                  f"{f(get(r, 'numpy'), 1)} | {f(b, 1)} | {f(bf, 1)} | {f(e / bf)} | "
+                  f"{f(eo / b) if eo else '-'} |")
+    return res
 
 
 if __name__ == "__main__":
