@@ -4,7 +4,7 @@
 #   1. the extension built with -fsanitize=address,undefined into build/asan,
 #      installed into its own venv (build/asan-venv, or $ASAN_VENV);
 #   2. the Python suite (tests/, leak tests excluded: ASan's allocator makes RSS
-#      meaningless) and a short hypothesis-driven fuzz run of the bindings,
+#      meaningless; the wheel/CMake/consumer builds too: they run no extension code) and a short hypothesis-driven fuzz run of the bindings,
 #      with libasan preloaded into the uninstrumented interpreter;
 #   3. the C++ unit tests (ctest) under the same flags, if tests/cpp exists.
 # Python leaks by design at exit, so detect_leaks=0; any UB report is fatal.
@@ -65,7 +65,9 @@ fi
 cd "$ROOT/build"
 LD_PRELOAD="$PRELOAD" "$PY" -m pytest "$ROOT/tests" -q -p no:cacheprovider \
   --rootdir="$ROOT" -c "$ROOT/pyproject.toml" \
-  -o addopts="" -rfE --ignore="$ROOT/tests/robust/test_robust_leaks.py" -x
+  -o addopts="" -rfE --ignore="$ROOT/tests/robust/test_robust_leaks.py" \
+  --ignore="$ROOT/tests/test_wheel_contents.py" --ignore="$ROOT/tests/test_cmake_install.py" \
+  --ignore="$ROOT/tests/test_cpp_consumer.py" -x
 t2=$(date +%s)
 echo "sanitize.sh: Python suite clean under ASan/UBSan in $((t2 - t1)) s"
 LD_PRELOAD="$PRELOAD" "$PY" "$ROOT/tests/robust/fuzz_bindings.py" --hypothesis "${FUZZ_SECONDS:-30}"
