@@ -4,7 +4,8 @@
 #   1. the extension built with -fsanitize=address,undefined into build/asan,
 #      installed into its own venv (build/asan-venv, or $ASAN_VENV);
 #   2. the Python suite (tests/, leak tests excluded: ASan's allocator makes RSS
-#      meaningless; the wheel/CMake/consumer builds too: they run no extension code) and a short hypothesis-driven fuzz run of the bindings,
+#      meaningless; the wheel, CMake and consumer builds too: they run no
+#      extension code) and a short hypothesis-driven fuzz run of the bindings,
 #      with libasan preloaded into the uninstrumented interpreter;
 #   3. the C++ unit tests (ctest) under the same flags, if tests/cpp exists.
 # Python leaks by design at exit, so detect_leaks=0; any UB report is fatal.
