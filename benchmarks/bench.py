@@ -57,13 +57,12 @@ import time
 import warnings
 from pathlib import Path
 
+import eigrot
 import numpy as np
 
-import eigrot
-
 try:
-    from scipy.spatial.transform import Rotation as R
     import scipy
+    from scipy.spatial.transform import Rotation as R
 except ImportError:  # pragma: no cover
     R = None
     scipy = None

@@ -3,9 +3,8 @@
 Run:  python examples/quickstart.py
 """
 
-import numpy as np
-
 import eigrot
+import numpy as np
 
 np.set_printoptions(precision=6, suppress=True)
 

@@ -11,12 +11,11 @@ from __future__ import annotations
 
 import math
 
+import eigrot
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
-
-import eigrot
 import reference as ref
+from scipy.spatial.transform import Rotation
 
 TOL = 1e-15
 ANGLE_TOL = 2e-15  # absolute, for angles / rotation vectors of size up to pi

@@ -3,9 +3,8 @@
 import subprocess
 import sys
 
-import numpy as np
-
 import eigrot
+import numpy as np
 
 
 def test_broadcast_copy_then_clean_exit():

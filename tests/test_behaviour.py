@@ -13,10 +13,9 @@ import sys
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
+import eigrot
 import numpy as np
 import pytest
-
-import eigrot
 import reference as ref
 
 #: per-rotation (trailing) shape of each kind of argument

@@ -11,14 +11,13 @@ from __future__ import annotations
 
 import math
 
+import eigrot
 import numpy as np
 import pytest
+import reference as ref
 from hypothesis import assume, given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
-
-import eigrot
-import reference as ref
 
 TOL = 1e-15
 PI = math.pi

@@ -18,9 +18,8 @@ import math
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
-
 import reference as ref
+from scipy.spatial.transform import Rotation
 
 TOL = 1e-15
 EPS = np.finfo(np.float64).eps  # 2.22e-16
@@ -376,7 +375,7 @@ def test_opk_remaining_entries_longdouble(rng):
     for omega, phi, kappa in _opk_sets(rng):
         m = ref.opk_to_matrix([omega, phi, kappa])
         w, p, k = L(omega), L(phi), L(kappa)
-        sw, cw, sp, cp, sk, ck = np.sin(w), np.cos(w), np.sin(p), np.cos(p), np.sin(k), np.cos(k)
+        sw, cw, sp, sk, ck = np.sin(w), np.cos(w), np.sin(p), np.sin(k), np.cos(k)
         expected = {
             (0, 1): sw * sp * ck + cw * sk,
             (0, 2): -cw * sp * ck + sw * sk,

@@ -18,12 +18,12 @@ from __future__ import annotations
 from . import _core
 from ._axis_angle import *  # noqa: F403
 from ._axis_angle import __all__ as _aa_all
-from ._errors import GimbalLockError, GimbalLockWarning
+from ._errors import GimbalLockError, GimbalLockWarning  # noqa: F401
 from ._euler import *  # noqa: F403
 from ._euler import __all__ as _e_all
 from ._matrix import *  # noqa: F403
 from ._matrix import __all__ as _m_all
-from ._paths import get_cmake_dir, get_include
+from ._paths import get_cmake_dir, get_include  # noqa: F401
 from ._quaternion import *  # noqa: F403
 from ._quaternion import __all__ as _q_all
 

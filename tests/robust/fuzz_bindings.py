@@ -158,7 +158,6 @@ def main():
     if len(sys.argv) >= 2 and sys.argv[1] == "--hypothesis":
         return hypothesis_main(float(sys.argv[2]) if len(sys.argv) > 2 else 60)
     import atheris
-
     import numpy  # noqa: F401  (imported before: not instrumented)
 
     with atheris.instrument_imports():

@@ -19,9 +19,8 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
-import numpy as np
-
 import eigrot
+import numpy as np
 
 # ---------------------------------------------------------------------------
 # Straightforward numpy implementations (float64, vectorised over the batch).

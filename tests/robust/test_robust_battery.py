@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 
+import eigrot
 import numpy as np
 import pytest
 from specs import (
@@ -22,8 +23,6 @@ from specs import (
     param,
     result_dtype,
 )
-
-import eigrot
 
 RNG_SEED = 20240601
 

@@ -7,6 +7,7 @@ import subprocess
 import sys
 import textwrap
 
+import eigrot
 import numpy as np
 import pytest
 from specs import (
@@ -18,8 +19,6 @@ from specs import (
     q_to_m,
     random_rotations,
 )
-
-import eigrot
 
 
 @pytest.fixture
