@@ -63,18 +63,35 @@ inline constexpr T sq_high = std::is_same_v<T, float> ? T(0x1p60f) : T(0x1p500);
 /// the squared norm `n2` of v is outside [sq_low, sq_high] and v is finite
 /// and non-zero; 0 otherwise. Scaling by a power of two is exact, and leaves
 /// a quaternion's rotation and an axis' direction unchanged.
+#if defined(__GNUC__)
+#define EIGROT_COLD __attribute__((cold, noinline))
+#else
+#define EIGROT_COLD
+#endif
+
+/// The rare part of scale_exponent, out of line so that the common path of
+/// every kernel stays a compare and a branch (inlined, it cost the memory-bound
+/// kernels a factor of several: quat_inverse 3 -> 24 ns per element).
 template <class V>
-inline int scale_exponent(const V& v, typename V::Scalar n2) noexcept {
+EIGROT_COLD int scale_exponent_slow(const V& v) noexcept {
   using T = typename V::Scalar;
-  if (n2 >= sq_low<T> && n2 <= sq_high<T>) return 0;  // the common case
   const T m = v.cwiseAbs().maxCoeff();
   if (!(m > T(0)) || !(m <= std::numeric_limits<T>::max())) return 0;  // 0, inf, NaN
   return std::ilogb(m);
 }
 template <class V>
+inline int scale_exponent(const V& v, typename V::Scalar n2) noexcept {
+  using T = typename V::Scalar;
+  if (n2 >= sq_low<T> && n2 <= sq_high<T>) return 0;  // the common case
+  return scale_exponent_slow(v);
+}
+template <class V>
+EIGROT_COLD void scale_by_slow(V& v, int e) noexcept {
+  for (Eigen::Index k = 0; k < v.size(); ++k) v[k] = std::scalbn(v[k], e);
+}
+template <class V>
 inline void scale_by(V& v, int e) noexcept {
-  if (e != 0)
-    for (Eigen::Index k = 0; k < v.size(); ++k) v[k] = std::scalbn(v[k], e);
+  if (e != 0) scale_by_slow(v, e);
 }
 
 /// The quaternion at p times 2^-e, e = scale_exponent (so any finite non-zero
