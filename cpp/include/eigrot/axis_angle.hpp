@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "quaternion.hpp"
+#include "sincos.hpp"
 
 namespace eigrot {
 
@@ -30,6 +31,41 @@ inline T safe_norm(const Vec3<T>& r) noexcept {
   const Vec3<T> s(std::scalbn(r[0], -e), std::scalbn(r[1], -e), std::scalbn(r[2], -e));
   return std::scalbn(s.norm(), e);
 }
+
+// The closed forms of the conversions below from c = cos(theta/2) and
+// s = sin(theta/2) (theta/2 computed as 0.5 * theta), shared by the
+// single-rotation functions and the batch kernels, which compute the sincos
+// of a whole block at once (eigrot/sincos.hpp).
+
+/// axis_angle_to_matrix(axis, theta). Precondition: axis != 0.
+template <class T>
+inline Mat3<T> axis_angle_to_matrix_cs(const Vec3<T>& axis, T c, T s) noexcept {
+  const Vec3<T> u = axis / axis.norm();
+  return quat_to_matrix(Quat<T>(c, s * u[0], s * u[1], s * u[2]));
+}
+/// axis_angle_to_quat(axis, theta). Precondition: axis != 0.
+template <class T>
+inline Quat<T> axis_angle_to_quat_cs(const Vec3<T>& axis, T c, T s) noexcept {
+  const Vec3<T> u = axis / axis.norm();
+  return quat_canonical(Quat<T>(c, s * u[0], s * u[1], s * u[2]));
+}
+/// The quaternion (c, (s / theta) r) of rotvec_to_quat / _matrix, theta = |r|
+/// (safe_norm); at theta = 0 the factor is its limit 1/2. Not canonicalised.
+template <class T>
+inline Quat<T> rotvec_quat_cs(const Vec3<T>& r, T theta, T c, T s) noexcept {
+  const T f = theta > T(0) ? s / theta : T(0.5);
+  return Quat<T>(c, f * r[0], f * r[1], f * r[2]);
+}
+/// rotvec_to_quat(r), theta = safe_norm(r).
+template <class T>
+inline Quat<T> rotvec_to_quat_cs(const Vec3<T>& r, T theta, T c, T s) noexcept {
+  return quat_canonical(rotvec_quat_cs(r, theta, c, s));
+}
+/// rotvec_to_matrix(r), theta = safe_norm(r).
+template <class T>
+inline Mat3<T> rotvec_to_matrix_cs(const Vec3<T>& r, T theta, T c, T s) noexcept {
+  return quat_to_matrix(rotvec_quat_cs(r, theta, c, s));
+}
 }  // namespace detail
 
 /// Rotation matrix of a rotation by `angle` about `axis` (normalised here).
@@ -45,20 +81,18 @@ inline T safe_norm(const Vec3<T>& r) noexcept {
 /// returns the identity; with a non-zero angle it reports an error).
 template <class T>
 inline Mat3<T> axis_angle_to_matrix(const Vec3<T>& axis, T angle) noexcept {
-  const Vec3<T> u = axis / axis.norm();
-  const T h = T(0.5) * angle;
-  const T c = std::cos(h), s = std::sin(h);
-  return quat_to_matrix(Quat<T>(c, s * u[0], s * u[1], s * u[2]));
+  T s, c;
+  detail::sincos(T(0.5) * angle, s, c);
+  return detail::axis_angle_to_matrix_cs(axis, c, s);
 }
 
 /// Quaternion of a rotation by `angle` about `axis` (normalised here):
 /// s = cos(theta/2), v = sin(theta/2) u, canonical sign. Precondition: axis != 0.
 template <class T>
 inline Quat<T> axis_angle_to_quat(const Vec3<T>& axis, T angle) noexcept {
-  const Vec3<T> u = axis / axis.norm();
-  const T h = T(0.5) * angle;
-  const T s = std::sin(h);
-  return quat_canonical(Quat<T>(std::cos(h), s * u[0], s * u[1], s * u[2]));
+  T s, c;
+  detail::sincos(T(0.5) * angle, s, c);
+  return detail::axis_angle_to_quat_cs(axis, c, s);
 }
 
 /// Axis and angle of a quaternion (any q != 0): theta = 2 atan2(|v|, |s|) in
@@ -114,9 +148,9 @@ inline Vec3<T> matrix_to_rotvec(const Mat3<T>& m) noexcept {
 template <class T>
 inline Quat<T> rotvec_to_quat(const Vec3<T>& r) noexcept {
   const T theta = detail::safe_norm(r);
-  const T h = T(0.5) * theta;
-  const T f = theta > T(0) ? std::sin(h) / theta : T(0.5);
-  return quat_canonical(Quat<T>(std::cos(h), f * r[0], f * r[1], f * r[2]));
+  T s, c;
+  detail::sincos(T(0.5) * theta, s, c);
+  return detail::rotvec_to_quat_cs(r, theta, c, s);
 }
 
 /// Rotation matrix of a rotation vector (identity for r = 0): the matrix of
@@ -124,9 +158,9 @@ inline Quat<T> rotvec_to_quat(const Vec3<T>& r) noexcept {
 template <class T>
 inline Mat3<T> rotvec_to_matrix(const Vec3<T>& r) noexcept {
   const T theta = detail::safe_norm(r);
-  const T h = T(0.5) * theta;
-  const T f = theta > T(0) ? std::sin(h) / theta : T(0.5);
-  return quat_to_matrix(Quat<T>(std::cos(h), f * r[0], f * r[1], f * r[2]));
+  T s, c;
+  detail::sincos(T(0.5) * theta, s, c);
+  return detail::rotvec_to_matrix_cs(r, theta, c, s);
 }
 
 }  // namespace eigrot

@@ -28,6 +28,14 @@
 // loops do exactly the arithmetic of the scalar functions in the same order
 // (no reassociation, no FMA contraction in the portable build), so results
 // are bit for bit those of the element-wise code.
+//
+// The trigonometric conversions (axis-angle and rotation vector here, Euler
+// and omega-phi-kappa in euler.hpp) are blocked the same way around their
+// sines and cosines: a block's angles are loaded first, their sin and cos
+// computed by one vectorised pass of eigrot/sincos.hpp (within 1 ulp; std::sin
+// / std::cos for the rare values it does not cover), then the closed forms
+// run per element. The single-rotation functions use the same sincos, so
+// batch and single results agree bit for bit here too.
 #pragma once
 
 #include <algorithm>
@@ -36,6 +44,7 @@
 #include "axis_angle.hpp"
 #include "matrix.hpp"
 #include "quaternion.hpp"
+#include "sincos.hpp"
 #include "types.hpp"
 
 #include <cmath>
@@ -455,46 +464,89 @@ BatchStatus matrix_to_quat(const T* m, T* out, index_t n, bool check = true) noe
 // --------------------------------------------------------------------------
 // Axis-angle and rotation vectors
 
+namespace detail {
+/// Blocked axis-angle conversions (see the file comment): load a block's
+/// axes (rescaled, load_axis_scaled) and angles, one vectorised sincos of
+/// the half angles, then per element: a zero axis gives `identity` for a
+/// zero angle, else NaN (reported unless the angle is NaN); any other
+/// element f(i, u, c, s). A block is loaded completely before anything is
+/// stored.
+template <class T, class F, class G>
+inline BatchStatus axis_angle_blocked(const T* axis, index_t axis_step, const T* angle,
+                                      index_t angle_step, T* out, int out_size, index_t n,
+                                      G&& identity, F&& f) noexcept {
+  BatchStatus st;
+  constexpr index_t B = kBlock;
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    Vec3<T> u[B];
+    T t[B], h[B], s[B], c[B];
+    for (index_t j = 0; j < cnt; ++j) {
+      u[j] = load_axis_scaled(axis + (i0 + j) * axis_step);
+      t[j] = angle[(i0 + j) * angle_step];
+      h[j] = T(0.5) * t[j];
+    }
+    for (index_t j = cnt; j < B; ++j) h[j] = T(0);
+    eigrot::detail::sincos(h, s, c);
+    for (index_t j = 0; j < cnt; ++j) {
+      const index_t i = i0 + j;
+      if (u[j].squaredNorm() == T(0)) {
+        if (t[j] == T(0)) {
+          identity(i);
+        } else {
+          if (!(t[j] != t[j])) st.flag(i);  // a NaN angle is NaN in, NaN out, not an error
+          store_nan(out + out_size * i, out_size);
+        }
+        continue;
+      }
+      f(i, u[j], c[j], s[j]);
+    }
+  }
+  return st;
+}
+
+/// Blocked rotation-vector conversions: a block's vectors and their norms
+/// (safe_norm), one vectorised sincos of the half angles, then f(i, r, theta,
+/// c, s) per element; a block is loaded completely before anything is stored.
+template <class T, class F>
+inline void rotvec_blocked(const T* r, index_t n, F&& f) noexcept {
+  constexpr index_t B = kBlock;
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    Vec3<T> v[B];
+    T theta[B], h[B], s[B], c[B];
+    for (index_t j = 0; j < cnt; ++j) {
+      v[j] = load_vec(r + 3 * (i0 + j));
+      theta[j] = eigrot::detail::safe_norm(v[j]);
+      h[j] = T(0.5) * theta[j];
+    }
+    for (index_t j = cnt; j < B; ++j) h[j] = T(0);
+    eigrot::detail::sincos(h, s, c);
+    for (index_t j = 0; j < cnt; ++j) f(i0 + j, v[j], theta[j], c[j], s[j]);
+  }
+}
+}  // namespace detail
+
 template <class T>
 BatchStatus axis_angle_to_matrix(const T* axis, index_t axis_step, const T* angle,
                                  index_t angle_step, T* out, index_t n) noexcept {
-  BatchStatus st;
-  for (index_t i = 0; i < n; ++i) {
-    const Vec3<T> u = detail::load_axis_scaled(axis + i * axis_step);
-    const T t = angle[i * angle_step];
-    if (u.squaredNorm() == T(0)) {
-      if (t == T(0)) {
-        store_mat(Mat3<T>::Identity().eval(), out + 9 * i);
-      } else {
-        if (!(t != t)) st.flag(i);  // a NaN angle is NaN in, NaN out, not an error
-        detail::store_nan(out + 9 * i, 9);
-      }
-      continue;
-    }
-    store_mat(eigrot::axis_angle_to_matrix(u, t), out + 9 * i);
-  }
-  return st;
+  return detail::axis_angle_blocked(
+      axis, axis_step, angle, angle_step, out, 9, n,
+      [&](index_t i) { store_mat(Mat3<T>::Identity().eval(), out + 9 * i); },
+      [&](index_t i, const Vec3<T>& u, T c, T s) {
+        store_mat(eigrot::detail::axis_angle_to_matrix_cs(u, c, s), out + 9 * i);
+      });
 }
 
 template <class T>
 BatchStatus axis_angle_to_quat(const T* axis, index_t axis_step, const T* angle,
                                index_t angle_step, T* out, index_t n) noexcept {
-  BatchStatus st;
-  for (index_t i = 0; i < n; ++i) {
-    const Vec3<T> u = detail::load_axis_scaled(axis + i * axis_step);
-    const T t = angle[i * angle_step];
-    if (u.squaredNorm() == T(0)) {
-      if (t == T(0)) {
-        store_quat(Quat<T>(T(1), T(0), T(0), T(0)), out + 4 * i);
-      } else {
-        if (!(t != t)) st.flag(i);  // a NaN angle is NaN in, NaN out, not an error
-        detail::store_nan(out + 4 * i, 4);
-      }
-      continue;
-    }
-    store_quat(eigrot::axis_angle_to_quat(u, t), out + 4 * i);
-  }
-  return st;
+  return detail::axis_angle_blocked(
+      axis, axis_step, angle, angle_step, out, 4, n,
+      [&](index_t i) { store_quat(Quat<T>(T(1), T(0), T(0), T(0)), out + 4 * i); },
+      [&](index_t i, const Vec3<T>& u, T c, T s) {
+        store_quat(eigrot::detail::axis_angle_to_quat_cs(u, c, s), out + 4 * i);
+      });
 }
 
 template <class T>
@@ -539,14 +591,16 @@ BatchStatus quat_to_axis_angle(const T* q, T* axis_out, T* angle_out, index_t n)
 
 template <class T>
 void rotvec_to_matrix(const T* r, T* out, index_t n) noexcept {
-  for (index_t i = 0; i < n; ++i)
-    store_mat(eigrot::rotvec_to_matrix(load_vec(r + 3 * i)), out + 9 * i);
+  detail::rotvec_blocked(r, n, [&](index_t i, const Vec3<T>& v, T theta, T c, T s) {
+    store_mat(eigrot::detail::rotvec_to_matrix_cs(v, theta, c, s), out + 9 * i);
+  });
 }
 
 template <class T>
 void rotvec_to_quat(const T* r, T* out, index_t n) noexcept {
-  for (index_t i = 0; i < n; ++i)
-    store_quat(eigrot::rotvec_to_quat(load_vec(r + 3 * i)), out + 4 * i);
+  detail::rotvec_blocked(r, n, [&](index_t i, const Vec3<T>& v, T theta, T c, T s) {
+    store_quat(eigrot::detail::rotvec_to_quat_cs(v, theta, c, s), out + 4 * i);
+  });
 }
 
 template <class T>

@@ -26,6 +26,7 @@
 // permutation; no 3x3 products.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -35,6 +36,7 @@
 #include "batch.hpp"
 #include "matrix.hpp"
 #include "quaternion.hpp"
+#include "sincos.hpp"
 #include "types.hpp"
 
 namespace eigrot {
@@ -299,25 +301,22 @@ inline Vec3<T> extract_euler(const Mat3<T>& m_in, const EulerSequence& seq, bool
 // --------------------------------------------------------------------------
 // Euler angles <-> matrix and quaternion
 
-/// Rotation matrix of Euler angles [t1, t2, t3] (radians) in sequence `seq`.
-///
-/// Intrinsic: R_a1(t1) R_a2(t2) R_a3(t3); extrinsic: R_a3(t3) R_a2(t2) R_a1(t1);
-/// passive: the transpose. Equals scipy's Rotation.from_euler(seq, angles).as_matrix().
-/// One sin and cos per angle, then the closed-form product (see file comment).
+namespace detail {
+/// euler_to_matrix from c[k] = cos(angles[k]), s[k] = sin(angles[k]) (k = 0,
+/// 1, 2, in the order the angles are given): the closed form shared by the
+/// single-rotation function and the batch kernel.
 template <class T>
-inline Mat3<T> euler_to_matrix(const Vec3<T>& angles, const EulerSequence& seq,
-                               bool passive = false) noexcept {
-  const detail::IntrinsicForm f = detail::intrinsic_form(seq);
-  const detail::Relabel r = detail::relabel(f.a[0], f.a[1], f.a[2]);
-  const T t1 = f.reversed ? angles[2] : angles[0];
-  const T t3 = f.reversed ? angles[0] : angles[2];
-  const T t2 = angles[1];
-  const T s = T(r.s);  // sin(s t) = s sin(t) exactly
-  const T c1 = std::cos(t1), s1 = s * std::sin(t1);
-  const T c2 = std::cos(t2), s2 = s * std::sin(t2);
-  const T c3 = std::cos(t3), s3 = s * std::sin(t3);
-  const Mat3<T> a = r.proper ? detail::xyx_matrix(c1, s1, c2, s2, c3, s3)
-                             : detail::xyz_matrix(c1, s1, c2, s2, c3, s3);
+inline Mat3<T> euler_to_matrix_cs(const T* c, const T* s, const EulerSequence& seq,
+                                  bool passive) noexcept {
+  const IntrinsicForm f = intrinsic_form(seq);
+  const Relabel r = relabel(f.a[0], f.a[1], f.a[2]);
+  const int k1 = f.reversed ? 2 : 0;
+  const int k3 = f.reversed ? 0 : 2;
+  const T sg = T(r.s);  // sin(s t) = s sin(t) exactly
+  const T c1 = c[k1], s1 = sg * s[k1];
+  const T c2 = c[1], s2 = sg * s[1];
+  const T c3 = c[k3], s3 = sg * s[k3];
+  const Mat3<T> a = r.proper ? xyx_matrix(c1, s1, c2, s2, c3, s3) : xyz_matrix(c1, s1, c2, s2, c3, s3);
   Mat3<T> m;
   for (int row = 0; row < 3; ++row)
     for (int col = 0; col < 3; ++col) {
@@ -327,6 +326,21 @@ inline Mat3<T> euler_to_matrix(const Vec3<T>& angles, const EulerSequence& seq,
         m(r.p[row], r.p[col]) = a(row, col);
     }
   return m;
+}
+}  // namespace detail
+
+/// Rotation matrix of Euler angles [t1, t2, t3] (radians) in sequence `seq`.
+///
+/// Intrinsic: R_a1(t1) R_a2(t2) R_a3(t3); extrinsic: R_a3(t3) R_a2(t2) R_a1(t1);
+/// passive: the transpose. Equals scipy's Rotation.from_euler(seq, angles).as_matrix().
+/// One sincos per angle (eigrot/sincos.hpp, the one the batch kernels use),
+/// then the closed-form product (see file comment).
+template <class T>
+inline Mat3<T> euler_to_matrix(const Vec3<T>& angles, const EulerSequence& seq,
+                               bool passive = false) noexcept {
+  T c[3], s[3];
+  for (int k = 0; k < 3; ++k) detail::sincos(angles[k], s[k], c[k]);
+  return detail::euler_to_matrix_cs(c, s, seq, passive);
 }
 
 /// Euler angles [t1, t2, t3] of a rotation matrix in sequence `seq`, in the
@@ -367,25 +381,20 @@ inline bool is_gimbal_lock(const Mat3<T>& M, const EulerSequence& seq, bool pass
   return gimbal_distance(M, seq, passive) <= atol;
 }
 
-/// Unit quaternion (canonical sign) of Euler angles in sequence `seq`.
-///
-/// The Hamilton product of the elementary quaternions
-/// q_a(t) = (cos t/2, sin t/2 e_a) in the order of the matrices (intrinsic
-/// q_a1 q_a2 q_a3, extrinsic q_a3 q_a2 q_a1), conjugated when passive; in
-/// closed form through the relabelling of the file comment, under which a
-/// quaternion (w, v) of A becomes (w, s P v).
+namespace detail {
+/// euler_to_quat from c[k] = cos(angles[k] / 2), s[k] = sin(angles[k] / 2)
+/// (half angles, in the order given; angles[k] / 2 computed as 0.5 * angles[k]).
 template <class T>
-inline Quat<T> euler_to_quat(const Vec3<T>& angles, const EulerSequence& seq,
-                             bool passive = false) noexcept {
-  const detail::IntrinsicForm f = detail::intrinsic_form(seq);
-  const detail::Relabel r = detail::relabel(f.a[0], f.a[1], f.a[2]);
-  const T t1 = f.reversed ? angles[2] : angles[0];
-  const T t3 = f.reversed ? angles[0] : angles[2];
-  const T t2 = angles[1];
-  const T s = T(r.s);
-  const T c1 = std::cos(T(0.5) * t1), s1 = s * std::sin(T(0.5) * t1);
-  const T c2 = std::cos(T(0.5) * t2), s2 = s * std::sin(T(0.5) * t2);
-  const T c3 = std::cos(T(0.5) * t3), s3 = s * std::sin(T(0.5) * t3);
+inline Quat<T> euler_to_quat_cs(const T* c, const T* s, const EulerSequence& seq,
+                                bool passive) noexcept {
+  const IntrinsicForm f = intrinsic_form(seq);
+  const Relabel r = relabel(f.a[0], f.a[1], f.a[2]);
+  const int k1 = f.reversed ? 2 : 0;
+  const int k3 = f.reversed ? 0 : 2;
+  const T sg = T(r.s);
+  const T c1 = c[k1], s1 = sg * s[k1];
+  const T c2 = c[1], s2 = sg * s[1];
+  const T c3 = c[k3], s3 = sg * s[k3];
   T w, v[3];
   if (!r.proper) {  // q_x(s t1) q_y(s t2) q_z(s t3)
     w = c1 * c2 * c3 - s1 * s2 * s3;
@@ -399,9 +408,25 @@ inline Quat<T> euler_to_quat(const Vec3<T>& angles, const EulerSequence& seq,
     v[2] = s1 * s2 * c3 - c1 * s2 * s3;
   }
   T q[3];
-  const T sv = passive ? -s : s;  // passive: conjugate
+  const T sv = passive ? -sg : sg;  // passive: conjugate
   for (int n = 0; n < 3; ++n) q[r.p[n]] = sv * v[n];
   return quat_canonical(Quat<T>(w, q[0], q[1], q[2]));
+}
+}  // namespace detail
+
+/// Unit quaternion (canonical sign) of Euler angles in sequence `seq`.
+///
+/// The Hamilton product of the elementary quaternions
+/// q_a(t) = (cos t/2, sin t/2 e_a) in the order of the matrices (intrinsic
+/// q_a1 q_a2 q_a3, extrinsic q_a3 q_a2 q_a1), conjugated when passive; in
+/// closed form through the relabelling of the file comment, under which a
+/// quaternion (w, v) of A becomes (w, s P v).
+template <class T>
+inline Quat<T> euler_to_quat(const Vec3<T>& angles, const EulerSequence& seq,
+                             bool passive = false) noexcept {
+  T c[3], s[3];
+  for (int k = 0; k < 3; ++k) detail::sincos(T(0.5) * angles[k], s[k], c[k]);
+  return detail::euler_to_quat_cs(c, s, seq, passive);
 }
 
 /// Euler angles of a quaternion (any q != 0; non-unit q are the rotation of
@@ -473,17 +498,40 @@ inline void fill_nan(T* p, int k) noexcept {
 }
 }  // namespace euler_detail
 
+namespace euler_detail {
+/// Blocked Euler conversions (see batch.hpp's file comment): load a block of
+/// kBlock elements' angles (times `scale`: 1, or 0.5 for the half angles of
+/// a quaternion), one vectorised sincos over the block's 3 kBlock angles,
+/// then f(i, c, s) per element with the cos and sin of its three angles
+/// (the closed forms of the single-rotation functions). The block's angles
+/// are all loaded before f stores anything.
+template <class T, class F>
+inline void for_each_sincos_block(const T* angles, index_t n, T scale, F&& f) noexcept {
+  constexpr index_t B = detail::kBlock;
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    T a[3 * B], s[3 * B], c[3 * B];
+    for (index_t k = 0; k < 3 * cnt; ++k) a[k] = scale * angles[3 * i0 + k];
+    for (index_t k = 3 * cnt; k < 3 * B; ++k) a[k] = T(0);
+    eigrot::detail::sincos(a, s, c);
+    for (index_t j = 0; j < cnt; ++j) f(i0 + j, c + 3 * j, s + 3 * j);
+  }
+}
+}  // namespace euler_detail
+
 template <class T>
 void euler_to_matrix(const T* angles, T* out, index_t n, EulerSequence seq,
                      bool passive) noexcept {
-  for (index_t i = 0; i < n; ++i)
-    store_mat(eigrot::euler_to_matrix(load_vec(angles + 3 * i), seq, passive), out + 9 * i);
+  euler_detail::for_each_sincos_block(angles, n, T(1), [&](index_t i, const T* c, const T* s) {
+    store_mat(eigrot::detail::euler_to_matrix_cs(c, s, seq, passive), out + 9 * i);
+  });
 }
 
 template <class T>
 void euler_to_quat(const T* angles, T* out, index_t n, EulerSequence seq, bool passive) noexcept {
-  for (index_t i = 0; i < n; ++i)
-    store_quat(eigrot::euler_to_quat(load_vec(angles + 3 * i), seq, passive), out + 4 * i);
+  euler_detail::for_each_sincos_block(angles, n, T(0.5), [&](index_t i, const T* c, const T* s) {
+    store_quat(eigrot::detail::euler_to_quat_cs(c, s, seq, passive), out + 4 * i);
+  });
 }
 
 /// `check`: count (and set to NaN) matrices that are clearly no rotation
