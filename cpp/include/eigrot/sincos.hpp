@@ -39,6 +39,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 
 namespace eigrot::detail {
 
@@ -127,11 +128,17 @@ inline void sincos(T x, T& s, T& c) noexcept {
 template <class T, std::size_t N>
 inline void sincos(const T (&x)[N], T (&s)[N], T (&c)[N]) noexcept {
   double slow[N];
-  for (std::size_t j = 0; j < N; ++j) {
-    double sd, cd;
-    slow[j] = sincos_impl::kernel(double(x[j]), sd, cd);
-    s[j] = static_cast<T>(sd);
-    c[j] = static_cast<T>(cd);
+  if constexpr (std::is_same_v<T, double>) {
+    for (std::size_t j = 0; j < N; ++j) slow[j] = sincos_impl::kernel(x[j], s[j], c[j]);
+  } else {
+    // In double, then rounded in a second loop (converting inside the first
+    // keeps GCC from if-converting, hence from vectorising, it).
+    double sd[N], cd[N];
+    for (std::size_t j = 0; j < N; ++j) slow[j] = sincos_impl::kernel(double(x[j]), sd[j], cd[j]);
+    for (std::size_t j = 0; j < N; ++j) {
+      s[j] = static_cast<T>(sd[j]);
+      c[j] = static_cast<T>(cd[j]);
+    }
   }
   double any = 0.0;
   for (std::size_t j = 0; j < N; ++j) any += slow[j];
