@@ -125,6 +125,27 @@ inline Vec3<T> load_axis_scaled(const T* p) noexcept {
   return u;
 }
 
+/// The loop of every kernel that needs a rotation quaternion: for i < n, the
+/// quaternion at q + i q_step, rescaled (load_quat_scaled, exponent e). A zero
+/// quaternion is counted in the returned status and its element's K outputs
+/// at out + K i are set to NaN; every other one goes to f(i, q, e).
+template <int K, class T, class F>
+inline BatchStatus for_each_nonzero_quat(const T* q, index_t q_step, index_t n, T* out,
+                                         F&& f) noexcept {
+  BatchStatus st;
+  for (index_t i = 0; i < n; ++i) {
+    int e;
+    const Quat<T> a = load_quat_scaled(q + i * q_step, e);
+    if (quat_squared_norm(a) == T(0)) {
+      st.flag(i);
+      store_nan(out + K * i, K);
+      continue;
+    }
+    f(i, a, e);
+  }
+  return st;
+}
+
 /// Elements per block of the blocked kernels (see the file comment).
 inline constexpr index_t kBlock = 16;
 
@@ -249,20 +270,11 @@ void quat_conjugate(const T* q, T* out, index_t n) noexcept {
 
 template <class T>
 BatchStatus quat_inverse(const T* q, T* out, index_t n) noexcept {
-  BatchStatus st;
-  for (index_t i = 0; i < n; ++i) {
-    int e;
-    const Quat<T> a = detail::load_quat_scaled(q + 4 * i, e);
-    if (quat_squared_norm(a) == T(0)) {
-      st.flag(i);
-      detail::store_nan(out + 4 * i, 4);
-      continue;
-    }
+  return detail::for_each_nonzero_quat<4>(q, 4, n, out, [out](index_t i, const Quat<T>& a, int e) {
     Quat<T> r = eigrot::quat_inverse(a);  // (q 2^-e)^-1 = q^-1 2^e
     detail::scale_by(r.coeffs(), -e);
     store_quat(r, out + 4 * i);
-  }
-  return st;
+  });
 }
 
 template <class T>
@@ -276,17 +288,9 @@ void quat_norm(const T* q, T* out, index_t n) noexcept {
 
 template <class T>
 BatchStatus quat_normalize(const T* q, T* out, index_t n) noexcept {
-  BatchStatus st;
-  for (index_t i = 0; i < n; ++i) {
-    const Quat<T> a = detail::load_quat_scaled(q + 4 * i);
-    if (quat_squared_norm(a) == T(0)) {
-      st.flag(i);
-      detail::store_nan(out + 4 * i, 4);
-      continue;
-    }
+  return detail::for_each_nonzero_quat<4>(q, 4, n, out, [out](index_t i, const Quat<T>& a, int) {
     store_quat(eigrot::quat_normalize(a), out + 4 * i);
-  }
-  return st;
+  });
 }
 
 template <class T>
@@ -303,17 +307,9 @@ namespace detail {
 template <class T>
 BatchStatus quat_rotate_each(const T* q, index_t q_step, const T* v, index_t v_step, T* out,
                              index_t n) noexcept {
-  BatchStatus st;
-  for (index_t i = 0; i < n; ++i) {
-    const Quat<T> a = detail::load_quat_scaled(q + i * q_step);
-    if (quat_squared_norm(a) == T(0)) {
-      st.flag(i);
-      store_nan(out + 3 * i, 3);
-      continue;
-    }
+  return for_each_nonzero_quat<3>(q, q_step, n, out, [=](index_t i, const Quat<T>& a, int) {
     store_vec(eigrot::quat_rotate(a, load_vec(v + i * v_step)), out + 3 * i);
-  }
-  return st;
+  });
 }
 
 /// Blocked (see the file comment); per element exactly eigrot::quat_rotate.
@@ -392,17 +388,9 @@ namespace detail {
 /// Element by element (used for double, see quat_rotate_each).
 template <class T>
 BatchStatus quat_to_matrix_each(const T* q, T* out, index_t n) noexcept {
-  BatchStatus st;
-  for (index_t i = 0; i < n; ++i) {
-    const Quat<T> a = detail::load_quat_scaled(q + 4 * i);
-    if (quat_squared_norm(a) == T(0)) {
-      st.flag(i);
-      store_nan(out + 9 * i, 9);
-      continue;
-    }
+  return for_each_nonzero_quat<9>(q, 4, n, out, [out](index_t i, const Quat<T>& a, int) {
     store_mat(eigrot::quat_to_matrix(a), out + 9 * i);
-  }
-  return st;
+  });
 }
 
 /// Blocked (see the file comment); per element exactly eigrot::quat_to_matrix.
@@ -636,17 +624,9 @@ BatchStatus matrix_to_rotvec(const T* m, T* out, index_t n, bool check = true) n
 
 template <class T>
 BatchStatus quat_to_rotvec(const T* q, T* out, index_t n) noexcept {
-  BatchStatus st;
-  for (index_t i = 0; i < n; ++i) {
-    const Quat<T> a = detail::load_quat_scaled(q + 4 * i);
-    if (quat_squared_norm(a) == T(0)) {
-      st.flag(i);
-      detail::store_nan(out + 3 * i, 3);
-      continue;
-    }
+  return detail::for_each_nonzero_quat<3>(q, 4, n, out, [out](index_t i, const Quat<T>& a, int) {
     store_vec(eigrot::quat_to_rotvec(a), out + 3 * i);
-  }
-  return st;
+  });
 }
 
 // --------------------------------------------------------------------------

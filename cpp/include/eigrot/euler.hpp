@@ -558,20 +558,13 @@ BatchStatus matrix_to_euler(const T* m, T* out, index_t n, EulerSequence seq, bo
 template <class T>
 BatchStatus quat_to_euler(const T* q, T* out, index_t n, EulerSequence seq, bool passive, T atol,
                           BatchStatus& gimbal) noexcept {
-  BatchStatus st;
-  for (index_t i = 0; i < n; ++i) {
-    const Quat<T> a = detail::load_quat_scaled(q + 4 * i);  // 1e300 and 1e-300 too
-    if (quat_squared_norm(a) == T(0)) {
-      st.flag(i);
-      euler_detail::fill_nan(out + 3 * i, 3);
-      continue;
-    }
+  // 1e300 and 1e-300 quaternions are rescaled by the shared loop.
+  return detail::for_each_nonzero_quat<3>(q, 4, n, out, [&](index_t i, const Quat<T>& a, int) {
     T d;
     store_vec(eigrot::detail::extract_euler(eigrot::quat_to_matrix(a), seq, passive, d),
               out + 3 * i);
     if (d <= atol) gimbal.flag(i);
-  }
-  return st;
+  });
 }
 
 template <class T>
