@@ -650,3 +650,19 @@ def xyzw_to_wxyz(q) -> np.ndarray:
     """Scalar-last ``[i, j, k, s]`` to scalar-first ``[s, i, j, k]``."""
     q = np.asarray(q)
     return q[..., [3, 0, 1, 2]]
+
+
+# ---------------------------------------------------------------------------
+# Known values, derived by hand: a half turn about a unit axis a is the matrix
+# 2 a a^T - I with quaternion +-[0, a]; s is exactly 0 there, so design.md's
+# canonical rule decides the sign (the first non-zero of i, j, k positive).
+_S2 = math.sqrt(0.5)
+HALF_TURNS = [  # (matrix, canonical quaternion); the identity closes the list
+    (np.diag([1.0, -1.0, -1.0]), [0, 1, 0, 0]),
+    (np.diag([-1.0, 1.0, -1.0]), [0, 0, 1, 0]),
+    (np.diag([-1.0, -1.0, 1.0]), [0, 0, 0, 1]),
+    (np.array([[0.0, -1, 0], [-1, 0, 0], [0, 0, -1]]), [0, _S2, -_S2, 0]),   # a ~ (1,-1,0)
+    (np.array([[-1.0, 0, 0], [0, 0, -1], [0, -1, 0]]), [0, 0, _S2, -_S2]),   # a ~ (0,1,-1)
+    (np.array([[0.0, 0, -1], [0, -1, 0], [-1, 0, 0]]), [0, _S2, 0, -_S2]),   # a ~ (1,0,-1)
+    (np.eye(3), [1, 0, 0, 0]),
+]

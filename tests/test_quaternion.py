@@ -251,23 +251,7 @@ def test_matrix_to_quat_canonical_sign(rng):
     np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1, rtol=0, atol=TOL)
 
 
-S2 = math.sqrt(0.5)
-
-
-@pytest.mark.parametrize(
-    "m, expected",
-    [
-        # A half turn about a unit axis a is 2 a a^T - I, quaternion +-[0, a]: here
-        # s is exactly 0, so design.md's rule decides (first non-zero of i, j, k > 0).
-        (np.diag([1.0, -1.0, -1.0]), [0, 1, 0, 0]),
-        (np.diag([-1.0, 1.0, -1.0]), [0, 0, 1, 0]),
-        (np.diag([-1.0, -1.0, 1.0]), [0, 0, 0, 1]),
-        (np.array([[0.0, -1, 0], [-1, 0, 0], [0, 0, -1]]), [0, S2, -S2, 0]),   # a ~ (1,-1,0)
-        (np.array([[-1.0, 0, 0], [0, 0, -1], [0, -1, 0]]), [0, 0, S2, -S2]),   # a ~ (0,1,-1)
-        (np.array([[0.0, 0, -1], [0, -1, 0], [-1, 0, 0]]), [0, S2, 0, -S2]),   # a ~ (1,0,-1)
-        (np.eye(3), [1, 0, 0, 0]),
-    ],
-)
+@pytest.mark.parametrize("m, expected", ref.HALF_TURNS)
 def test_matrix_to_quat_half_turns(m, expected):
     got = eigrot.matrix_to_quat(m)
     assert got.shape == (4,)

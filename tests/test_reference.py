@@ -214,26 +214,7 @@ def test_matrix_to_quat_vs_scipy_and_roundtrip(rng):
     np.testing.assert_allclose(back, m, rtol=0, atol=TOL)
 
 
-S2 = math.sqrt(0.5)
-
-
-@pytest.mark.parametrize(
-    "m, expected",
-    [
-        # A half turn about a unit axis a is 2 a a^T - I, quaternion +-[0, a];
-        # the sign is fixed by design.md's canonical rule (s == 0: first non-zero
-        # of i, j, k positive).
-        (np.diag([1.0, -1.0, -1.0]), [0, 1, 0, 0]),
-        (np.diag([-1.0, 1.0, -1.0]), [0, 0, 1, 0]),
-        (np.diag([-1.0, -1.0, 1.0]), [0, 0, 0, 1]),
-        # a = (1, -1, 0)/sqrt 2
-        (np.array([[0.0, -1, 0], [-1, 0, 0], [0, 0, -1]]), [0, S2, -S2, 0]),
-        # a = (0, -1, 1)/sqrt 2
-        (np.array([[-1.0, 0, 0], [0, 0, -1], [0, -1, 0]]), [0, 0, S2, -S2]),
-        # identity
-        (np.eye(3), [1, 0, 0, 0]),
-    ],
-)
+@pytest.mark.parametrize("m, expected", ref.HALF_TURNS)
 def test_matrix_to_quat_exact_half_turns(m, expected):
     q = ref.matrix_to_quat(m)
     np.testing.assert_allclose(q, expected, rtol=0, atol=TOL)
