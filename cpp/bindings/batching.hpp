@@ -173,7 +173,7 @@ class Batch {
   [[noreturn]] void fail(const eigrot::BatchStatus& st, const char* what) const;
 
   template <class T>
-  void prepare(const std::vector<const void*>& out_ranges = {});
+  void prepare();
 
   template <class T>
   const T* ptr(std::size_t i) const noexcept {
@@ -303,7 +303,7 @@ Shape Batch<K>::full_shape(const Core& core) const {
 
 template <std::size_t K>
 template <class T>
-void Batch<K>::prepare(const std::vector<const void*>&) {
+void Batch<K>::prepare() {
   constexpr int tn = npy_type_num<T>();
   for (std::size_t i = 0; i < K; ++i) {
     const py::ssize_t core_size = cores_[i].prod();
