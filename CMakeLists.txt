@@ -89,8 +89,12 @@ if(EIGROT_BUILD_PYTHON)
   target_link_libraries(_core PRIVATE eigrot::eigrot)
   target_compile_definitions(_core PRIVATE EIGEN_NO_DEBUG)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    # -fno-math-errno lets sqrt vectorise; it changes no result.
-    target_compile_options(_core PRIVATE -fno-math-errno ${EIGROT_WARNINGS})
+    # Both let GCC vectorise the kernels' loops and change no result:
+    # -fno-math-errno lets sqrt vectorise (no errno to set), -fno-trapping-math
+    # lets it turn branches around floating-point arithmetic into selects (the
+    # kernels never read the floating-point exception flags). Not -ffast-math:
+    # no reassociation, no FMA contraction, IEEE results bit for bit.
+    target_compile_options(_core PRIVATE -fno-math-errno -fno-trapping-math ${EIGROT_WARNINGS})
     if(EIGROT_NATIVE)
       target_compile_options(_core PRIVATE -march=native)
     endif()

@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "eigrot/types.hpp"
+#include "simd.hpp"
 
 namespace eigrot_py {
 
@@ -377,11 +378,12 @@ py::object Batch<K>::run(py::handle out, const Core& out_core, const char* what,
     for (std::size_t i = 0; i < K; ++i) in[i] = ptr<T>(i);
     T* op = static_cast<T*>(o.mutable_data());
     eigrot::BatchStatus st;
+    const auto n = static_cast<eigrot::index_t>(n_);
     if (n_ >= kGilReleaseMin) {
       py::gil_scoped_release nogil;
-      st = kernel(op, in, step_, static_cast<eigrot::index_t>(n_));
+      st = simd::call(kernel, op, in, step_, n);
     } else if (n_ > 0) {
-      st = kernel(op, in, step_, static_cast<eigrot::index_t>(n_));
+      st = simd::call(kernel, op, in, step_, n);
     }
     if (st) fail(st, what);
     if (batch_.empty() && out.is_none() && out_core.empty()) {
@@ -408,11 +410,12 @@ py::tuple Batch<K>::run2(const Core& core1, const Core& core2, const char* what,
     eigrot::BatchStatus st;
     T* p1 = static_cast<T*>(o1.mutable_data());
     T* p2 = static_cast<T*>(o2.mutable_data());
+    const auto n = static_cast<eigrot::index_t>(n_);
     if (n_ >= kGilReleaseMin) {
       py::gil_scoped_release nogil;
-      st = kernel(p1, p2, in, step_, static_cast<eigrot::index_t>(n_));
+      st = simd::call(kernel, p1, p2, in, step_, n);
     } else if (n_ > 0) {
-      st = kernel(p1, p2, in, step_, static_cast<eigrot::index_t>(n_));
+      st = simd::call(kernel, p1, p2, in, step_, n);
     }
     if (st) fail(st, what);
     py::object r2 = core2.empty() && batch_.empty() ? py::object(o2[py::tuple()]) : py::object(o2);
@@ -433,11 +436,12 @@ py::object Batch<K>::run_bool(py::handle out, const Core& out_core, F&& kernel) 
     std::array<const T*, K> in{};
     for (std::size_t i = 0; i < K; ++i) in[i] = ptr<T>(i);
     bool* op = static_cast<bool*>(o.mutable_data());
+    const auto n = static_cast<eigrot::index_t>(n_);
     if (n_ >= kGilReleaseMin) {
       py::gil_scoped_release nogil;
-      kernel(op, in, step_, static_cast<eigrot::index_t>(n_));
+      simd::call(kernel, op, in, step_, n);
     } else if (n_ > 0) {
-      kernel(op, in, step_, static_cast<eigrot::index_t>(n_));
+      simd::call(kernel, op, in, step_, n);
     }
     if (batch_.empty() && out.is_none() && out_core.empty()) return o[py::tuple()];
     return std::move(o);

@@ -2,7 +2,9 @@
 // batching.hpp. The topic files (bind_*.cpp) register the functions.
 #include <pybind11/pybind11.h>
 
+#include <cstdlib>
 #include <sstream>
+#include <string>
 
 #include "batching.hpp"
 #include "eigrot/version.hpp"
@@ -233,4 +235,27 @@ PYBIND11_MODULE(_core, m, pybind11::mod_gil_not_used()) {
   eigrot_py::bind_axis_angle(m);
   eigrot_py::bind_matrix(m);
   eigrot_py::bind_euler(m);
+
+  // SIMD level of the kernels (simd.hpp): the best the CPU has, unless
+  // EIGROT_SIMD=generic. Private: for the tests and the benchmark.
+  namespace simd = eigrot_py::simd;
+  const char* env = std::getenv("EIGROT_SIMD");
+  simd::level = (env && std::string(env) == "generic") ? simd::generic : simd::best();
+  m.def("_simd", [] { return simd::level == simd::avx2 ? "avx2" : "generic"; },
+        "The instruction set the batch kernels run with: 'avx2' or 'generic' (SSE2).");
+  m.def(
+      "_set_simd",
+      [](const std::string& name) {
+        if (name == "generic") {
+          simd::level = simd::generic;
+        } else if (name == "avx2") {
+          if (simd::best() != simd::avx2)
+            throw pybind11::value_error("_set_simd: this CPU (or build) has no AVX2 path");
+          simd::level = simd::avx2;
+        } else {
+          throw pybind11::value_error("_set_simd: argument 'name' must be 'generic' or 'avx2', got " +
+                                      std::string(pybind11::repr(pybind11::str(name))));
+        }
+      },
+      pybind11::arg("name"), "Select the kernels' instruction set (tests and benchmarks only).");
 }

@@ -158,6 +158,38 @@ inline T eigen_squared_norm(T w, T x, T y, T z) noexcept {
   return (x * x + z * z) + (y * y + w * w);
 }
 
+/// quat_canonical applied to a block of quaternions held as structure of
+/// arrays (selects only, so the loop vectorises; the same results bit for bit).
+template <class T>
+inline void canonical_block(T (&w)[kBlock], T (&x)[kBlock], T (&y)[kBlock],
+                            T (&z)[kBlock]) noexcept {
+  for (index_t j = 0; j < kBlock; ++j) {
+    const T a = w[j], b = x[j], c = y[j], d = z[j];
+    const T zero = T(0);
+    // The first non-zero of w, x, y, z decides (NaN counts as non-zero and
+    // not negative), found by a chain of selects (a chain of & and | of
+    // comparisons becomes branches in GCC and the loop does not vectorise).
+    T key = c != zero ? c : d;
+    key = b != zero ? b : key;
+    key = a != zero ? a : key;
+    // (a multiplication by -1 or 1 rather than a select of -a and a,
+    // which GCC would branch around; the same values)
+    const T sg = key < zero ? T(-1) : T(1);
+    w[j] = sg * a + zero;
+    x[j] = sg * b + zero;
+    y[j] = sg * c + zero;
+    z[j] = sg * d + zero;
+  }
+}
+
+/// Store the first cnt elements of a block held as K arrays (o[k][j] is
+/// component k of element j) to dense AoS memory at out.
+template <index_t K, class T>
+inline void store_block(const T (&o)[K][kBlock], index_t cnt, T* out) noexcept {
+  for (index_t j = 0; j < cnt; ++j)
+    for (index_t k = 0; k < K; ++k) out[K * j + k] = o[k][j];
+}
+
 /// A cheap vectorisable upper estimate of rotation_deviation for a block: the
 /// largest |M M^T - I|, |M^T M - I| and |cof(M) - M| entry, computed in any
 /// order. `accept[j]` is true when that is below half the tolerance of
@@ -217,6 +249,26 @@ inline void acceptable_block(const T* m, index_t cnt, bool (&accept)[kBlock]) no
     for (int k = 0; k < 9; ++k) a[k][j] = m[9 * j + k];
   for (index_t j = cnt; j < kBlock; ++j)
     for (int k = 0; k < 9; ++k) a[k][j] = (k % 4 == 0) ? T(1) : T(0);
+  fast_accept_block(a, accept);
+  for (index_t j = 0; j < cnt; ++j)
+    if (!accept[j]) accept[j] = acceptable_rotation(load_mat(m + 9 * j));
+}
+
+/// Load a block of cnt <= kBlock row-major matrices at m as nine arrays
+/// (a[k][j] is entry k of matrix j; the rest of the block is the identity)
+/// and set accept[j] = !check || acceptable_rotation(M_j) (the fast test
+/// first, the exact one where it is unsure).
+template <class T>
+inline void load_checked_block(const T* m, index_t cnt, bool check, T (&a)[9][kBlock],
+                               bool (&accept)[kBlock]) noexcept {
+  for (index_t j = 0; j < cnt; ++j)
+    for (index_t k = 0; k < 9; ++k) a[k][j] = m[9 * j + k];
+  for (index_t j = cnt; j < kBlock; ++j)
+    for (index_t k = 0; k < 9; ++k) a[k][j] = (k % 4 == 0) ? T(1) : T(0);
+  if (!check) {
+    for (index_t j = 0; j < kBlock; ++j) accept[j] = true;
+    return;
+  }
   fast_accept_block(a, accept);
   for (index_t j = 0; j < cnt; ++j)
     if (!accept[j]) accept[j] = acceptable_rotation(load_mat(m + 9 * j));
@@ -451,18 +503,33 @@ BatchStatus quat_to_matrix(const T* q, T* out, index_t n) noexcept {
 }
 
 /// `check`: count (and set to NaN) matrices that are clearly no rotation
-/// (see eigrot::acceptable_rotation).
+/// (see eigrot::acceptable_rotation). Blocked: per element exactly
+/// eigrot::matrix_to_quat (detail::shepperd's selects vectorise).
 template <class T>
 BatchStatus matrix_to_quat(const T* m, T* out, index_t n, bool check = true) noexcept {
   BatchStatus st;
-  detail::for_each_checked(m, n, check, [&](index_t i, const Mat3<T>& a, bool ok) {
-    if (!ok) {
-      st.flag(i);
-      detail::store_nan(out + 4 * i, 4);
-      return;
+  constexpr index_t B = detail::kBlock;
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    T a[9][B];
+    bool accept[B];
+    detail::load_checked_block(m + 9 * i0, cnt, check, a, accept);
+    T o[4][B];
+    for (index_t j = 0; j < B; ++j) {
+      T w, x, y, z;
+      eigrot::detail::shepperd(a[0][j], a[1][j], a[2][j], a[3][j], a[4][j], a[5][j], a[6][j],
+                               a[7][j], a[8][j], w, x, y, z);
+      eigrot::detail::normalize4(w, x, y, z);
+      o[0][j] = w, o[1][j] = x, o[2][j] = y, o[3][j] = z;
     }
-    store_quat(eigrot::matrix_to_quat(a), out + 4 * i);
-  });
+    detail::canonical_block(o[0], o[1], o[2], o[3]);
+    for (index_t j = 0; j < cnt; ++j)
+      if (!accept[j]) {
+        st.flag(i0 + j);
+        for (int k = 0; k < 4; ++k) o[k][j] = nan_v<T>;
+      }
+    detail::store_block<4>(o, cnt, out + 4 * i0);
+  }
   return st;
 }
 

@@ -131,22 +131,36 @@ constexpr IntrinsicForm intrinsic_form(const EulerSequence& q) noexcept {
 }
 
 /// R_x(a) R_y(b) R_z(c) from c1 = cos a, s1 = sin a, ... (expanded product).
+/// The entries are written row-major to e[0..8] (shared with the batch kernel).
+template <class T>
+inline void xyz_entries(T c1, T s1, T c2, T s2, T c3, T s3, T (&e)[9]) noexcept {
+  e[0] = c2 * c3, e[1] = -(c2 * s3), e[2] = s2;
+  e[3] = c1 * s3 + s1 * s2 * c3, e[4] = c1 * c3 - s1 * s2 * s3, e[5] = -(s1 * c2);
+  e[6] = s1 * s3 - c1 * s2 * c3, e[7] = s1 * c3 + c1 * s2 * s3, e[8] = c1 * c2;
+}
 template <class T>
 inline Mat3<T> xyz_matrix(T c1, T s1, T c2, T s2, T c3, T s3) noexcept {
+  T e[9];
+  xyz_entries(c1, s1, c2, s2, c3, s3, e);
   Mat3<T> m;
-  m << c2 * c3, -(c2 * s3), s2,                                  //
-      c1 * s3 + s1 * s2 * c3, c1 * c3 - s1 * s2 * s3, -(s1 * c2),  //
-      s1 * s3 - c1 * s2 * c3, s1 * c3 + c1 * s2 * s3, c1 * c2;
+  m << e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8];
   return m;
 }
 
 /// R_x(a) R_y(b) R_x(c) from c1 = cos a, s1 = sin a, ... (expanded product).
+/// The entries are written row-major to e[0..8] (shared with the batch kernel).
+template <class T>
+inline void xyx_entries(T c1, T s1, T c2, T s2, T c3, T s3, T (&e)[9]) noexcept {
+  e[0] = c2, e[1] = s2 * s3, e[2] = s2 * c3;
+  e[3] = s1 * s2, e[4] = c1 * c3 - s1 * c2 * s3, e[5] = -(c1 * s3) - s1 * c2 * c3;
+  e[6] = -(c1 * s2), e[7] = s1 * c3 + c1 * c2 * s3, e[8] = c1 * c2 * c3 - s1 * s3;
+}
 template <class T>
 inline Mat3<T> xyx_matrix(T c1, T s1, T c2, T s2, T c3, T s3) noexcept {
+  T e[9];
+  xyx_entries(c1, s1, c2, s2, c3, s3, e);
   Mat3<T> m;
-  m << c2, s2 * s3, s2 * c3,                                       //
-      s1 * s2, c1 * c3 - s1 * c2 * s3, -(c1 * s3) - s1 * c2 * c3,  //
-      -(c1 * s2), s1 * c3 + c1 * c2 * s3, c1 * c2 * c3 - s1 * s3;
+  m << e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8];
   return m;
 }
 
@@ -382,6 +396,24 @@ inline bool is_gimbal_lock(const Mat3<T>& M, const EulerSequence& seq, bool pass
 }
 
 namespace detail {
+/// The quaternion (w, v) of the relabelled XYZ or XYX sequence from the cos
+/// and sin of its half angles (shared with the batch kernel).
+template <class T>
+inline void euler_quat_parts(bool proper, T c1, T s1, T c2, T s2, T c3, T s3, T& w,
+                             T (&v)[3]) noexcept {
+  if (!proper) {  // q_x(s t1) q_y(s t2) q_z(s t3)
+    w = c1 * c2 * c3 - s1 * s2 * s3;
+    v[0] = s1 * c2 * c3 + c1 * s2 * s3;
+    v[1] = c1 * s2 * c3 - s1 * c2 * s3;
+    v[2] = c1 * c2 * s3 + s1 * s2 * c3;
+  } else {  // q_x(s t1) q_y(s t2) q_x(s t3)
+    w = c1 * c2 * c3 - s1 * c2 * s3;
+    v[0] = c1 * c2 * s3 + s1 * c2 * c3;
+    v[1] = c1 * s2 * c3 + s1 * s2 * s3;
+    v[2] = s1 * s2 * c3 - c1 * s2 * s3;
+  }
+}
+
 /// euler_to_quat from c[k] = cos(angles[k] / 2), s[k] = sin(angles[k] / 2)
 /// (half angles, in the order given; angles[k] / 2 computed as 0.5 * angles[k]).
 template <class T>
@@ -396,17 +428,7 @@ inline Quat<T> euler_to_quat_cs(const T* c, const T* s, const EulerSequence& seq
   const T c2 = c[1], s2 = sg * s[1];
   const T c3 = c[k3], s3 = sg * s[k3];
   T w, v[3];
-  if (!r.proper) {  // q_x(s t1) q_y(s t2) q_z(s t3)
-    w = c1 * c2 * c3 - s1 * s2 * s3;
-    v[0] = s1 * c2 * c3 + c1 * s2 * s3;
-    v[1] = c1 * s2 * c3 - s1 * c2 * s3;
-    v[2] = c1 * c2 * s3 + s1 * s2 * c3;
-  } else {  // q_x(s t1) q_y(s t2) q_x(s t3)
-    w = c1 * c2 * c3 - s1 * c2 * s3;
-    v[0] = c1 * c2 * s3 + s1 * c2 * c3;
-    v[1] = c1 * s2 * c3 + s1 * s2 * s3;
-    v[2] = s1 * s2 * c3 - c1 * s2 * s3;
-  }
+  euler_quat_parts(r.proper, c1, s1, c2, s2, c3, s3, w, v);
   T q[3];
   const T sv = passive ? -sg : sg;  // passive: conjugate
   for (int n = 0; n < 3; ++n) q[r.p[n]] = sv * v[n];
@@ -499,38 +521,111 @@ inline void fill_nan(T* p, int k) noexcept {
 }  // namespace euler_detail
 
 namespace euler_detail {
+/// What the blocked kernels need to know of a sequence: the relabelling
+/// (detail::relabel), where the angles of the relabelled form come from
+/// (k1, k3: the first and third angle of the XYZ / XYX form are the given
+/// angles k1 and k3) and the sign s.
+struct BlockForm {
+  eigrot::detail::Relabel r;
+  int k1, k3;
+  template <class T>
+  T sign() const noexcept {
+    return T(r.s);
+  }
+};
+inline BlockForm block_form(const EulerSequence& seq) noexcept {
+  const eigrot::detail::IntrinsicForm f = eigrot::detail::intrinsic_form(seq);
+  return BlockForm{eigrot::detail::relabel(f.a[0], f.a[1], f.a[2]), f.reversed ? 2 : 0,
+                   f.reversed ? 0 : 2};
+}
+
 /// Blocked Euler conversions (see batch.hpp's file comment): load a block of
 /// kBlock elements' angles (times `scale`: 1, or 0.5 for the half angles of
-/// a quaternion), one vectorised sincos over the block's 3 kBlock angles,
-/// then f(i, c, s) per element with the cos and sin of its three angles
-/// (the closed forms of the single-rotation functions). The block's angles
-/// are all loaded before f stores anything.
+/// a quaternion) as three arrays, one vectorised sincos over the block's
+/// 3 kBlock angles, then f(cnt, c, s) with c[k * kBlock + j] = cos of angle
+/// k of element j (s: sin), which computes and stores the block. The block's
+/// angles are all loaded before f stores anything (in-place safety).
 template <class T, class F>
 inline void for_each_sincos_block(const T* angles, index_t n, T scale, F&& f) noexcept {
   constexpr index_t B = detail::kBlock;
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T a[3 * B], s[3 * B], c[3 * B];
-    for (index_t k = 0; k < 3 * cnt; ++k) a[k] = scale * angles[3 * i0 + k];
-    for (index_t k = 3 * cnt; k < 3 * B; ++k) a[k] = T(0);
+    const T* in = angles + 3 * i0;
+    for (index_t j = 0; j < cnt; ++j)
+      for (index_t k = 0; k < 3; ++k) a[k * B + j] = scale * in[3 * j + k];
+    for (index_t j = cnt; j < B; ++j)
+      for (index_t k = 0; k < 3; ++k) a[k * B + j] = T(0);
     eigrot::detail::sincos(a, s, c);
-    for (index_t j = 0; j < cnt; ++j) f(i0 + j, c + 3 * j, s + 3 * j);
+    f(i0, cnt, c, s);
   }
 }
 }  // namespace euler_detail
 
+/// Per element exactly eigrot::euler_to_matrix (the same closed form and
+/// sincos), a block at a time: the entries of the relabelled matrix A in one
+/// vectorised loop, then stored through the relabelling's index table.
 template <class T>
 void euler_to_matrix(const T* angles, T* out, index_t n, EulerSequence seq,
                      bool passive) noexcept {
-  euler_detail::for_each_sincos_block(angles, n, T(1), [&](index_t i, const T* c, const T* s) {
-    store_mat(eigrot::detail::euler_to_matrix_cs(c, s, seq, passive), out + 9 * i);
+  constexpr index_t B = detail::kBlock;
+  const euler_detail::BlockForm f = euler_detail::block_form(seq);
+  const T sg = f.sign<T>();
+  // A(row, col) is M(p[row], p[col]) (passive: M(p[col], p[row])).
+  int dst[9];
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col)
+      dst[3 * row + col] = passive ? 3 * f.r.p[col] + f.r.p[row] : 3 * f.r.p[row] + f.r.p[col];
+  euler_detail::for_each_sincos_block(angles, n, T(1), [&](index_t i0, index_t cnt, const T* c,
+                                                           const T* s) {
+    const T *c1 = c + f.k1 * B, *s1 = s + f.k1 * B, *c2 = c + B, *s2 = s + B;
+    const T *c3 = c + f.k3 * B, *s3 = s + f.k3 * B;
+    T a[9][B];
+    if (f.r.proper) {
+      for (index_t j = 0; j < B; ++j) {
+        T e[9];
+        eigrot::detail::xyx_entries(c1[j], sg * s1[j], c2[j], sg * s2[j], c3[j], sg * s3[j], e);
+        for (int k = 0; k < 9; ++k) a[k][j] = e[k];
+      }
+    } else {
+      for (index_t j = 0; j < B; ++j) {
+        T e[9];
+        eigrot::detail::xyz_entries(c1[j], sg * s1[j], c2[j], sg * s2[j], c3[j], sg * s3[j], e);
+        for (int k = 0; k < 9; ++k) a[k][j] = e[k];
+      }
+    }
+    const T* src[9];
+    for (int k = 0; k < 9; ++k) src[dst[k]] = a[k];
+    T* o = out + 9 * i0;
+    for (index_t j = 0; j < cnt; ++j)
+      for (int k = 0; k < 9; ++k) o[9 * j + k] = src[k][j];
   });
 }
 
+/// Per element exactly eigrot::euler_to_quat, a block at a time.
 template <class T>
 void euler_to_quat(const T* angles, T* out, index_t n, EulerSequence seq, bool passive) noexcept {
-  euler_detail::for_each_sincos_block(angles, n, T(0.5), [&](index_t i, const T* c, const T* s) {
-    store_quat(eigrot::detail::euler_to_quat_cs(c, s, seq, passive), out + 4 * i);
+  constexpr index_t B = detail::kBlock;
+  const euler_detail::BlockForm f = euler_detail::block_form(seq);
+  const T sg = f.sign<T>();
+  const T sv = passive ? -sg : sg;  // passive: the conjugate
+  euler_detail::for_each_sincos_block(angles, n, T(0.5), [&](index_t i0, index_t cnt, const T* c,
+                                                             const T* s) {
+    const T *c1 = c + f.k1 * B, *s1 = s + f.k1 * B, *c2 = c + B, *s2 = s + B;
+    const T *c3 = c + f.k3 * B, *s3 = s + f.k3 * B;
+    T o[4][B], v[3][B];
+    const bool proper = f.r.proper;
+    for (index_t j = 0; j < B; ++j) {
+      T w, u[3];
+      eigrot::detail::euler_quat_parts(proper, c1[j], sg * s1[j], c2[j], sg * s2[j], c3[j],
+                                       sg * s3[j], w, u);
+      o[0][j] = w;
+      for (int k = 0; k < 3; ++k) v[k][j] = sv * u[k];
+    }
+    for (int k = 0; k < 3; ++k)
+      for (index_t j = 0; j < B; ++j) o[1 + f.r.p[k]][j] = v[k][j];
+    detail::canonical_block(o[0], o[1], o[2], o[3]);
+    detail::store_block<4>(o, cnt, out + 4 * i0);
   });
 }
 

@@ -5,6 +5,7 @@
 // r' = q r q^-1 (= q r q* for unit q): the active rotation of r.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "types.hpp"
@@ -111,6 +112,54 @@ inline Mat3<T> quat_to_matrix(const Quat<T>& q) noexcept {
   return m;
 }
 
+namespace detail {
+/// Shepperd's (unnormalised) quaternion from the nine entries. The largest
+/// of the four radicands
+///   4s^2 = 1 + tr, 4x^2 = 1 + m00 - m11 - m22, 4y^2 = 1 - m00 + m11 - m22,
+///   4z^2 = 1 - m00 - m11 + m22
+/// picks the case k (the first one on ties; NaN: the last), r = 2 |that
+/// component| = sqrt(radicand), the component is r / 2 and the other three
+/// are sums or differences of off-diagonal entries times 1 / (2 r).
+/// Written as selects of values computed unconditionally, so that the batch
+/// kernel's loop over it vectorises (GCC needs -fno-trapping-math for that,
+/// see the README's C++ section; the values are the same without it).
+template <class T>
+inline void shepperd(T m00, T m01, T m02, T m10, T m11, T m12, T m20, T m21, T m22, T& w, T& x,
+                     T& y, T& z) noexcept {
+  const T tr = m00 + m11 + m22;
+  const T r0 = T(1) + tr;               // 4 s^2
+  const T r1 = T(1) + m00 - m11 - m22;  // 4 x^2
+  const T r2 = T(1) - m00 + m11 - m22;  // 4 y^2
+  const T r3 = T(1) - m00 - m11 + m22;  // 4 z^2
+  const T rad = std::max(std::max(r0, r1), std::max(r2, r3));
+  T k = T(3);
+  k = rad == r2 ? T(2) : k;
+  k = rad == r1 ? T(1) : k;
+  k = rad == r0 ? T(0) : k;
+  const bool k0 = k == T(0), k1 = k == T(1), k2 = k == T(2), k3 = k == T(3);
+  const T r = std::sqrt(rad);  // 2 |largest component|
+  const T f = T(0.5) / r;
+  const T h = T(0.5);
+  const T d21 = m21 - m12, d02 = m02 - m20, d10 = m10 - m01;  // 4 s x, 4 s y, 4 s z
+  const T s01 = m01 + m10, s02 = m02 + m20, s12 = m12 + m21;  // 4 x y, 4 x z, 4 y z
+  T vw = d10, vx = s02, vy = s12, vz = r;  // case 3
+  vw = k2 ? d02 : vw, vx = k2 ? s01 : vx, vy = k2 ? r : vy, vz = k2 ? s12 : vz;
+  vw = k1 ? d21 : vw, vx = k1 ? r : vx, vy = k1 ? s01 : vy, vz = k1 ? s02 : vz;
+  vw = k0 ? r : vw, vx = k0 ? d21 : vx, vy = k0 ? d02 : vy, vz = k0 ? d10 : vz;
+  w = vw * (k0 ? h : f);
+  x = vx * (k1 ? h : f);
+  y = vy * (k2 ? h : f);
+  z = vz * (k3 ? h : f);
+}
+
+/// (w, x, y, z) / |(w, x, y, z)|, the last step of matrix_to_quat.
+template <class T>
+inline void normalize4(T& w, T& x, T& y, T& z) noexcept {
+  const T inv = T(1) / std::sqrt(w * w + x * x + y * y + z * z);
+  w *= inv, x *= inv, y *= inv, z *= inv;
+}
+}  // namespace detail
+
 /// Unit quaternion of a rotation matrix, canonical sign (see quat_canonical).
 ///
 /// Shepperd's method (S. W. Shepperd, "Quaternion from rotation matrix",
@@ -124,40 +173,11 @@ inline Mat3<T> quat_to_matrix(const Quat<T>& q) noexcept {
 /// unit quaternion of the nearby rotation.
 template <class T>
 inline Quat<T> matrix_to_quat(const Mat3<T>& m) noexcept {
-  const T m00 = m(0, 0), m11 = m(1, 1), m22 = m(2, 2);
-  const T tr = m00 + m11 + m22;
   T w, x, y, z;
-  if (tr >= m00 && tr >= m11 && tr >= m22) {
-    const T r = std::sqrt(T(1) + tr);  // = 2|s|
-    const T f = T(0.5) / r;
-    w = T(0.5) * r;
-    x = (m(2, 1) - m(1, 2)) * f;
-    y = (m(0, 2) - m(2, 0)) * f;
-    z = (m(1, 0) - m(0, 1)) * f;
-  } else if (m00 >= m11 && m00 >= m22) {
-    const T r = std::sqrt(T(1) + m00 - m11 - m22);  // = 2|x|
-    const T f = T(0.5) / r;
-    x = T(0.5) * r;
-    w = (m(2, 1) - m(1, 2)) * f;
-    y = (m(0, 1) + m(1, 0)) * f;
-    z = (m(0, 2) + m(2, 0)) * f;
-  } else if (m11 >= m22) {
-    const T r = std::sqrt(T(1) - m00 + m11 - m22);  // = 2|y|
-    const T f = T(0.5) / r;
-    y = T(0.5) * r;
-    w = (m(0, 2) - m(2, 0)) * f;
-    x = (m(0, 1) + m(1, 0)) * f;
-    z = (m(1, 2) + m(2, 1)) * f;
-  } else {
-    const T r = std::sqrt(T(1) - m00 - m11 + m22);  // = 2|z|
-    const T f = T(0.5) / r;
-    z = T(0.5) * r;
-    w = (m(1, 0) - m(0, 1)) * f;
-    x = (m(0, 2) + m(2, 0)) * f;
-    y = (m(1, 2) + m(2, 1)) * f;
-  }
-  const T inv = T(1) / std::sqrt(w * w + x * x + y * y + z * z);
-  return quat_canonical(Quat<T>(w * inv, x * inv, y * inv, z * inv));
+  detail::shepperd(m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1),
+                   m(2, 2), w, x, y, z);
+  detail::normalize4(w, x, y, z);
+  return quat_canonical(Quat<T>(w, x, y, z));
 }
 
 /// Scalar-first [w, x, y, z] to scalar-last [x, y, z, w] (scipy, Eigen's coeffs()).
