@@ -314,3 +314,29 @@ def test_batch_too_large_to_index():
         eigrot.quat_dot(a, b)
     with pytest.raises((ValueError, MemoryError)):
         eigrot.quat_multiply(np.broadcast_to(np.ones(4), (2**62, 4)), np.ones(4))
+
+
+# ---------------------------------------------------------------------------
+# In place, the rare elements that a blocked kernel redoes one by one
+# (quaternions and axes so large or small that they are rescaled, zeros)
+# are computed from their own input, not from the output just written over it.
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+@pytest.mark.parametrize("spec", param(pred=lambda s: s.takes_out and not s.out_bool and any(
+    a.core == s.out[0] for a in s.args)))
+def test_in_place_with_redone_elements(spec, dtype, rng):
+    same = [i for i, a in enumerate(spec.args) if a.core == spec.out[0]]
+    big, small = (1e300, 1e-300) if dtype == np.float64 else (1e30, 1e-30)
+    x = inputs(spec, (40,), rng)
+    for a, v in zip(spec.args, x):
+        if a.kind in ("quat", "axis"):
+            v[3] *= big
+            v[17] *= small
+            v[20:36:5] *= big  # several in one block of 16
+    x = [v.astype(dtype) for v in x]
+    want = spec.call(*[v.copy() for v in x])
+    for i in same:
+        y = [v.copy() for v in x]
+        got = spec.call(*y, out=y[i])
+        np.testing.assert_array_equal(got, want, err_msg=f"{spec.name} in place on '{spec.args[i].name}'")

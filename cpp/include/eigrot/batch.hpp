@@ -39,6 +39,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cstddef>
 #include <type_traits>
 
 #include "axis_angle.hpp"
@@ -184,10 +185,12 @@ inline void canonical_block(T (&w)[kBlock], T (&x)[kBlock], T (&y)[kBlock],
 
 /// Store the first cnt elements of a block held as K arrays (o[k][j] is
 /// component k of element j) to dense AoS memory at out.
-template <index_t K, class T>
+template <std::size_t K, class T>
 inline void store_block(const T (&o)[K][kBlock], index_t cnt, T* out) noexcept {
-  for (index_t j = 0; j < cnt; ++j)
-    for (index_t k = 0; k < K; ++k) out[K * j + k] = o[k][j];
+  for (index_t j = 0; j < cnt; ++j) {
+    T* e = out + static_cast<index_t>(K) * j;
+    for (std::size_t k = 0; k < K; ++k) e[k] = o[k][j];
+  }
 }
 
 /// A cheap vectorisable upper estimate of rotation_deviation for a block: the
@@ -320,13 +323,51 @@ void quat_conjugate(const T* q, T* out, index_t n) noexcept {
   }
 }
 
+namespace detail {
+/// Element by element, with the rescaling and the zero test.
 template <class T>
-BatchStatus quat_inverse(const T* q, T* out, index_t n) noexcept {
-  return detail::for_each_nonzero_quat<4>(q, 4, n, out, [out](index_t i, const Quat<T>& a, int e) {
+BatchStatus quat_inverse_each(const T* q, T* out, index_t n) noexcept {
+  return for_each_nonzero_quat<4>(q, 4, n, out, [out](index_t i, const Quat<T>& a, int e) {
     Quat<T> r = eigrot::quat_inverse(a);  // (q 2^-e)^-1 = q^-1 2^e
-    detail::scale_by(r.coeffs(), -e);
+    scale_by(r.coeffs(), -e);
     store_quat(r, out + 4 * i);
   });
+}
+}  // namespace detail
+
+/// q* / |q|^2 for each element; zero q are reported (NaN out). Blocked (see
+/// the file comment): per element exactly eigrot::quat_inverse; elements
+/// whose |q|^2 is zero, NaN or needs rescaling are redone element-wise.
+template <class T>
+BatchStatus quat_inverse(const T* q, T* out, index_t n) noexcept {
+  BatchStatus st;
+  constexpr index_t B = detail::kBlock;
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    T a[4][B];
+    for (index_t j = 0; j < cnt; ++j)
+      for (index_t k = 0; k < 4; ++k) a[k][j] = q[4 * (i0 + j) + k];
+    for (index_t j = cnt; j < B; ++j) a[0][j] = T(1), a[1][j] = a[2][j] = a[3][j] = T(0);
+    T o[4][B], slow[B];
+    for (index_t j = 0; j < B; ++j) {
+      const T w = a[0][j], x = a[1][j], y = a[2][j], z = a[3][j];
+      const T n2 = detail::eigen_squared_norm(w, x, y, z);  // quat_squared_norm's order
+      slow[j] = (n2 >= detail::sq_low<T> && n2 <= detail::sq_high<T>) ? T(0) : T(1);
+      const T r = T(1) / n2;
+      o[0][j] = w * r, o[1][j] = -x * r, o[2][j] = -y * r, o[3][j] = -z * r;
+    }
+    T anyslow = T(0);
+    for (index_t j = 0; j < B; ++j) anyslow += slow[j];
+    detail::store_block<4>(o, cnt, out + 4 * i0);
+    if (anyslow != T(0)) {
+      for (index_t j = 0; j < cnt; ++j)
+        if (slow[j] != T(0)) {  // from the loaded copy: out may be q itself
+          const T qj[4] = {a[0][j], a[1][j], a[2][j], a[3][j]};
+          st.merge(detail::quat_inverse_each(qj, out + 4 * (i0 + j), 1), i0 + j);
+        }
+    }
+  }
+  return st;
 }
 
 template <class T>
@@ -382,15 +423,16 @@ BatchStatus quat_rotate_blocked(const T* q, index_t q_step, const T* v, index_t 
     for (index_t j = cnt; j < B; ++j) qw[j] = T(1), qx[j] = qy[j] = qz[j] = vx[j] = vy[j] = vz[j] = T(0);
     T ox[B], oy[B], oz[B], nz[B];
     for (index_t j = 0; j < B; ++j) {
-      // eigrot::quat_rotate: t = 2 (u x v); v + (s t + u x t) / |q|^2
+      // eigrot::quat_rotate: t = 2 (u x v); v + (s t + u x t) (1 / |q|^2)
       const T x = qx[j], y = qy[j], z = qz[j], w = qw[j];
       const T nn = detail::eigen_squared_norm(w, x, y, z);
       const T tx = T(2) * (y * vz[j] - z * vy[j]);
       const T ty = T(2) * (z * vx[j] - x * vz[j]);
       const T tz = T(2) * (x * vy[j] - y * vx[j]);
-      ox[j] = vx[j] + (w * tx + (y * tz - z * ty)) / nn;
-      oy[j] = vy[j] + (w * ty + (z * tx - x * tz)) / nn;
-      oz[j] = vz[j] + (w * tz + (x * ty - y * tx)) / nn;
+      const T rn = T(1) / nn;
+      ox[j] = vx[j] + (w * tx + (y * tz - z * ty)) * rn;
+      oy[j] = vy[j] + (w * ty + (z * tx - x * tz)) * rn;
+      oz[j] = vz[j] + (w * tz + (x * ty - y * tx)) * rn;
       // zero, NaN, or needing load_quat_scaled's rescaling: redone element-wise below
       nz[j] = (nn >= sq_low<T> && nn <= sq_high<T>) ? T(0) : T(1);
     }
@@ -402,10 +444,11 @@ BatchStatus quat_rotate_blocked(const T* q, index_t q_step, const T* v, index_t 
     }
     if (anyz != T(0)) {
       for (index_t j = 0; j < cnt; ++j)
-        if (nz[j] != T(0))
-          st.merge(quat_rotate_each(q + (i0 + j) * q_step, q_step, v + (i0 + j) * v_step, v_step,
-                                    out + 3 * (i0 + j), 1),
-                   i0 + j);
+        if (nz[j] != T(0)) {  // from the loaded copies: out may be v itself
+          const T qj[4] = {qw[j], qx[j], qy[j], qz[j]};
+          const T vj[3] = {vx[j], vy[j], vz[j]};
+          st.merge(quat_rotate_each(qj, 0, vj, 0, out + 3 * (i0 + j), 1), i0 + j);
+        }
     }
   }
   return st;
@@ -417,10 +460,7 @@ BatchStatus quat_rotate_blocked(const T* q, index_t q_step, const T* v, index_t 
 template <class T>
 BatchStatus quat_rotate(const T* q, index_t q_step, const T* v, index_t v_step, T* out,
                         index_t n) noexcept {
-  if constexpr (std::is_same<T, float>::value)
-    return detail::quat_rotate_blocked(q, q_step, v, v_step, out, n);
-  else
-    return detail::quat_rotate_each(q, q_step, v, v_step, out, n);
+  return detail::quat_rotate_blocked(q, q_step, v, v_step, out, n);
 }
 
 template <class T>
@@ -484,8 +524,10 @@ BatchStatus quat_to_matrix_blocked(const T* q, T* out, index_t n) noexcept {
     }
     if (anyslow != T(0)) {
       for (index_t j = 0; j < cnt; ++j)
-        if (slow[j] != T(0))
-          st.merge(quat_to_matrix_each(q + 4 * (i0 + j), out + 9 * (i0 + j), 1), i0 + j);
+        if (slow[j] != T(0)) {  // from the loaded copy, like the other blocked kernels
+          const T qj[4] = {qw[j], qx[j], qy[j], qz[j]};
+          st.merge(quat_to_matrix_each(qj, out + 9 * (i0 + j), 1), i0 + j);
+        }
     }
   }
   return st;
@@ -496,10 +538,7 @@ BatchStatus quat_to_matrix_blocked(const T* q, T* out, index_t n) noexcept {
 /// float: blocked and vectorised 4-wide; double: element by element (faster there).
 template <class T>
 BatchStatus quat_to_matrix(const T* q, T* out, index_t n) noexcept {
-  if constexpr (std::is_same<T, float>::value)
-    return detail::quat_to_matrix_blocked(q, out, n);
-  else
-    return detail::quat_to_matrix_each(q, out, n);
+  return detail::quat_to_matrix_blocked(q, out, n);
 }
 
 /// `check`: count (and set to NaN) matrices that are clearly no rotation

@@ -43,13 +43,14 @@ inline T quat_dot(const Quat<T>& p, const Quat<T>& q) noexcept {
   return p.coeffs().dot(q.coeffs());
 }
 
-/// Inverse q^-1 = q* / |q|^2.
-/// Precondition: q != 0 (else the result is not finite).
+/// Inverse q^-1 = q* / |q|^2, computed as q* (1 / |q|^2): one division
+/// instead of four (within 1 ulp of the quotients; the batch kernel is then
+/// bound by memory, not by the divider). Precondition: q != 0.
 template <class T>
 inline Quat<T> quat_inverse(const Quat<T>& q) noexcept {
-  const T n2 = quat_squared_norm(q);
+  const T r = T(1) / quat_squared_norm(q);
   Quat<T> c = q.conjugate();
-  c.coeffs() /= n2;
+  c.coeffs() *= r;
   return c;
 }
 
@@ -71,7 +72,7 @@ inline Vec3<T> quat_rotate(const Quat<T>& q, const Vec3<T>& v) noexcept {
   const Vec3<T> u = q.vec();
   const T n = quat_squared_norm(q);
   const Vec3<T> t = T(2) * u.cross(v);
-  return v + (q.w() * t + u.cross(t)) / n;
+  return v + (q.w() * t + u.cross(t)) * (T(1) / n);  // one division, not three
 }
 
 /// Make the sign canonical: s > 0, or for s == 0 the first non-zero of
