@@ -19,12 +19,20 @@ namespace detail {
 /// included): outside the range where r.squaredNorm() is safe, r is scaled by
 /// a power of two (exact) before the norm and the norm scaled back, so a
 /// vector with one non-zero component gets exactly that component's magnitude.
+/// Range of |r|^2 in which sqrt(x^2 + y^2 + z^2) is safe as written.
+template <class T>
+inline constexpr T safe_norm_lo = std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon();
+template <class T>
+inline constexpr T safe_norm_hi = std::numeric_limits<T>::max() / T(8);
+/// x^2 + y^2 + z^2 in the order the batch kernels use too.
+template <class T>
+inline T squared_norm3(T x, T y, T z) noexcept {
+  return (x * x + y * y) + z * z;
+}
 template <class T>
 inline T safe_norm(const Vec3<T>& r) noexcept {
-  const T n2 = r.squaredNorm();
-  constexpr T lo = std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon();
-  constexpr T hi = std::numeric_limits<T>::max() / T(8);
-  if (n2 >= lo && n2 <= hi) return std::sqrt(n2);  // the common case
+  const T n2 = squared_norm3(r[0], r[1], r[2]);
+  if (n2 >= safe_norm_lo<T> && n2 <= safe_norm_hi<T>) return std::sqrt(n2);  // the common case
   const T m = r.cwiseAbs().maxCoeff();
   if (!(m > T(0)) || !(m <= std::numeric_limits<T>::max())) return std::sqrt(n2);  // 0, inf, NaN
   const int e = std::ilogb(m);

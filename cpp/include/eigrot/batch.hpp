@@ -250,8 +250,10 @@ inline void acceptable_block(const T* m, index_t cnt, bool (&accept)[kBlock]) no
   T a[9][kBlock];
   for (index_t j = 0; j < cnt; ++j)
     for (int k = 0; k < 9; ++k) a[k][j] = m[9 * j + k];
-  for (index_t j = cnt; j < kBlock; ++j)
-    for (int k = 0; k < 9; ++k) a[k][j] = (k % 4 == 0) ? T(1) : T(0);
+  if (cnt < kBlock) {  // the last block: pad it
+    for (index_t j = cnt; j < kBlock; ++j)
+      for (int k = 0; k < 9; ++k) a[k][j] = (k % 4 == 0) ? T(1) : T(0);
+  }
   fast_accept_block(a, accept);
   for (index_t j = 0; j < cnt; ++j)
     if (!accept[j]) accept[j] = acceptable_rotation(load_mat(m + 9 * j));
@@ -266,8 +268,10 @@ inline void load_checked_block(const T* m, index_t cnt, bool check, T (&a)[9][kB
                                bool (&accept)[kBlock]) noexcept {
   for (index_t j = 0; j < cnt; ++j)
     for (index_t k = 0; k < 9; ++k) a[k][j] = m[9 * j + k];
-  for (index_t j = cnt; j < kBlock; ++j)
-    for (index_t k = 0; k < 9; ++k) a[k][j] = (k % 4 == 0) ? T(1) : T(0);
+  if (cnt < kBlock) {  // the last block: pad it
+    for (index_t j = cnt; j < kBlock; ++j)
+      for (index_t k = 0; k < 9; ++k) a[k][j] = (k % 4 == 0) ? T(1) : T(0);
+  }
   if (!check) {
     for (index_t j = 0; j < kBlock; ++j) accept[j] = true;
     return;
@@ -347,7 +351,9 @@ BatchStatus quat_inverse(const T* q, T* out, index_t n) noexcept {
     T a[4][B];
     for (index_t j = 0; j < cnt; ++j)
       for (index_t k = 0; k < 4; ++k) a[k][j] = q[4 * (i0 + j) + k];
-    for (index_t j = cnt; j < B; ++j) a[0][j] = T(1), a[1][j] = a[2][j] = a[3][j] = T(0);
+    if (cnt < B) {  // the last block: pad it
+      for (index_t j = cnt; j < B; ++j) a[0][j] = T(1), a[1][j] = a[2][j] = a[3][j] = T(0);
+    }
     T o[4][B], slow[B];
     for (index_t j = 0; j < B; ++j) {
       const T w = a[0][j], x = a[1][j], y = a[2][j], z = a[3][j];
@@ -420,7 +426,9 @@ BatchStatus quat_rotate_blocked(const T* q, index_t q_step, const T* v, index_t 
       qw[j] = a[0], qx[j] = a[1], qy[j] = a[2], qz[j] = a[3];
       vx[j] = b[0], vy[j] = b[1], vz[j] = b[2];
     }
-    for (index_t j = cnt; j < B; ++j) qw[j] = T(1), qx[j] = qy[j] = qz[j] = vx[j] = vy[j] = vz[j] = T(0);
+    if (cnt < B) {  // the last block: pad it
+      for (index_t j = cnt; j < B; ++j) qw[j] = T(1), qx[j] = qy[j] = qz[j] = vx[j] = vy[j] = vz[j] = T(0);
+    }
     T ox[B], oy[B], oz[B], nz[B];
     for (index_t j = 0; j < B; ++j) {
       // eigrot::quat_rotate: t = 2 (u x v); v + (s t + u x t) (1 / |q|^2)
@@ -500,28 +508,19 @@ BatchStatus quat_to_matrix_blocked(const T* q, T* out, index_t n) noexcept {
       const T* a = q + 4 * (i0 + j);
       qw[j] = a[0], qx[j] = a[1], qy[j] = a[2], qz[j] = a[3];
     }
-    for (index_t j = cnt; j < B; ++j) qw[j] = T(1), qx[j] = qy[j] = qz[j] = T(0);
+    if (cnt < B) {  // the last block: pad it
+      for (index_t j = cnt; j < B; ++j) qw[j] = T(1), qx[j] = qy[j] = qz[j] = T(0);
+    }
     T o[9][B], slow[B];
     for (index_t j = 0; j < B; ++j) {
-      const T w = qw[j], x = qx[j], y = qy[j], z = qz[j];
-      // The arithmetic of eigrot::quat_to_matrix, in the same order.
-      const T ww = w * w, xx = x * x, yy = y * y, zz = z * z;
-      const T xy = x * y, xz = x * z, yz = y * z;
-      const T wx = w * x, wy = w * y, wz = w * z;
-      const T n2 = (ww + xx) + (yy + zz);
+      T e[9];  // the arithmetic of eigrot::quat_to_matrix
+      const T n2 = eigrot::detail::quat_to_matrix_entries(qw[j], qx[j], qy[j], qz[j], e);
       slow[j] = (n2 >= sq_low<T> && n2 <= sq_high<T>) ? T(0) : T(1);
-      const T r = T(1) / n2;
-      const T r2 = r + r;
-      o[0][j] = ((ww + xx) - (yy + zz)) * r, o[1][j] = (xy - wz) * r2, o[2][j] = (xz + wy) * r2;
-      o[3][j] = (xy + wz) * r2, o[4][j] = ((ww + yy) - (xx + zz)) * r, o[5][j] = (yz - wx) * r2;
-      o[6][j] = (xz - wy) * r2, o[7][j] = (yz + wx) * r2, o[8][j] = ((ww + zz) - (xx + yy)) * r;
+      for (int k = 0; k < 9; ++k) o[k][j] = e[k];
     }
     T anyslow = T(0);
     for (index_t j = 0; j < B; ++j) anyslow += slow[j];
-    for (index_t j = 0; j < cnt; ++j) {
-      T* m = out + 9 * (i0 + j);
-      for (int k = 0; k < 9; ++k) m[k] = o[k][j];
-    }
+    store_block<9>(o, cnt, out + 9 * i0);
     if (anyslow != T(0)) {
       for (index_t j = 0; j < cnt; ++j)
         if (slow[j] != T(0)) {  // from the loaded copy, like the other blocked kernels
@@ -577,87 +576,128 @@ BatchStatus matrix_to_quat(const T* m, T* out, index_t n, bool check = true) noe
 
 namespace detail {
 /// Blocked axis-angle conversions (see the file comment): load a block's
-/// axes (rescaled, load_axis_scaled) and angles, one vectorised sincos of
-/// the half angles, then per element: a zero axis gives `identity` for a
-/// zero angle, else NaN (reported unless the angle is NaN); any other
-/// element f(i, u, c, s). A block is loaded completely before anything is
-/// stored.
-template <class T, class F, class G>
+/// axes (rescaled, load_axis_scaled, and their norms) and angles, one
+/// vectorised sincos of the half angles, then the quaternion (c, s u / |u|)
+/// of every element in one vectorised loop, which `finish(q, o)` turns into
+/// the K outputs o[k][j] (a matrix or the canonical quaternion). A zero axis
+/// gives the identity for a zero angle, else NaN (reported unless the angle
+/// is NaN). A block is loaded completely before anything is stored.
+/// Per element exactly axis_angle_to_matrix_cs / axis_angle_to_quat_cs.
+template <std::size_t K, class T, class F>
 inline BatchStatus axis_angle_blocked(const T* axis, index_t axis_step, const T* angle,
-                                      index_t angle_step, T* out, int out_size, index_t n,
-                                      G&& identity, F&& f) noexcept {
+                                      index_t angle_step, T* out, index_t n, F&& finish) noexcept {
   BatchStatus st;
   constexpr index_t B = kBlock;
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
-    Vec3<T> u[B];
-    T t[B], h[B], s[B], c[B];
+    T u[3][B], nu[B], t[B], h[B], s[B], c[B];
     for (index_t j = 0; j < cnt; ++j) {
-      u[j] = load_axis_scaled(axis + (i0 + j) * axis_step);
+      const Vec3<T> a = load_axis_scaled(axis + (i0 + j) * axis_step);
+      u[0][j] = a[0], u[1][j] = a[1], u[2][j] = a[2];
+      nu[j] = a.norm();
       t[j] = angle[(i0 + j) * angle_step];
       h[j] = T(0.5) * t[j];
     }
-    for (index_t j = cnt; j < B; ++j) h[j] = T(0);
-    eigrot::detail::sincos(h, s, c);
-    for (index_t j = 0; j < cnt; ++j) {
-      const index_t i = i0 + j;
-      if (u[j].squaredNorm() == T(0)) {
-        if (t[j] == T(0)) {
-          identity(i);
-        } else {
-          if (!(t[j] != t[j])) st.flag(i);  // a NaN angle is NaN in, NaN out, not an error
-          store_nan(out + out_size * i, out_size);
-        }
-        continue;
-      }
-      f(i, u[j], c[j], s[j]);
+    if (cnt < B) {  // the last block: pad it
+      for (index_t j = cnt; j < B; ++j) u[0][j] = nu[j] = T(1), u[1][j] = u[2][j] = h[j] = t[j] = T(0);
     }
+    eigrot::detail::sincos(h, s, c);
+    T q[4][B];
+    for (index_t j = 0; j < B; ++j) {
+      q[0][j] = c[j];
+      for (int k = 0; k < 3; ++k) q[1 + k][j] = s[j] * (u[k][j] / nu[j]);
+    }
+    T o[K][B];
+    finish(q, o);
+    for (index_t j = 0; j < cnt; ++j) {
+      if (nu[j] != T(0)) continue;
+      // zero axis: the identity for a zero angle, else NaN
+      const bool ident = t[j] == T(0);
+      if (!ident && !(t[j] != t[j])) st.flag(i0 + j);  // a NaN angle is NaN in, NaN out
+      for (std::size_t k = 0; k < K; ++k)  // identity: entries 0, 4, 8 or w = 1
+        o[k][j] = ident ? (k % 4 == 0 ? T(1) : T(0)) : nan_v<T>;
+    }
+    store_block<K>(o, cnt, out + static_cast<index_t>(K) * i0);
   }
   return st;
 }
 
 /// Blocked rotation-vector conversions: a block's vectors and their norms
-/// (safe_norm), one vectorised sincos of the half angles, then f(i, r, theta,
-/// c, s) per element; a block is loaded completely before anything is stored.
-template <class T, class F>
-inline void rotvec_blocked(const T* r, index_t n, F&& f) noexcept {
+/// (safe_norm), one vectorised sincos of the half angles, then the
+/// quaternion (c, (s / theta) r) (factor 1/2 at theta = 0) of every element
+/// in one vectorised loop, which `finish(q, o)` turns into the K outputs.
+/// Per element exactly rotvec_to_matrix_cs / rotvec_to_quat_cs.
+template <std::size_t K, class T, class F>
+inline void rotvec_blocked(const T* r, T* out, index_t n, F&& finish) noexcept {
   constexpr index_t B = kBlock;
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
-    Vec3<T> v[B];
-    T theta[B], h[B], s[B], c[B];
-    for (index_t j = 0; j < cnt; ++j) {
-      v[j] = load_vec(r + 3 * (i0 + j));
-      theta[j] = eigrot::detail::safe_norm(v[j]);
-      h[j] = T(0.5) * theta[j];
+    T v[3][B], theta[B], h[B], s[B], c[B], slow[B];
+    const T* in = r + 3 * i0;
+    for (index_t j = 0; j < cnt; ++j)
+      for (index_t k = 0; k < 3; ++k) v[k][j] = in[3 * j + k];
+    if (cnt < B) {  // the last block: pad it
+      for (index_t j = cnt; j < B; ++j) v[0][j] = v[1][j] = v[2][j] = T(0);
     }
-    for (index_t j = cnt; j < B; ++j) h[j] = T(0);
+    // theta = safe_norm(v): its common case vectorised, the rest redone
+    for (index_t j = 0; j < B; ++j) {
+      const T n2 = eigrot::detail::squared_norm3(v[0][j], v[1][j], v[2][j]);
+      slow[j] = (n2 >= eigrot::detail::safe_norm_lo<T> && n2 <= eigrot::detail::safe_norm_hi<T>)
+                    ? T(0)
+                    : T(1);
+      theta[j] = std::sqrt(n2);
+    }
+    T anyslow = T(0);
+    for (index_t j = 0; j < B; ++j) anyslow += slow[j];
+    if (anyslow != T(0)) {
+      for (index_t j = 0; j < cnt; ++j)
+        if (slow[j] != T(0))
+          theta[j] = eigrot::detail::safe_norm(Vec3<T>(v[0][j], v[1][j], v[2][j]));
+    }
+    for (index_t j = 0; j < B; ++j) h[j] = T(0.5) * theta[j];
     eigrot::detail::sincos(h, s, c);
-    for (index_t j = 0; j < cnt; ++j) f(i0 + j, v[j], theta[j], c[j], s[j]);
+    T q[4][B];
+    for (index_t j = 0; j < B; ++j) {
+      const T f = theta[j] > T(0) ? s[j] / theta[j] : T(0.5);
+      q[0][j] = c[j];
+      for (int k = 0; k < 3; ++k) q[1 + k][j] = f * v[k][j];
+    }
+    T o[K][B];
+    finish(q, o);
+    store_block<K>(o, cnt, out + static_cast<index_t>(K) * i0);
   }
+}
+
+/// The matrices of a block of quaternions (eigrot::quat_to_matrix).
+template <class T>
+inline void matrix_block(T (&q)[4][kBlock], T (&o)[9][kBlock]) noexcept {
+  for (index_t j = 0; j < kBlock; ++j) {
+    T e[9];
+    eigrot::detail::quat_to_matrix_entries(q[0][j], q[1][j], q[2][j], q[3][j], e);
+    for (int k = 0; k < 9; ++k) o[k][j] = e[k];
+  }
+}
+/// The canonical quaternions of a block (eigrot::quat_canonical).
+template <class T>
+inline void canonical_quat_block(T (&q)[4][kBlock], T (&o)[4][kBlock]) noexcept {
+  canonical_block(q[0], q[1], q[2], q[3]);
+  for (int k = 0; k < 4; ++k)
+    for (index_t j = 0; j < kBlock; ++j) o[k][j] = q[k][j];
 }
 }  // namespace detail
 
 template <class T>
 BatchStatus axis_angle_to_matrix(const T* axis, index_t axis_step, const T* angle,
                                  index_t angle_step, T* out, index_t n) noexcept {
-  return detail::axis_angle_blocked(
-      axis, axis_step, angle, angle_step, out, 9, n,
-      [&](index_t i) { store_mat(Mat3<T>::Identity().eval(), out + 9 * i); },
-      [&](index_t i, const Vec3<T>& u, T c, T s) {
-        store_mat(eigrot::detail::axis_angle_to_matrix_cs(u, c, s), out + 9 * i);
-      });
+  return detail::axis_angle_blocked<9>(axis, axis_step, angle, angle_step, out, n,
+                                       detail::matrix_block<T>);
 }
 
 template <class T>
 BatchStatus axis_angle_to_quat(const T* axis, index_t axis_step, const T* angle,
                                index_t angle_step, T* out, index_t n) noexcept {
-  return detail::axis_angle_blocked(
-      axis, axis_step, angle, angle_step, out, 4, n,
-      [&](index_t i) { store_quat(Quat<T>(T(1), T(0), T(0), T(0)), out + 4 * i); },
-      [&](index_t i, const Vec3<T>& u, T c, T s) {
-        store_quat(eigrot::detail::axis_angle_to_quat_cs(u, c, s), out + 4 * i);
-      });
+  return detail::axis_angle_blocked<4>(axis, axis_step, angle, angle_step, out, n,
+                                       detail::canonical_quat_block<T>);
 }
 
 template <class T>
@@ -702,16 +742,12 @@ BatchStatus quat_to_axis_angle(const T* q, T* axis_out, T* angle_out, index_t n)
 
 template <class T>
 void rotvec_to_matrix(const T* r, T* out, index_t n) noexcept {
-  detail::rotvec_blocked(r, n, [&](index_t i, const Vec3<T>& v, T theta, T c, T s) {
-    store_mat(eigrot::detail::rotvec_to_matrix_cs(v, theta, c, s), out + 9 * i);
-  });
+  detail::rotvec_blocked<9>(r, out, n, detail::matrix_block<T>);
 }
 
 template <class T>
 void rotvec_to_quat(const T* r, T* out, index_t n) noexcept {
-  detail::rotvec_blocked(r, n, [&](index_t i, const Vec3<T>& v, T theta, T c, T s) {
-    store_quat(eigrot::detail::rotvec_to_quat_cs(v, theta, c, s), out + 4 * i);
-  });
+  detail::rotvec_blocked<4>(r, out, n, detail::canonical_quat_block<T>);
 }
 
 template <class T>

@@ -554,8 +554,10 @@ inline void for_each_sincos_block(const T* angles, index_t n, T scale, F&& f) no
     const T* in = angles + 3 * i0;
     for (index_t j = 0; j < cnt; ++j)
       for (index_t k = 0; k < 3; ++k) a[k * B + j] = scale * in[3 * j + k];
-    for (index_t j = cnt; j < B; ++j)
-      for (index_t k = 0; k < 3; ++k) a[k * B + j] = T(0);
+    if (cnt < B) {  // the last block: pad it
+      for (index_t j = cnt; j < B; ++j)
+        for (index_t k = 0; k < 3; ++k) a[k * B + j] = T(0);
+    }
     eigrot::detail::sincos(a, s, c);
     f(i0, cnt, c, s);
   }

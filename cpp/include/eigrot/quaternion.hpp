@@ -98,18 +98,30 @@ inline Quat<T> quat_canonical(const Quat<T>& q) noexcept {
 /// most 1, rather than 1 - 2(y^2+z^2): it rounds about half as much (every
 /// entry within ~3e-16 of the exact value for unit q, against ~8e-16).
 /// Precondition: q != 0.
+namespace detail {
+/// The entries of quat_to_matrix, row-major in e[0..8]; returns |q|^2.
+/// (Shared by the single-rotation function and the blocked batch kernels.)
 template <class T>
-inline Mat3<T> quat_to_matrix(const Quat<T>& q) noexcept {
-  const T w = q.w(), x = q.x(), y = q.y(), z = q.z();
+inline T quat_to_matrix_entries(T w, T x, T y, T z, T (&e)[9]) noexcept {
   const T ww = w * w, xx = x * x, yy = y * y, zz = z * z;
   const T xy = x * y, xz = x * z, yz = y * z;
   const T wx = w * x, wy = w * y, wz = w * z;
-  const T r = T(1) / ((ww + xx) + (yy + zz));
+  const T n2 = (ww + xx) + (yy + zz);
+  const T r = T(1) / n2;
   const T r2 = r + r;
+  e[0] = ((ww + xx) - (yy + zz)) * r, e[1] = (xy - wz) * r2, e[2] = (xz + wy) * r2;
+  e[3] = (xy + wz) * r2, e[4] = ((ww + yy) - (xx + zz)) * r, e[5] = (yz - wx) * r2;
+  e[6] = (xz - wy) * r2, e[7] = (yz + wx) * r2, e[8] = ((ww + zz) - (xx + yy)) * r;
+  return n2;
+}
+}  // namespace detail
+
+template <class T>
+inline Mat3<T> quat_to_matrix(const Quat<T>& q) noexcept {
+  T e[9];
+  detail::quat_to_matrix_entries(q.w(), q.x(), q.y(), q.z(), e);
   Mat3<T> m;
-  m << ((ww + xx) - (yy + zz)) * r, (xy - wz) * r2, (xz + wy) * r2,  //
-      (xy + wz) * r2, ((ww + yy) - (xx + zz)) * r, (yz - wx) * r2,   //
-      (xz - wy) * r2, (yz + wx) * r2, ((ww + zz) - (xx + yy)) * r;
+  m << e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8];
   return m;
 }
 
