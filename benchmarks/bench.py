@@ -520,6 +520,11 @@ def machine_info():
                 info[k.strip()] = v.strip()
     except Exception:  # noqa: BLE001
         pass
+    try:
+        from eigrot import _core
+        info["eigrot_simd"] = _core._simd()
+    except (ImportError, AttributeError):
+        info["eigrot_simd"] = "generic"
     info["env"] = {k: v for k, v in os.environ.items()
                    if k.startswith(("OPENBLAS_", "OMP_", "MKL_"))}
     return info
@@ -592,6 +597,9 @@ def main(argv=None):
     ap.add_argument("--repeats", type=int, default=0)
     ap.add_argument("--no-scipy", action="store_true")
     ap.add_argument("--markdown", metavar="JSON", help="print README tables from a results file")
+    ap.add_argument("--simd", choices=("default", "generic", "avx2"), default="default",
+                    help="the instruction set of eigrot's kernels: the best this CPU has "
+                         "(default), or force the portable SSE2 build (generic) or AVX2")
     args = ap.parse_args(argv)
     if args.markdown:
         return markdown(json.loads(Path(args.markdown).read_text()))
@@ -607,12 +615,16 @@ def main(argv=None):
         pref = args.ops.split(",")
         ops = [o for o in ops if any(o.name.startswith(p) for p in pref)]
 
+    if args.simd != "default":
+        from eigrot import _core
+        _core._set_simd(args.simd)
     info = machine_info()
     print(f"# eigrot {eigrot.__version__} benchmark - {info.get('Model name', '?')}, "
           f"{info.get('cores')} cores; python {info['python']}, numpy {info['numpy']}, "
           f"scipy {info['scipy']}")
     if info["env"]:
         print(f"# environment: {info['env']} (affects numpy's BLAS only; no timed code uses it)")
+    print(f"# eigrot kernels: {info['eigrot_simd']} (see --simd)")
     print(f"# {repeats} repeats, >= {min_time * 1e3:.0f} ms each; median (min); "
           "N=1: us per call, N>1: ns per rotation")
     if not HAVE_EULER:

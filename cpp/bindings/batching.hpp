@@ -34,6 +34,7 @@
 #include <utility>
 #include <vector>
 
+#include "eigrot/batch.hpp"
 #include "eigrot/types.hpp"
 #include "simd.hpp"
 
@@ -379,6 +380,9 @@ py::object Batch<K>::run(py::handle out, const Core& out_core, const char* what,
     T* op = static_cast<T*>(o.mutable_data());
     eigrot::BatchStatus st;
     const auto n = static_cast<eigrot::index_t>(n_);
+    // no streaming stores into the fresh output (see eigrot::batch::Streaming)
+    const eigrot::batch::StreamingScope streaming(out.is_none() ? eigrot::batch::Streaming::off
+                                                                : eigrot::batch::Streaming::automatic);
     if (n_ >= kGilReleaseMin) {
       py::gil_scoped_release nogil;
       st = simd::call(kernel, op, in, step_, n);
@@ -411,6 +415,7 @@ py::tuple Batch<K>::run2(const Core& core1, const Core& core2, const char* what,
     T* p1 = static_cast<T*>(o1.mutable_data());
     T* p2 = static_cast<T*>(o2.mutable_data());
     const auto n = static_cast<eigrot::index_t>(n_);
+    const eigrot::batch::StreamingScope streaming(eigrot::batch::Streaming::off);  // fresh outputs
     if (n_ >= kGilReleaseMin) {
       py::gil_scoped_release nogil;
       st = simd::call(kernel, p1, p2, in, step_, n);

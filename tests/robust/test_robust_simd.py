@@ -140,3 +140,33 @@ def test_avx2_is_the_default_where_available():
     out = subprocess.run([sys.executable, "-c", "from eigrot import _core; print(_core._simd())"],
                          env=env, capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "avx2"
+
+
+# ---------------------------------------------------------------------------
+# Large existing outputs are written with streaming stores (batch.hpp's
+# BlockWriter: out= of at least 8 MiB, 16-byte aligned); fresh outputs and
+# smaller or unaligned ones with plain stores. All must hold the same values.
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+@pytest.mark.parametrize("spec", param(pred=lambda s: s.takes_out and not s.out_bool))
+def test_streamed_out_equals_fresh(spec, dtype):
+    itemsize = np.dtype(dtype).itemsize
+    per = int(np.prod(spec.out[0], dtype=int)) * itemsize
+    n = (9 << 20) // per + 7  # over the 8 MiB threshold, and a partial last block
+    rng = np.random.default_rng(3)
+    x = [v.astype(dtype) for v in inputs(spec, (n,), rng)]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        fresh = spec.call(*x)
+        out = np.full((n, *spec.out[0]), -7.0, dtype)
+        assert out.ctypes.data % 16 == 0
+        got = spec.call(*x, out=out)
+        # not 16-byte aligned: a view one item into an aligned buffer (plain stores)
+        buf = np.empty(out.nbytes + 16, np.uint8)
+        start = (-buf.ctypes.data) % 16 + itemsize
+        odd = buf[start:start + out.nbytes].view(dtype).reshape(out.shape)
+        got_odd = spec.call(*x, out=odd)
+    assert got is out and got_odd is odd
+    for g in (got, got_odd):
+        _same(("ok", (fresh,)), ("ok", (g,)), spec.name)

@@ -40,6 +40,14 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
+
+#if defined(__SSE2__) || defined(_M_X64)
+#include <emmintrin.h>
+#define EIGROT_HAVE_SSE2 1
+#else
+#define EIGROT_HAVE_SSE2 0
+#endif
 #include <type_traits>
 
 #include "axis_angle.hpp"
@@ -183,15 +191,109 @@ inline void canonical_block(T (&w)[kBlock], T (&x)[kBlock], T (&y)[kBlock],
   }
 }
 
-/// Store the first cnt elements of a block held as K arrays (o[k][j] is
-/// component k of element j) to dense AoS memory at out.
-template <std::size_t K, class T>
-inline void store_block(const T (&o)[K][kBlock], index_t cnt, T* out) noexcept {
-  for (index_t j = 0; j < cnt; ++j) {
-    T* e = out + static_cast<index_t>(K) * j;
-    for (std::size_t k = 0; k < K; ++k) e[k] = o[k][j];
-  }
+}  // namespace detail
+
+/// Whether the blocked kernels may write large outputs with streaming stores
+/// (see BlockWriter), per thread: `automatic` (the default: outputs of at
+/// least BlockWriter::kStreamBytes) or `off`. Streaming pays for an output
+/// that already exists (memory written before); for freshly allocated memory,
+/// whose pages the OS zeroes on first touch (so they are in the cache when
+/// the kernel writes them), it costs more than it saves: the Python bindings
+/// turn it off when they allocate the output themselves (no out=).
+enum class Streaming { automatic, off };
+inline Streaming& streaming() noexcept {
+  thread_local Streaming policy = Streaming::automatic;
+  return policy;
 }
+/// Set streaming() for the lifetime of the object (restoring it after).
+class StreamingScope {
+ public:
+  explicit StreamingScope(Streaming p) noexcept : saved_(streaming()) { streaming() = p; }
+  StreamingScope(const StreamingScope&) = delete;
+  StreamingScope& operator=(const StreamingScope&) = delete;
+  ~StreamingScope() { streaming() = saved_; }
+
+ private:
+  Streaming saved_;
+};
+
+namespace detail {
+/// Where the blocked kernels write their results: out, dense, K scalars per
+/// element. Large outputs are written with non-temporal (streaming) stores:
+/// a normal store first reads the cache line it writes into (read for
+/// ownership), so a kernel that writes more than it reads moves up to twice
+/// the bytes of the output; streaming stores write whole lines without that,
+/// as memcpy does, and keep the output from evicting the input from the
+/// caches. They pay only for outputs much larger than the caches; for smaller
+/// ones (which the caller will likely read again soon) the stores are plain.
+/// Each block is assembled in a local aligned buffer and streamed out in
+/// 16-byte pieces (SSE2, part of every x86-64), which needs out 16-byte
+/// aligned (numpy's allocations are); the destructor's sfence orders the
+/// streamed stores before anything the caller does next.
+template <class T>
+class BlockWriter {
+ public:
+  /// Outputs of at least this many bytes are streamed.
+  static constexpr std::size_t kStreamBytes = std::size_t(8) << 20;
+
+  BlockWriter(T* out, index_t n_scalars) noexcept
+      : out_(out),
+        stream_(kCanStream && streaming() == Streaming::automatic &&
+                static_cast<std::size_t>(n_scalars) * sizeof(T) >= kStreamBytes &&
+                reinterpret_cast<std::uintptr_t>(out) % 16 == 0) {}
+  BlockWriter(const BlockWriter&) = delete;
+  BlockWriter& operator=(const BlockWriter&) = delete;
+  ~BlockWriter() {
+#if EIGROT_HAVE_SSE2
+    if (stream_) _mm_sfence();
+#endif
+  }
+
+  /// Write the cnt elements of the block starting at element i0: fill(dst)
+  /// stores them as dense AoS at dst (K scalars each).
+  template <std::size_t K, class F>
+  void write(index_t i0, index_t cnt, F&& fill) noexcept {
+    T* dst = out_ + static_cast<index_t>(K) * i0;
+    if (!stream_) {
+      fill(dst);
+      return;
+    }
+    alignas(16) T buf[K * kBlock];
+    fill(buf);
+    stream_copy(buf, dst, static_cast<std::size_t>(K) * static_cast<std::size_t>(cnt));
+  }
+
+  /// Write a block held as K arrays (o[k][j] is component k of element j).
+  template <std::size_t K>
+  void write(index_t i0, index_t cnt, const T (&o)[K][kBlock]) noexcept {
+    write<K>(i0, cnt, [&](T* d) {
+      for (index_t j = 0; j < cnt; ++j) {
+        T* e = d + static_cast<index_t>(K) * j;
+        for (std::size_t k = 0; k < K; ++k) e[k] = o[k][j];
+      }
+    });
+  }
+
+ private:
+#if EIGROT_HAVE_SSE2
+  static constexpr bool kCanStream = true;
+  static void stream_copy(const T* src, T* dst, std::size_t n) noexcept {
+    const std::size_t bytes = n * sizeof(T), chunks = bytes / 16;
+    auto* d = reinterpret_cast<__m128i*>(dst);
+    const auto* s = reinterpret_cast<const __m128i*>(src);
+    for (std::size_t c = 0; c < chunks; ++c) _mm_stream_si128(d + c, _mm_load_si128(s + c));
+    for (std::size_t i = chunks * 16 / sizeof(T); i < n; ++i) dst[i] = src[i];
+  }
+#else
+  static constexpr bool kCanStream = false;
+  static void stream_copy(const T* src, T* dst, std::size_t n) noexcept {
+    for (std::size_t i = 0; i < n; ++i) dst[i] = src[i];
+  }
+#endif
+  T* out_;
+  bool stream_;
+};
+
 
 /// A cheap vectorisable upper estimate of rotation_deviation for a block: the
 /// largest |M M^T - I|, |M^T M - I| and |cof(M) - M| entry, computed in any
@@ -346,6 +448,7 @@ template <class T>
 BatchStatus quat_inverse(const T* q, T* out, index_t n) noexcept {
   BatchStatus st;
   constexpr index_t B = detail::kBlock;
+  detail::BlockWriter<T> wr(out, 4 * n);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T a[4][B];
@@ -364,7 +467,7 @@ BatchStatus quat_inverse(const T* q, T* out, index_t n) noexcept {
     }
     T anyslow = T(0);
     for (index_t j = 0; j < B; ++j) anyslow += slow[j];
-    detail::store_block<4>(o, cnt, out + 4 * i0);
+    wr.write(i0, cnt, o);
     if (anyslow != T(0)) {
       for (index_t j = 0; j < cnt; ++j)
         if (slow[j] != T(0)) {  // from the loaded copy: out may be q itself
@@ -417,6 +520,7 @@ BatchStatus quat_rotate_blocked(const T* q, index_t q_step, const T* v, index_t 
                                 index_t n) noexcept {
   BatchStatus st;
   constexpr index_t B = detail::kBlock;
+  BlockWriter<T> wr(out, 3 * n);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T qw[B], qx[B], qy[B], qz[B], vx[B], vy[B], vz[B];
@@ -429,7 +533,8 @@ BatchStatus quat_rotate_blocked(const T* q, index_t q_step, const T* v, index_t 
     if (cnt < B) {  // the last block: pad it
       for (index_t j = cnt; j < B; ++j) qw[j] = T(1), qx[j] = qy[j] = qz[j] = vx[j] = vy[j] = vz[j] = T(0);
     }
-    T ox[B], oy[B], oz[B], nz[B];
+    T o[3][B], nz[B];
+    T *ox = o[0], *oy = o[1], *oz = o[2];
     for (index_t j = 0; j < B; ++j) {
       // eigrot::quat_rotate: t = 2 (u x v); v + (s t + u x t) (1 / |q|^2)
       const T x = qx[j], y = qy[j], z = qz[j], w = qw[j];
@@ -446,10 +551,7 @@ BatchStatus quat_rotate_blocked(const T* q, index_t q_step, const T* v, index_t 
     }
     T anyz = T(0);
     for (index_t j = 0; j < B; ++j) anyz += nz[j];
-    for (index_t j = 0; j < cnt; ++j) {
-      T* o = out + 3 * (i0 + j);
-      o[0] = ox[j], o[1] = oy[j], o[2] = oz[j];
-    }
+    wr.write(i0, cnt, o);
     if (anyz != T(0)) {
       for (index_t j = 0; j < cnt; ++j)
         if (nz[j] != T(0)) {  // from the loaded copies: out may be v itself
@@ -501,6 +603,7 @@ template <class T>
 BatchStatus quat_to_matrix_blocked(const T* q, T* out, index_t n) noexcept {
   BatchStatus st;
   constexpr index_t B = detail::kBlock;
+  BlockWriter<T> wr(out, 9 * n);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T qw[B], qx[B], qy[B], qz[B];
@@ -520,7 +623,7 @@ BatchStatus quat_to_matrix_blocked(const T* q, T* out, index_t n) noexcept {
     }
     T anyslow = T(0);
     for (index_t j = 0; j < B; ++j) anyslow += slow[j];
-    store_block<9>(o, cnt, out + 9 * i0);
+    wr.write(i0, cnt, o);
     if (anyslow != T(0)) {
       for (index_t j = 0; j < cnt; ++j)
         if (slow[j] != T(0)) {  // from the loaded copy, like the other blocked kernels
@@ -547,6 +650,7 @@ template <class T>
 BatchStatus matrix_to_quat(const T* m, T* out, index_t n, bool check = true) noexcept {
   BatchStatus st;
   constexpr index_t B = detail::kBlock;
+  detail::BlockWriter<T> wr(out, 4 * n);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T a[9][B];
@@ -566,7 +670,7 @@ BatchStatus matrix_to_quat(const T* m, T* out, index_t n, bool check = true) noe
         st.flag(i0 + j);
         for (int k = 0; k < 4; ++k) o[k][j] = nan_v<T>;
       }
-    detail::store_block<4>(o, cnt, out + 4 * i0);
+    wr.write(i0, cnt, o);
   }
   return st;
 }
@@ -588,6 +692,7 @@ inline BatchStatus axis_angle_blocked(const T* axis, index_t axis_step, const T*
                                       index_t angle_step, T* out, index_t n, F&& finish) noexcept {
   BatchStatus st;
   constexpr index_t B = kBlock;
+  BlockWriter<T> wr(out, static_cast<index_t>(K) * n);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T u[3][B], nu[B], t[B], h[B], s[B], c[B];
@@ -617,7 +722,7 @@ inline BatchStatus axis_angle_blocked(const T* axis, index_t axis_step, const T*
       for (std::size_t k = 0; k < K; ++k)  // identity: entries 0, 4, 8 or w = 1
         o[k][j] = ident ? (k % 4 == 0 ? T(1) : T(0)) : nan_v<T>;
     }
-    store_block<K>(o, cnt, out + static_cast<index_t>(K) * i0);
+    wr.write(i0, cnt, o);
   }
   return st;
 }
@@ -630,6 +735,7 @@ inline BatchStatus axis_angle_blocked(const T* axis, index_t axis_step, const T*
 template <std::size_t K, class T, class F>
 inline void rotvec_blocked(const T* r, T* out, index_t n, F&& finish) noexcept {
   constexpr index_t B = kBlock;
+  BlockWriter<T> wr(out, static_cast<index_t>(K) * n);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T v[3][B], theta[B], h[B], s[B], c[B], slow[B];
@@ -664,7 +770,7 @@ inline void rotvec_blocked(const T* r, T* out, index_t n, F&& finish) noexcept {
     }
     T o[K][B];
     finish(q, o);
-    store_block<K>(o, cnt, out + static_cast<index_t>(K) * i0);
+    wr.write(i0, cnt, o);
   }
 }
 

@@ -578,6 +578,7 @@ void euler_to_matrix(const T* angles, T* out, index_t n, EulerSequence seq,
   for (int row = 0; row < 3; ++row)
     for (int col = 0; col < 3; ++col)
       dst[3 * row + col] = passive ? 3 * f.r.p[col] + f.r.p[row] : 3 * f.r.p[row] + f.r.p[col];
+  detail::BlockWriter<T> wr(out, 9 * n);
   euler_detail::for_each_sincos_block(angles, n, T(1), [&](index_t i0, index_t cnt, const T* c,
                                                            const T* s) {
     const T *c1 = c + f.k1 * B, *s1 = s + f.k1 * B, *c2 = c + B, *s2 = s + B;
@@ -598,9 +599,10 @@ void euler_to_matrix(const T* angles, T* out, index_t n, EulerSequence seq,
     }
     const T* src[9];
     for (int k = 0; k < 9; ++k) src[dst[k]] = a[k];
-    T* o = out + 9 * i0;
-    for (index_t j = 0; j < cnt; ++j)
-      for (int k = 0; k < 9; ++k) o[9 * j + k] = src[k][j];
+    wr.template write<9>(i0, cnt, [&](T* o) {
+      for (index_t j = 0; j < cnt; ++j)
+        for (int k = 0; k < 9; ++k) o[9 * j + k] = src[k][j];
+    });
   });
 }
 
@@ -611,6 +613,7 @@ void euler_to_quat(const T* angles, T* out, index_t n, EulerSequence seq, bool p
   const euler_detail::BlockForm f = euler_detail::block_form(seq);
   const T sg = f.sign<T>();
   const T sv = passive ? -sg : sg;  // passive: the conjugate
+  detail::BlockWriter<T> wr(out, 4 * n);
   euler_detail::for_each_sincos_block(angles, n, T(0.5), [&](index_t i0, index_t cnt, const T* c,
                                                              const T* s) {
     const T *c1 = c + f.k1 * B, *s1 = s + f.k1 * B, *c2 = c + B, *s2 = s + B;
@@ -627,7 +630,7 @@ void euler_to_quat(const T* angles, T* out, index_t n, EulerSequence seq, bool p
     for (int k = 0; k < 3; ++k)
       for (index_t j = 0; j < B; ++j) o[1 + f.r.p[k]][j] = v[k][j];
     detail::canonical_block(o[0], o[1], o[2], o[3]);
-    detail::store_block<4>(o, cnt, out + 4 * i0);
+    wr.write(i0, cnt, o);
   });
 }
 
