@@ -14,7 +14,6 @@ else()
 endif()
 option(EIGROT_BUILD_PYTHON "Build the pybind11 extension eigrot._core" ${_eigrot_python_default})
 option(EIGROT_BUILD_TESTS "Build the C++ unit tests" OFF)
-option(EIGROT_NATIVE "Compile the extension with -march=native (not portable)" OFF)
 option(EIGROT_WERROR "Treat compiler warnings as errors" OFF)
 
 # ---------------------------------------------------------------------------
@@ -80,6 +79,13 @@ endif()
 if(EIGROT_BUILD_PYTHON)
   find_package(Python 3.9 COMPONENTS Interpreter Development.Module REQUIRED)
   find_package(pybind11 CONFIG REQUIRED)
+  # No link-time optimisation (which pybind11_add_module turns on by default):
+  # the kernels are header-only, so each is compiled whole in its translation
+  # unit anyway, and GCC's LTO pass did not vectorise some of their loops that
+  # the normal compile does (branch-free selects turned back into branches).
+  if(NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
+  endif()
   pybind11_add_module(_core MODULE
     cpp/bindings/module.cpp
     cpp/bindings/bind_quaternion.cpp
@@ -95,9 +101,6 @@ if(EIGROT_BUILD_PYTHON)
     # kernels never read the floating-point exception flags). Not -ffast-math:
     # no reassociation, no FMA contraction, IEEE results bit for bit.
     target_compile_options(_core PRIVATE -fno-math-errno -fno-trapping-math ${EIGROT_WARNINGS})
-    if(EIGROT_NATIVE)
-      target_compile_options(_core PRIVATE -march=native)
-    endif()
   endif()
   if(DEFINED SKBUILD)
     install(TARGETS _core LIBRARY DESTINATION eigrot)

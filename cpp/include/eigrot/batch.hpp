@@ -19,23 +19,29 @@
 // exactly zero quaternion or axis is reported as zero. The single-rotation
 // functions they call assume a well-scaled |q|^2.
 //
-// Speed. The hot kernels (quat_to_matrix and quat_rotate in float, and the
-// rotation test of the matrix_to_* kernels) work on blocks of kBlock elements: load the block
-// into structure-of-arrays locals, run a branch-free loop over it that the
-// compiler vectorises (the AoS layouts, 4 in and 9 out per element, defeat
-// loop vectorisation otherwise), store it back, and only then deal with the
-// rare bad elements in a scalar fix-up pass over the block. The vectorised
-// loops do exactly the arithmetic of the scalar functions in the same order
-// (no reassociation, no FMA contraction in the portable build), so results
-// are bit for bit those of the element-wise code.
+// Speed. Most kernels work on blocks of kBlock elements: load the block
+// into structure-of-arrays locals (the AoS layouts, 4 in and 9 out per
+// element, defeat loop vectorisation otherwise), run branch-free loops over
+// it that the compiler vectorises, store it back, and only then deal with
+// the rare bad elements (zero, NaN, needing rescaling) in a scalar fix-up
+// pass over the block, from the loaded copy (the output may be the input).
+// The vectorised loops do exactly the arithmetic of the single-rotation
+// functions in the same order, mostly through shared inline functions
+// (quat_to_matrix_entries, shepperd, xyz_entries, ...), with no
+// reassociation and no FMA contraction, so results are bit for bit those of
+// the single-rotation functions. The trigonometric conversions (axis-angle
+// and rotation vectors here, Euler angles and omega-phi-kappa in euler.hpp)
+// compute a block's sines and cosines in one vectorised pass of
+// eigrot/sincos.hpp (and the extractions their arctangents with
+// eigrot/atan2.hpp). quat_multiply, quat_conjugate, quat_norm and
+// quat_normalize stay element by element: Eigen's per-element SIMD code is
+// faster there than transposing the blocks.
 //
-// The trigonometric conversions (axis-angle and rotation vector here, Euler
-// and omega-phi-kappa in euler.hpp) are blocked the same way around their
-// sines and cosines: a block's angles are loaded first, their sin and cos
-// computed by one vectorised pass of eigrot/sincos.hpp (within 1 ulp; std::sin
-// / std::cos for the rare values it does not cover), then the closed forms
-// run per element. The single-rotation functions use the same sincos, so
-// batch and single results agree bit for bit here too.
+// For GCC to vectorise the loops, compile with -O3 -fno-math-errno
+// -fno-trapping-math (the Python extension does; neither flag changes a
+// result, see the README's C++ section). The extension also runs every kernel
+// from a copy compiled for AVX2 when the CPU has it (cpp/bindings/simd.hpp).
+// Large existing outputs are written with streaming stores (BlockWriter).
 #pragma once
 
 #include <algorithm>
@@ -83,8 +89,10 @@ inline constexpr T sq_high = std::is_same_v<T, float> ? T(0x1p60f) : T(0x1p500);
 /// a quaternion's rotation and an axis' direction unchanged.
 #if defined(__GNUC__)
 #define EIGROT_COLD __attribute__((cold, noinline))
+#define EIGROT_NOINLINE __attribute__((noinline))
 #else
 #define EIGROT_COLD
+#define EIGROT_NOINLINE
 #endif
 
 /// The rare part of scale_exponent, out of line so that the common path of
@@ -168,22 +176,26 @@ inline T eigen_squared_norm(T w, T x, T y, T z) noexcept {
 }
 
 /// quat_canonical applied to a block of quaternions held as structure of
-/// arrays (selects only, so the loop vectorises; the same results bit for bit).
+/// arrays (selects only, so the loop vectorises; the same results bit for
+/// bit). Not inlined: inlined into the kernels, GCC 12 turned the selects
+/// back into branches in most of them (50 % mispredicted for random
+/// rotations), and the call costs less than a nanosecond per block.
 template <class T>
-inline void canonical_block(T (&w)[kBlock], T (&x)[kBlock], T (&y)[kBlock],
+EIGROT_NOINLINE void canonical_block(T (&w)[kBlock], T (&x)[kBlock], T (&y)[kBlock],
                             T (&z)[kBlock]) noexcept {
   for (index_t j = 0; j < kBlock; ++j) {
     const T a = w[j], b = x[j], c = y[j], d = z[j];
-    const T zero = T(0);
-    // The first non-zero of w, x, y, z decides (NaN counts as non-zero and
-    // not negative), found by a chain of selects (a chain of & and | of
-    // comparisons becomes branches in GCC and the loop does not vectorise).
-    T key = c != zero ? c : d;
-    key = b != zero ? b : key;
-    key = a != zero ? a : key;
-    // (a multiplication by -1 or 1 rather than a select of -a and a,
-    // which GCC would branch around; the same values)
-    const T sg = key < zero ? T(-1) : T(1);
+    const T zero = T(0), one = T(1), m1 = T(-1);
+    // The sign of the first non-zero of w, x, y, z (NaN counts as non-zero
+    // and not negative), as nested selects of constants only: written with
+    // && and || (or as selects of the components) GCC branches on it and
+    // the loop does not vectorise.
+    const T s3 = d < zero ? m1 : one;
+    const T s2 = c < zero ? m1 : (c == zero ? s3 : one);
+    const T s1 = b < zero ? m1 : (b == zero ? s2 : one);
+    const T sg = a < zero ? m1 : (a == zero ? s1 : one);
+    // (a multiplication by -1 or 1: the same values as quat_canonical's
+    // negation, and no select of arithmetic results)
     w[j] = sg * a + zero;
     x[j] = sg * b + zero;
     y[j] = sg * c + zero;
