@@ -23,7 +23,8 @@ constexpr std::size_t B = 16;
 /// spacing of T at want's binade (the smallest subnormal below T's min).
 template <class T>
 long double ulp_error(T got, long double want) {
-  if (std::isnan(want)) return std::isnan(got) ? 0.0L : std::numeric_limits<long double>::infinity();
+  if (std::isnan(want))
+    return std::isnan(got) ? 0.0L : std::numeric_limits<long double>::infinity();
   const long double a = std::fabs(want);
   long double u = std::numeric_limits<T>::denorm_min();
   if (a >= static_cast<long double>(std::numeric_limits<T>::min())) {
@@ -92,7 +93,8 @@ void uniform_pairs(unsigned seed, std::size_t n, std::vector<T>& ys, std::vector
   std::uniform_real_distribution<double> d(-1.0, 1.0);
   ys.resize(n);
   xs.resize(n);
-  for (std::size_t i = 0; i < n; ++i) ys[i] = static_cast<T>(d(rng)), xs[i] = static_cast<T>(d(rng));
+  for (std::size_t i = 0; i < n; ++i)
+    ys[i] = static_cast<T>(d(rng)), xs[i] = static_cast<T>(d(rng));
 }
 
 /// Special values: signed zeros against everything, the octant boundaries

@@ -13,6 +13,8 @@
 #include <cctype>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -687,4 +689,96 @@ TEST_CASE_TEMPLATE("batch::quat_to_euler / quat_to_opk: zero quaternion reported
   }
   CHECK(out[3 * 2 + 2] == T(0));  // kappa = 0 at phi = 90 degrees
   CHECK(max_abs_diff(eigrot::load_vec(out.data() + 3 * 9), Vec3<T>::Zero().eval()) == T(0));
+}
+
+// ---------------------------------------------------------------------------
+// The vectorised extraction (euler_args + atan2.hpp) against the element-wise
+// form it replaces (hypot and std::atan2), and its fall-back
+
+TEST_CASE_TEMPLATE("extract_euler agrees with extract_euler_scalar (hypot, std::atan2)", T,
+                   EIGROT_SCALARS) {
+  Rng rng = make_rng(181);
+  const T e = eps<T>();
+  for (const Form& f : all_forms()) {
+    CAPTURE(f.name);
+    for (bool passive : {false, true}) {
+      CAPTURE(passive);
+      std::vector<Mat3<T>> ms;
+      for (int n = 0; n < 200; ++n) ms.push_back(eigrot::quat_to_matrix(random_quat<T>(rng)));
+      for (int n = 0; n < 20; ++n) {  // exactly locked, and 1e-4 rad from it
+        const T t1 = uniform<T>(rng, -T(3), T(3)), t3 = uniform<T>(rng, -T(3), T(3));
+        ms.push_back(locked(t1, t3, f));
+        const Middle mid = near_lock(proper(f), 1e-4L)[static_cast<std::size_t>(n % 2)];
+        const long double l1 = static_cast<long double>(t1), l3 = static_cast<long double>(t3);
+        const long double c[3] = {std::cos(l1), mid.c, std::cos(l3)};
+        const long double s[3] = {std::sin(l1), mid.s, std::sin(l3)};
+        ms.push_back(ref_euler_matrix_cs<T>(f.ax, f.seq.intrinsic, false, c, s));
+      }
+      T worst_mid = 0, worst_dist = 0, worst_outer = 0;
+      for (const Mat3<T>& m0 : ms) {
+        const Mat3<T> m = passive ? Mat3<T>(m0.transpose()) : m0;
+        T d, d_ref;
+        const Vec3<T> a = eigrot::detail::extract_euler(m, f.seq, passive, d);
+        const Vec3<T> r = eigrot::detail::extract_euler_scalar(m, f.seq, passive, d_ref);
+        worst_mid = std::max(worst_mid, std::abs(a[1] - r[1]));
+        worst_dist = std::max(worst_dist, std::abs(d - d_ref));
+        // outer angles: ill-conditioned like 1 / d near lock (both set the third to 0 at it)
+        const T scale = std::max(d_ref, T(1e-4));
+        const T outer = std::max(angle_dist(a[0], r[0]), angle_dist(a[2], r[2]));
+        worst_outer = std::max(worst_outer, outer * scale);
+        CHECK(in_canonical_ranges(a, proper(f)));
+        if (d_ref == T(0)) CHECK(a[2] == T(0));
+      }
+      CHECK(worst_mid <= T(8) * e);
+      CHECK(worst_dist <= T(8) * e);
+      CHECK(worst_outer <= T(16) * e);
+    }
+  }
+}
+
+TEST_CASE_TEMPLATE("batch::matrix_to_euler, check = false: any finite matrix, tiny to huge, gives "
+                   "finite angles, batch = single bit for bit",
+                   T, EIGROT_SCALARS) {
+  using L = std::numeric_limits<T>;
+  Rng rng = make_rng(191);
+  const std::vector<T> scales =
+      std::is_same_v<T, double>
+          ? std::vector<T>{T(1), T(1e-3), T(1e3), T(1e-170), T(1e170), T(1e-300), T(1e300),
+                           T(1e-310), L::max() / T(4)}
+          : std::vector<T>{T(1), T(1e-3), T(1e3), T(1e-20), T(1e20), T(1e-40), L::max() / T(4)};
+  constexpr index_t N = 40;
+  for (const Form& f : all_forms()) {
+    CAPTURE(f.name);
+    for (T scale : scales) {
+      CAPTURE(scale);
+      std::vector<T> m(9 * N);
+      for (auto& x : m) x = scale * uniform<T>(rng, -T(1), T(1));
+      // a rotation with one huge or tiny entry, and a scaled rotation
+      eigrot::store_mat(eigrot::quat_to_matrix(random_quat<T>(rng)), m.data() + 9 * 3);
+      m[9 * 3 + 4] = scale;
+      eigrot::store_mat(Mat3<T>(scale * eigrot::quat_to_matrix(random_quat<T>(rng))),
+                        m.data() + 9 * 7);
+      for (bool passive : {false, true}) {
+        std::vector<T> out(3 * N);
+        BatchStatus gimbal;
+        const BatchStatus st = kb::matrix_to_euler(m.data(), out.data(), N, f.seq, passive, false,
+                                                   eigrot::gimbal_atol<T>, gimbal);
+        CHECK(st.count == 0);
+        bool mask[N];
+        kb::is_gimbal_lock(m.data(), mask, N, f.seq, passive, eigrot::gimbal_atol<T>);
+        index_t n_lock = 0;
+        for (index_t i = 0; i < N; ++i) {
+          CAPTURE(i);
+          const Mat3<T> mi = eigrot::load_mat(m.data() + 9 * i);
+          bool lock = false;
+          const Vec3<T> one = eigrot::matrix_to_euler(mi, f.seq, passive, &lock);
+          CHECK(all_finite(out.data() + 3 * i, 3));
+          CHECK(std::memcmp(one.data(), out.data() + 3 * i, 3 * sizeof(T)) == 0);
+          CHECK(mask[i] == lock);
+          n_lock += lock ? 1 : 0;
+        }
+        CHECK(gimbal.count == n_lock);
+      }
+    }
+  }
 }

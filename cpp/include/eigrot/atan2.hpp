@@ -209,7 +209,8 @@ inline void atan2_pair(const T (&y)[N], const T (&x)[N], T (&out)[N], T (&out2)[
     for (std::size_t j = 0; j < N; ++j) yd[j] = double(y[j]), xd[j] = double(x[j]);
     for (std::size_t j = 0; j < N; ++j)
       slow[j] = atan2_impl::kernel_pair<Complement>(yd[j], xd[j], r[j], r2[j]);
-    for (std::size_t j = 0; j < N; ++j) out[j] = static_cast<T>(r[j]), out2[j] = static_cast<T>(r2[j]);
+    for (std::size_t j = 0; j < N; ++j)
+      out[j] = static_cast<T>(r[j]), out2[j] = static_cast<T>(r2[j]);
   }
   double any = 0.0;
   for (std::size_t j = 0; j < N; ++j) any += slow[j];

@@ -28,11 +28,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 
+#include "atan2.hpp"
 #include "batch.hpp"
 #include "matrix.hpp"
 #include "quaternion.hpp"
@@ -180,7 +184,10 @@ inline T canonical_outer(T t) noexcept {
 }
 
 /// Euler angles of M and the distance of the middle angle from its singular
-/// value (radians; NaN for NaN input).
+/// value (radians; NaN for NaN input): the reference form of the extraction,
+/// element by element with std::hypot and std::atan2. extract_euler (below)
+/// runs the same formulas branch-free and vectorisable, and falls back to
+/// this one for the matrices it does not cover (NaN, inf, huge or tiny entries).
 ///
 /// Method (for the relabelled A = R_x(a) R_y(b) R_z(c) or R_x(a) R_y(b) R_x(c)):
 ///  * middle angle by atan2 of its sine and cosine, both taken from entries
@@ -212,7 +219,7 @@ inline T canonical_outer(T t) noexcept {
 /// e0276302, 2022 (sum and difference of the outer angles from the well
 /// conditioned pairs of components).
 template <class T>
-inline Vec3<T> extract_euler(const Mat3<T>& m_in, const EulerSequence& seq, bool passive,
+inline Vec3<T> extract_euler_scalar(const Mat3<T>& m_in, const EulerSequence& seq, bool passive,
                              T& distance) noexcept {
   // The formulas below read 7 of the 9 entries; a NaN in the other two must
   // still give NaN out (and a NaN distance, which no band contains).
@@ -294,6 +301,195 @@ inline Vec3<T> extract_euler(const Mat3<T>& m_in, const EulerSequence& seq, bool
   Vec3<T> out(canonical_outer(s * x1), s * x2 + T(0), canonical_outer(s * x3));
   if (f.reversed) std::swap(out[0], out[2]);
   return out;
+}
+
+
+/// The per-call constants of the extraction for a sequence and form: the
+/// relabelled intrinsic matrix A of the file comment read from a row-major M
+/// (passive: from M^T) as A(r, c) = m[idx[3 r + c]]; s = det P; the family;
+/// and whether the sequence's third angle is the intrinsic form's first.
+struct EulerPlan {
+  int idx[9];
+  int s;
+  bool proper;
+  bool zero_first;
+};
+constexpr EulerPlan euler_plan(const EulerSequence& seq, bool passive) noexcept {
+  const IntrinsicForm f = intrinsic_form(seq);
+  const Relabel r = relabel(f.a[0], f.a[1], f.a[2]);
+  EulerPlan pl{{0, 0, 0, 0, 0, 0, 0, 0, 0}, r.s, r.proper, f.reversed};
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col)
+      pl.idx[3 * row + col] = passive ? 3 * r.p[col] + r.p[row] : 3 * r.p[row] + r.p[col];
+  return pl;
+}
+
+/// a where the sign bit of e is set (e < 0 or e = -0), else b; bit for bit
+/// (signed zeros and NaN kept). A bit mask rather than e < 0 ? a : b: GCC
+/// turns selects of computed values into branches (and then does not
+/// vectorise the loop under -ftrapping-math), a mask made of e's sign bit it
+/// cannot.
+template <class T>
+inline T select_neg(T e, T a, T b) noexcept {
+  using U = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
+  static_assert(sizeof(U) == sizeof(T), "float and double only");
+  U ue, ua, ub;
+  std::memcpy(&ue, &e, sizeof(T));
+  std::memcpy(&ua, &a, sizeof(T));
+  std::memcpy(&ub, &b, sizeof(T));
+  const U m = U(0) - (ue >> (8 * sizeof(U) - 1));
+  const U r = (ua & m) | (ub & ~m);
+  T out;
+  std::memcpy(&out, &r, sizeof(T));
+  return out;
+}
+
+/// Entries up to this size (2^500 double, 2^60 float) cannot overflow the
+/// products of extract_euler (at most 2^1003, 2^123), and a squared norm h^2
+/// of at least euler_h2_low (2^-968, 2^-100) has lost nothing to underflow;
+/// other matrices go to extract_euler_fallback.
+template <class T>
+inline constexpr T euler_entry_max = std::is_same_v<T, float> ? T(0x1p60f) : T(0x1p500);
+template <class T>
+inline constexpr T euler_h2_low = std::is_same_v<T, float> ? T(0x1p-100f) : T(0x1p-968);
+
+/// The arguments of the three atan2 evaluations of the extraction, from the
+/// relabelled entries a00 ... a22 of A: (my, mx) of the middle angle (its
+/// distance from the singular value comes with it, see atan2_pair), (dy, dx)
+/// of the "direct" outer angle, (oy, ox) of the other one. The formulas of
+/// extract_euler_scalar, with selects for its branches: the pair (0, 1)
+/// (angle 0) for the direct angle and the entries of the sum or difference
+/// for the other where the direct pair is at rounding level, and
+/// h = sqrt(dx^2 + dy^2) for hypot. Returns 1 for matrices this does not
+/// cover (any entry NaN, inf or above euler_entry_max; h^2 below
+/// euler_h2_low but not 0, where underflow costs accuracy), which go to
+/// extract_euler_fallback instead, else 0. Branch-free: a loop over it vectorises.
+template <bool Proper, bool ZeroFirst, class T>
+inline T euler_args(T a00, T a01, T a02, T a10, T a11, T a12, T a20, T a21, T a22, T sg, T& my,
+                    T& mx, T& dy, T& dx, T& oy, T& ox) noexcept {
+  const T tiny = T(4) * std::numeric_limits<T>::epsilon();
+  T px, py, ux, uy, wx, wy, e_up;
+  if constexpr (!Proper) {
+    // A = R_x(x1) R_y(x2) R_z(x3); p = cos x2 (cos, sin) of the direct angle
+    // (x3 = atan2(-A01, A00), or x1 = atan2(-A12, A22) when ZeroFirst)
+    px = ZeroFirst ? a22 : a00;
+    py = ZeroFirst ? -a12 : -a01;
+    ux = a11 - a20, uy = a10 + a21;  // (1 + sin x2) dir(x1 + x3)
+    wx = a11 + a20, wy = a10 - a21;  // (1 - sin x2) dir(x3 - x1)
+    e_up = a02 + T(0);               // sign bit set iff sin x2 < 0 (-0 counts as up)
+  } else {
+    // A = R_x(x1) R_y(x2) R_x(x3), x2 with the sign sg (see extract_euler_scalar)
+    px = ZeroFirst ? -(sg * a20) : sg * a02;
+    py = ZeroFirst ? sg * a10 : sg * a01;
+    ux = a11 + a22, uy = a21 - a12;  // (1 + cos x2) dir(x1 + x3)
+    wx = a11 - a22, wy = a21 + a12;  // (1 - cos x2) dir(x1 - x3)
+    e_up = a00 + T(0);               // sign bit set iff cos x2 < 0
+  }
+  const T h2 = px * px + py * py;
+  const T h = std::sqrt(h2);  // |cos x2| (Tait-Bryan), |sin x2| (proper)
+  if constexpr (!Proper) {
+    my = a02, mx = h;  // x2 = atan2(sin x2, |cos x2|); distance atan2(|cos|, |sin|)
+  } else {
+    my = sg * h, mx = a00;  // x2 = atan2(sg |sin x2|, cos x2); distance atan2(|sin|, |cos|)
+  }
+  // The other angle, unlocked: the sum or difference, whichever has the
+  // factor >= 1 (up or not), minus the direct angle, as one atan2.
+  T uyn, uxn, dyn, dxn;  // up: from u; down: from w
+  if constexpr (!Proper && !ZeroFirst) {
+    uyn = px * uy - py * ux, uxn = px * ux + py * uy;  // angle_diff(u, p)
+    dyn = wx * py - wy * px, dxn = wx * px + wy * py;  // angle_diff(p, w)
+  } else if constexpr (!Proper) {
+    uyn = px * uy - py * ux, uxn = px * ux + py * uy;  // angle_diff(u, p)
+    dyn = px * wy + py * wx, dxn = px * wx - py * wy;  // angle_sum(p, w)
+  } else if constexpr (!ZeroFirst) {
+    uyn = px * uy - py * ux, uxn = px * ux + py * uy;  // angle_diff(u, p)
+    dyn = wx * py + wy * px, dxn = wx * px - wy * py;  // angle_sum(w, p)
+  } else {
+    uyn = px * uy - py * ux, uxn = px * ux + py * uy;  // angle_diff(u, p)
+    dyn = wx * py - wy * px, dxn = wx * px + wy * py;  // angle_diff(p, w)
+  }
+  // Locked (h <= tiny): the direct angle is 0 and the other the sum or
+  // difference alone (up: angle(u); down: +-angle(w)).
+  const bool neg_w = (!Proper && !ZeroFirst) || (Proper && ZeroFirst);
+  const T lyd = neg_w ? -wy : wy;
+  const T e_lock = tiny - h;  // sign bit set iff h > tiny (unlocked); NaN: slow anyway
+  dy = select_neg(e_lock, py, T(0));
+  dx = select_neg(e_lock, px, T(1));
+  oy = select_neg(e_lock, select_neg(e_up, dyn, uyn), select_neg(e_up, lyd, uy));
+  ox = select_neg(e_lock, select_neg(e_up, dxn, uxn), select_neg(e_up, wx, ux));
+  const T lim = euler_entry_max<T>;
+  const bool finite = (std::abs(a00) <= lim) & (std::abs(a01) <= lim) & (std::abs(a02) <= lim) &
+                      (std::abs(a10) <= lim) & (std::abs(a11) <= lim) & (std::abs(a12) <= lim) &
+                      (std::abs(a20) <= lim) & (std::abs(a21) <= lim) & (std::abs(a22) <= lim);
+  const bool underflow = (h2 < euler_h2_low<T>) & ((px != T(0)) | (py != T(0)));
+  return (!finite | underflow) ? T(1) : T(0);
+}
+
+/// The angles in the sequence's order and canonical ranges from the three
+/// atan2 results (s = det P of the relabelling): the other angle first, the
+/// direct one third (extract_euler_scalar's final step, with its swap for
+/// extrinsic sequences folded in).
+template <class T>
+inline void euler_finish(T s, T other, T mid, T direct, T& o0, T& o1, T& o2) noexcept {
+  o0 = canonical_outer(s * other);
+  o1 = s * mid + T(0);
+  o2 = canonical_outer(s * direct);
+}
+
+/// The elements euler_args does not cover: extract_euler_scalar, on M
+/// rescaled by a power of two (exact; the angles of a rotation's multiple
+/// are its own) when its entries are finite but some exceeds euler_entry_max,
+/// where the products of the formulas would overflow (NaN out otherwise).
+template <class T>
+EIGROT_COLD Vec3<T> extract_euler_fallback(const Mat3<T>& m, const EulerSequence& seq,
+                                           bool passive, T& distance) noexcept {
+  if (!m.hasNaN()) {
+    const T big = m.cwiseAbs().maxCoeff();
+    if (big > euler_entry_max<T> && big <= std::numeric_limits<T>::max()) {
+      Mat3<T> a = m;
+      const int e = std::ilogb(big);
+      for (Eigen::Index k = 0; k < 9; ++k) a(k) = std::scalbn(a(k), -e);
+      return extract_euler_scalar(a, seq, passive, distance);
+    }
+  }
+  return extract_euler_scalar(m, seq, passive, distance);
+}
+
+template <bool Proper, bool ZeroFirst, class T>
+inline Vec3<T> extract_euler_one(const Mat3<T>& m_in, const EulerSequence& seq, bool passive,
+                                 const EulerPlan& pl, T& distance) noexcept {
+  T a[9];
+  for (int k = 0; k < 9; ++k) a[k] = m_in(pl.idx[k] / 3, pl.idx[k] % 3);
+  T my, mx, dy, dx, oy, ox;
+  if (euler_args<Proper, ZeroFirst>(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8],
+                                    T(pl.s), my, mx, dy, dx, oy, ox) != T(0))
+    return extract_euler_fallback(m_in, seq, passive, distance);
+  T mid;
+  atan2_pair<!Proper>(my, mx, mid, distance);
+  const T direct = eigrot::detail::atan2(dy, dx), other = eigrot::detail::atan2(oy, ox);
+  Vec3<T> out;
+  euler_finish(T(pl.s), other, mid, direct, out[0], out[1], out[2]);
+  return out;
+}
+
+/// Euler angles of M and the distance of the middle angle from its singular
+/// value (radians; NaN for NaN input, NaN distance too), by the method of
+/// extract_euler_scalar, branch-free: the arguments of the three atan2 by
+/// euler_args, then the atan2 of eigrot/atan2.hpp (within 2 ulp; the middle
+/// angle and its distance share one reduction), then euler_finish. The batch
+/// kernels run the same steps on blocks (the loops vectorise), so their
+/// results are these bit for bit. Matrices euler_args does not cover
+/// (non-finite, huge or tiny entries) go to extract_euler_fallback.
+template <class T>
+inline Vec3<T> extract_euler(const Mat3<T>& m, const EulerSequence& seq, bool passive,
+                             T& distance) noexcept {
+  const EulerPlan pl = euler_plan(seq, passive);
+  if (!pl.proper) {
+    return pl.zero_first ? extract_euler_one<false, true>(m, seq, passive, pl, distance)
+                         : extract_euler_one<false, false>(m, seq, passive, pl, distance);
+  }
+  return pl.zero_first ? extract_euler_one<true, true>(m, seq, passive, pl, distance)
+                       : extract_euler_one<true, false>(m, seq, passive, pl, distance);
 }
 
 }  // namespace detail
@@ -488,6 +684,11 @@ inline Vec3<T> quat_to_opk(const Quat<T>& q, bool* gimbal_lock = nullptr,
 // [w, x, y, z]; outputs dense; in-place safe; never throw or allocate).
 // Conversions to angles also count, in `gimbal`, the elements whose middle
 // angle is within `atol` of its singular value (NaN elements are not counted).
+// Both directions are blocked (batch.hpp's file comment): angles to matrices
+// and quaternions around one vectorised sincos per block, matrices and
+// quaternions to angles around the block atan2 of eigrot/atan2.hpp
+// (euler_detail::extract_block), with the rotation test of the matrices done
+// a block at a time too (detail::acceptable_block).
 
 namespace eigrot::batch {
 
@@ -534,44 +735,155 @@ void euler_to_quat(const T* angles, T* out, index_t n, EulerSequence seq, bool p
   });
 }
 
+namespace euler_detail {
+/// extract_euler for a block of cnt <= kBlock row-major matrices at m (see
+/// batch.hpp's file comment): the relabelled entries gathered into
+/// structure-of-arrays locals by the plan's index table, one vectorised pass
+/// of euler_args, the block atan2 (middle angle and distance as pairs, then
+/// the direct and the other outer angles), one pass of euler_finish; then
+/// extract_euler_fallback for the elements euler_args flagged, unless use[j] is
+/// false (their outputs are not used). Angles go to ang[k][j], the distance
+/// to dist[j]; without Angles only the distance is computed. The same steps
+/// as eigrot::detail::extract_euler, so the same results bit for bit.
+template <bool Proper, bool ZeroFirst, bool Angles, class T>
+inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequence& seq,
+                          bool passive, const T* m, index_t cnt, const bool* use,
+                          T (&ang)[3][detail::kBlock], T (&dist)[detail::kBlock]) noexcept {
+  constexpr index_t B = detail::kBlock;
+  T a[9][B];
+  for (index_t j = 0; j < cnt; ++j)
+    for (int k = 0; k < 9; ++k) a[k][j] = m[9 * j + pl.idx[k]];
+  for (index_t j = cnt; j < B; ++j)
+    for (int k = 0; k < 9; ++k) a[k][j] = (k % 4 == 0) ? T(1) : T(0);
+  const T sg = T(pl.s);
+  T my[B], mx[B], dy[B], dx[B], oy[B], ox[B], slow[B];
+  for (index_t j = 0; j < B; ++j)
+    slow[j] = eigrot::detail::euler_args<Proper, ZeroFirst>(
+        a[0][j], a[1][j], a[2][j], a[3][j], a[4][j], a[5][j], a[6][j], a[7][j], a[8][j], sg,
+        my[j], mx[j], dy[j], dx[j], oy[j], ox[j]);
+  T mid[B];
+  eigrot::detail::atan2_pair<!Proper>(my, mx, mid, dist);
+  if constexpr (Angles) {
+    T direct[B], other[B];
+    eigrot::detail::atan2(dy, dx, direct);
+    eigrot::detail::atan2(oy, ox, other);
+    for (index_t j = 0; j < B; ++j)
+      eigrot::detail::euler_finish(sg, other[j], mid[j], direct[j], ang[0][j], ang[1][j],
+                                   ang[2][j]);
+  }
+  T any = T(0);
+  for (index_t j = 0; j < B; ++j) any += slow[j];
+  if (any != T(0)) {
+    for (index_t j = 0; j < cnt; ++j)
+      if (slow[j] != T(0) && use[j]) {
+        const Vec3<T> v =
+            eigrot::detail::extract_euler_fallback(load_mat(m + 9 * j), seq, passive, dist[j]);
+        for (int k = 0; k < 3; ++k) ang[k][j] = v[k];
+      }
+  }
+}
+
+template <bool Angles, class T>
+inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequence& seq,
+                          bool passive, const T* m, index_t cnt, const bool* use,
+                          T (&ang)[3][detail::kBlock], T (&dist)[detail::kBlock]) noexcept {
+  if (!pl.proper) {
+    if (pl.zero_first)
+      extract_block<false, true, Angles>(pl, seq, passive, m, cnt, use, ang, dist);
+    else
+      extract_block<false, false, Angles>(pl, seq, passive, m, cnt, use, ang, dist);
+  } else {
+    if (pl.zero_first)
+      extract_block<true, true, Angles>(pl, seq, passive, m, cnt, use, ang, dist);
+    else
+      extract_block<true, false, Angles>(pl, seq, passive, m, cnt, use, ang, dist);
+  }
+}
+
+/// Store a block's angles: elements with use[j] false get NaN and are
+/// counted in st, the others are stored and, within atol of gimbal lock,
+/// counted in gimbal.
+template <class T>
+inline void store_block(const T (&ang)[3][detail::kBlock], const T (&dist)[detail::kBlock],
+                        const bool* use, index_t i0, index_t cnt, T atol, T* out,
+                        BatchStatus& st, BatchStatus& gimbal) noexcept {
+  for (index_t j = 0; j < cnt; ++j) {
+    const index_t i = i0 + j;
+    if (!use[j]) {
+      st.flag(i);
+      fill_nan(out + 3 * i, 3);
+      continue;
+    }
+    for (int k = 0; k < 3; ++k) out[3 * i + k] = ang[k][j];
+    if (dist[j] <= atol) gimbal.flag(i);
+  }
+}
+}  // namespace euler_detail
+
 /// `check`: count (and set to NaN) matrices that are clearly no rotation
-/// (eigrot::acceptable_rotation); returned. Gimbal-lock elements: `gimbal`.
+/// (eigrot::acceptable_rotation, by detail::acceptable_block); returned.
+/// Gimbal-lock elements: `gimbal`. Blocked (euler_detail::extract_block).
 template <class T>
 BatchStatus matrix_to_euler(const T* m, T* out, index_t n, EulerSequence seq, bool passive,
                             bool check, T atol, BatchStatus& gimbal) noexcept {
   BatchStatus st;
-  for (index_t i = 0; i < n; ++i) {
-    const Mat3<T> a = load_mat(m + 9 * i);
-    if (check && !acceptable_rotation(a)) {
-      st.flag(i);
-      euler_detail::fill_nan(out + 3 * i, 3);
-      continue;
+  constexpr index_t B = detail::kBlock;
+  const eigrot::detail::EulerPlan pl = eigrot::detail::euler_plan(seq, passive);
+  bool accept[B];
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    if (check) {
+      detail::acceptable_block(m + 9 * i0, cnt, accept);
+    } else {
+      for (index_t j = 0; j < B; ++j) accept[j] = true;
     }
-    T d;
-    store_vec(eigrot::detail::extract_euler(a, seq, passive, d), out + 3 * i);
-    if (d <= atol) gimbal.flag(i);
+    T ang[3][B], dist[B];
+    euler_detail::extract_block<true>(pl, seq, passive, m + 9 * i0, cnt, accept, ang, dist);
+    euler_detail::store_block(ang, dist, accept, i0, cnt, atol, out, st, gimbal);
   }
   return st;
 }
 
-/// Zero quaternions get NaN and are counted in the returned status.
+/// Zero quaternions get NaN and are counted in the returned status. Each
+/// block's quaternions (rescaled, load_quat_scaled) become matrices by
+/// eigrot::quat_to_matrix, then go through euler_detail::extract_block.
 template <class T>
 BatchStatus quat_to_euler(const T* q, T* out, index_t n, EulerSequence seq, bool passive, T atol,
                           BatchStatus& gimbal) noexcept {
-  // 1e300 and 1e-300 quaternions are rescaled by the shared loop.
-  return detail::for_each_nonzero_quat<3>(q, 4, n, out, [&](index_t i, const Quat<T>& a, int) {
-    T d;
-    store_vec(eigrot::detail::extract_euler(eigrot::quat_to_matrix(a), seq, passive, d),
-              out + 3 * i);
-    if (d <= atol) gimbal.flag(i);
-  });
+  BatchStatus st;
+  constexpr index_t B = detail::kBlock;
+  const eigrot::detail::EulerPlan pl = eigrot::detail::euler_plan(seq, passive);
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    T mats[9 * B];
+    bool nonzero[B];
+    for (index_t j = 0; j < cnt; ++j) {
+      // 1e300 and 1e-300 quaternions are rescaled (the rotation is unchanged)
+      const Quat<T> a = detail::load_quat_scaled(q + 4 * (i0 + j));
+      nonzero[j] = quat_squared_norm(a) != T(0);
+      store_mat(nonzero[j] ? eigrot::quat_to_matrix(a) : Mat3<T>::Identity().eval(), mats + 9 * j);
+    }
+    T ang[3][B], dist[B];
+    euler_detail::extract_block<true>(pl, seq, passive, mats, cnt, nonzero, ang, dist);
+    euler_detail::store_block(ang, dist, nonzero, i0, cnt, atol, out, st, gimbal);
+  }
+  return st;
 }
 
+/// Blocked like matrix_to_euler, the distance only.
 template <class T>
 void is_gimbal_lock(const T* m, bool* out, index_t n, EulerSequence seq, bool passive,
                     T atol) noexcept {
-  for (index_t i = 0; i < n; ++i)
-    out[i] = eigrot::is_gimbal_lock(load_mat(m + 9 * i), seq, passive, atol);
+  constexpr index_t B = detail::kBlock;
+  const eigrot::detail::EulerPlan pl = eigrot::detail::euler_plan(seq, passive);
+  bool use[B];
+  for (index_t j = 0; j < B; ++j) use[j] = true;
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    T ang[3][B], dist[B];
+    euler_detail::extract_block<false>(pl, seq, passive, m + 9 * i0, cnt, use, ang, dist);
+    for (index_t j = 0; j < cnt; ++j) out[i0 + j] = dist[j] <= atol;
+  }
 }
 
 template <class T>
