@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "atan2.hpp"
 #include "quaternion.hpp"
 #include "sincos.hpp"
 
@@ -95,19 +96,29 @@ inline Quat<T> axis_angle_to_quat(const Vec3<T>& axis, T angle) noexcept {
   return detail::axis_angle_to_quat_cs(axis, c, s);
 }
 
-/// Axis and angle of a quaternion (any q != 0): theta = 2 atan2(|v|, |s|) in
-/// [0, pi], accurate at every angle (no acos of a value near 1).
+namespace detail {
+// quat_to_axis_angle in the steps before and after its atan2, shared with the
+// batch kernels, which do the atan2 of a whole block at once
+// (eigrot/atan2.hpp, the same atan2 as here, so the same results).
+
+/// The canonical q's vector part v, its norm nv = |v| (safe_norm: |v| ~ 1e-160
+/// must not underflow) and its scalar part w >= 0 (so theta in [0, pi]).
 template <class T>
-inline void quat_to_axis_angle(const Quat<T>& q_in, Vec3<T>& axis, T& angle) noexcept {
-  const Quat<T> q = quat_canonical(q_in);  // s >= 0 -> theta in [0, pi]
-  const Vec3<T> v = q.vec();
-  const T nv = detail::safe_norm(v);  // |v| ~ 1e-160 must not underflow
-  if (!(q.w() == q.w())) {  // NaN scalar part: NaN out (else nv == 0 gave angle 0)
+inline void quat_axis_parts(const Quat<T>& q_in, Vec3<T>& v, T& nv, T& w) noexcept {
+  const Quat<T> q = quat_canonical(q_in);
+  v = q.vec();
+  nv = safe_norm(v);
+  w = q.w();
+}
+/// Axis and angle from quat_axis_parts and a = atan2(nv, w).
+template <class T>
+inline void quat_axis_finish(const Vec3<T>& v, T nv, T w, T a, Vec3<T>& axis, T& angle) noexcept {
+  if (!(w == w)) {  // NaN scalar part: NaN out (else nv == 0 gave angle 0)
     axis = Vec3<T>::Constant(nan_v<T>);
     angle = nan_v<T>;
   } else if (nv > T(0)) {
     axis = v / nv;
-    angle = T(2) * std::atan2(nv, q.w());
+    angle = T(2) * a;
   } else if (nv == T(0)) {
     axis = Vec3<T>(T(1), T(0), T(0));
     angle = T(0);
@@ -115,6 +126,24 @@ inline void quat_to_axis_angle(const Quat<T>& q_in, Vec3<T>& axis, T& angle) noe
     axis = Vec3<T>::Constant(nan_v<T>);
     angle = nan_v<T>;
   }
+}
+/// The rotation vector theta u of an axis and angle from quat_to_axis_angle.
+template <class T>
+inline Vec3<T> rotvec_of(const Vec3<T>& axis, T angle) noexcept {
+  if (angle == T(0)) return Vec3<T>::Zero();
+  return angle * axis;
+}
+}  // namespace detail
+
+/// Axis and angle of a quaternion (any q != 0): theta = 2 atan2(|v|, |s|) in
+/// [0, pi], accurate at every angle (no acos of a value near 1). The atan2 is
+/// eigrot/atan2.hpp's (within 2 ulp), the one the batch kernels use.
+template <class T>
+inline void quat_to_axis_angle(const Quat<T>& q_in, Vec3<T>& axis, T& angle) noexcept {
+  Vec3<T> v;
+  T nv, w;
+  detail::quat_axis_parts(q_in, v, nv, w);
+  detail::quat_axis_finish(v, nv, w, detail::atan2(nv, w), axis, angle);
 }
 
 /// Axis and angle of a rotation matrix, through Shepperd's quaternion: the
@@ -131,8 +160,7 @@ inline Vec3<T> quat_to_rotvec(const Quat<T>& q) noexcept {
   Vec3<T> axis;
   T angle;
   quat_to_axis_angle(q, axis, angle);
-  if (angle == T(0)) return Vec3<T>::Zero();
-  return angle * axis;
+  return detail::rotvec_of(axis, angle);
 }
 
 /// Rotation vector of a rotation matrix, theta in [0, pi].

@@ -574,24 +574,59 @@ BatchStatus matrix_to_axis_angle(const T* m, T* axis_out, T* angle_out, index_t 
   return st;
 }
 
-template <class T>
-BatchStatus quat_to_axis_angle(const T* q, T* axis_out, T* angle_out, index_t n) noexcept {
+namespace detail {
+/// Blocked quat_to_axis_angle (see the file comment): a block's quaternions
+/// loaded (rescaled, load_quat_scaled) and split by quat_axis_parts, one
+/// vectorised atan2 of the block (eigrot/atan2.hpp), then per element
+/// quat_axis_finish and f(i, axis, angle); zero quaternions go to zero(i)
+/// instead and are counted in the returned status. Per element exactly
+/// eigrot::quat_to_axis_angle; a block is loaded before anything is stored.
+template <class T, class G, class F>
+inline BatchStatus quat_axis_angle_blocked(const T* q, index_t n, G&& zero, F&& f) noexcept {
   BatchStatus st;
-  for (index_t i = 0; i < n; ++i) {
-    const Quat<T> a = detail::load_quat_scaled(q + 4 * i);
-    if (quat_squared_norm(a) == T(0)) {
-      st.flag(i);
-      detail::store_nan(axis_out + 3 * i, 3);
-      angle_out[i] = nan_v<T>;
-      continue;
+  constexpr index_t B = kBlock;
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    Vec3<T> v[B];
+    T nv[B], w[B], a[B];
+    bool nonzero[B];
+    for (index_t j = 0; j < cnt; ++j) {
+      const Quat<T> qj = load_quat_scaled(q + 4 * (i0 + j));
+      nonzero[j] = quat_squared_norm(qj) != T(0);
+      eigrot::detail::quat_axis_parts(qj, v[j], nv[j], w[j]);
     }
-    Vec3<T> u;
-    T t;
-    eigrot::quat_to_axis_angle(a, u, t);
-    store_vec(u, axis_out + 3 * i);
-    angle_out[i] = t;
+    for (index_t j = cnt; j < B; ++j) nv[j] = T(0), w[j] = T(1);
+    eigrot::detail::atan2(nv, w, a);
+    for (index_t j = 0; j < cnt; ++j) {
+      const index_t i = i0 + j;
+      if (!nonzero[j]) {
+        st.flag(i);
+        zero(i);
+        continue;
+      }
+      Vec3<T> u;
+      T t;
+      eigrot::detail::quat_axis_finish(v[j], nv[j], w[j], a[j], u, t);
+      f(i, u, t);
+    }
   }
   return st;
+}
+}  // namespace detail
+
+/// Zero quaternions get NaN and are counted in the returned status.
+template <class T>
+BatchStatus quat_to_axis_angle(const T* q, T* axis_out, T* angle_out, index_t n) noexcept {
+  return detail::quat_axis_angle_blocked(
+      q, n,
+      [&](index_t i) {
+        detail::store_nan(axis_out + 3 * i, 3);
+        angle_out[i] = nan_v<T>;
+      },
+      [&](index_t i, const Vec3<T>& u, T t) {
+        store_vec(u, axis_out + 3 * i);
+        angle_out[i] = t;
+      });
 }
 
 template <class T>
@@ -622,11 +657,15 @@ BatchStatus matrix_to_rotvec(const T* m, T* out, index_t n, bool check = true) n
   return st;
 }
 
+/// Zero quaternions get NaN and are counted in the returned status. Blocked
+/// like quat_to_axis_angle; per element exactly eigrot::quat_to_rotvec.
 template <class T>
 BatchStatus quat_to_rotvec(const T* q, T* out, index_t n) noexcept {
-  return detail::for_each_nonzero_quat<3>(q, 4, n, out, [out](index_t i, const Quat<T>& a, int) {
-    store_vec(eigrot::quat_to_rotvec(a), out + 3 * i);
-  });
+  return detail::quat_axis_angle_blocked(
+      q, n, [&](index_t i) { detail::store_nan(out + 3 * i, 3); },
+      [&](index_t i, const Vec3<T>& u, T t) {
+        store_vec(eigrot::detail::rotvec_of(u, t), out + 3 * i);
+      });
 }
 
 // --------------------------------------------------------------------------
