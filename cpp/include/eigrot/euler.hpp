@@ -361,9 +361,10 @@ inline constexpr T euler_h2_low = std::is_same_v<T, float> ? T(0x1p-100f) : T(0x
 /// (angle 0) for the direct angle and the entries of the sum or difference
 /// for the other where the direct pair is at rounding level, and
 /// h = sqrt(dx^2 + dy^2) for hypot. Returns 1 for matrices this does not
-/// cover (any entry NaN, inf or above euler_entry_max; h^2 below
-/// euler_h2_low but not 0, where underflow costs accuracy), which go to
-/// extract_euler_fallback instead, else 0. Branch-free: a loop over it vectorises.
+/// cover (an entry NaN or inf, or the sum of the entries' magnitudes above
+/// euler_entry_max; h^2 below euler_h2_low but not 0, where underflow costs
+/// accuracy), which go to extract_euler_fallback instead, else 0.
+/// Branch-free: a loop over it vectorises.
 template <bool Proper, bool ZeroFirst, class T>
 inline T euler_args(T a00, T a01, T a02, T a10, T a11, T a12, T a20, T a21, T a22, T sg, T& my,
                     T& mx, T& dy, T& dx, T& oy, T& ox) noexcept {
@@ -417,10 +418,11 @@ inline T euler_args(T a00, T a01, T a02, T a10, T a11, T a12, T a20, T a21, T a2
   dx = select_neg(e_lock, px, T(1));
   oy = select_neg(e_lock, select_neg(e_up, dyn, uyn), select_neg(e_up, lyd, uy));
   ox = select_neg(e_lock, select_neg(e_up, dxn, uxn), select_neg(e_up, wx, ux));
-  const T lim = euler_entry_max<T>;
-  const bool finite = (std::abs(a00) <= lim) & (std::abs(a01) <= lim) & (std::abs(a02) <= lim) &
-                      (std::abs(a10) <= lim) & (std::abs(a11) <= lim) & (std::abs(a12) <= lim) &
-                      (std::abs(a20) <= lim) & (std::abs(a21) <= lim) & (std::abs(a22) <= lim);
+  // (NaN and inf entries, and a sum that overflows, compare false.)
+  const T sum_abs = ((std::abs(a00) + std::abs(a01)) + (std::abs(a02) + std::abs(a10))) +
+                    ((std::abs(a11) + std::abs(a12)) + (std::abs(a20) + std::abs(a21))) +
+                    std::abs(a22);
+  const bool finite = sum_abs <= euler_entry_max<T>;
   const bool underflow = (h2 < euler_h2_low<T>) & ((px != T(0)) | (py != T(0)));
   return (!finite | underflow) ? T(1) : T(0);
 }
