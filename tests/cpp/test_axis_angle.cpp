@@ -335,6 +335,10 @@ TEST_CASE_TEMPLATE("batch quat_to_axis_angle / quat_to_rotvec (blocked atan2): t
     push(c, s * u[0], s * u[1], s * u[2]);
     push(-c, -s * u[0], -s * u[1], -s * u[2]);
   }
+  push(T(0), T(0), T(-1), T(2));                 // s = 0: canonical sign from y
+  push(-T(0), T(0), T(0), T(-3));                // s = -0: from z
+  push(T(-2), T(0), T(0), T(0));                 // v = 0, s < 0: identity
+  push(T(1), T(1e-30), T(-1e-30), T(0));         // |v|^2 tiny: rescaled norm
   push(T(0), T(0), T(0), T(0));                  // zero: reported
   push(L::quiet_NaN(), T(0), T(0), T(0));        // NaN scalar part
   push(T(1), L::quiet_NaN(), T(0), T(0));        // NaN vector part

@@ -46,6 +46,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 namespace eigrot::detail {
@@ -146,6 +148,26 @@ inline double kernel_pair(double y, double x, double& out, double& out2) noexcep
 }
 
 }  // namespace atan2_impl
+
+/// a where the sign bit of e is set (e < 0 or e = -0), else b; bit for bit
+/// (signed zeros and NaN kept). A bit mask rather than e < 0 ? a : b: GCC
+/// turns selects of computed values into branches (and then does not
+/// vectorise the loop under -ftrapping-math), a mask made of e's sign bit it
+/// cannot.
+template <class T>
+inline T select_neg(T e, T a, T b) noexcept {
+  using U = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
+  static_assert(sizeof(U) == sizeof(T), "float and double only");
+  U ue, ua, ub;
+  std::memcpy(&ue, &e, sizeof(T));
+  std::memcpy(&ua, &a, sizeof(T));
+  std::memcpy(&ub, &b, sizeof(T));
+  const U m = U(0) - (ue >> (8 * sizeof(U) - 1));
+  const U r = (ua & m) | (ub & ~m);
+  T out;
+  std::memcpy(&out, &r, sizeof(T));
+  return out;
+}
 
 /// atan2(y, x) for one value pair (float or double): the arithmetic of the
 /// block version, so the same result bit for bit.

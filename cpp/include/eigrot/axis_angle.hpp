@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 
 #include "atan2.hpp"
 #include "quaternion.hpp"
@@ -101,13 +102,20 @@ namespace detail {
 // batch kernels, which do the atan2 of a whole block at once
 // (eigrot/atan2.hpp, the same atan2 as here, so the same results).
 
-/// The canonical q's vector part v, its norm nv = |v| (safe_norm: |v| ~ 1e-160
-/// must not underflow) and its scalar part w >= 0 (so theta in [0, pi]).
+/// The canonical q's vector part v, its norm nv = |v| and its scalar part
+/// w >= 0 (so theta in [0, pi]). |v| is sqrt((x^2 + y^2) + z^2), summed in
+/// that order (written out: Eigen's squaredNorm sums a 3-vector of floats in
+/// another order than one of doubles, and the blocked kernels must repeat
+/// it), in the range where that neither underflows nor overflows, else
+/// safe_norm (|v| ~ 1e-160 must not underflow).
 template <class T>
 inline void quat_axis_parts(const Quat<T>& q_in, Vec3<T>& v, T& nv, T& w) noexcept {
+  constexpr T lo = std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon();
+  constexpr T hi = std::numeric_limits<T>::max() / T(8);
   const Quat<T> q = quat_canonical(q_in);
   v = q.vec();
-  nv = safe_norm(v);
+  const T n2 = (v[0] * v[0] + v[1] * v[1]) + v[2] * v[2];
+  nv = (n2 >= lo && n2 <= hi) ? std::sqrt(n2) : safe_norm(v);
   w = q.w();
 }
 /// Axis and angle from quat_axis_parts and a = atan2(nv, w).

@@ -576,38 +576,76 @@ BatchStatus matrix_to_axis_angle(const T* m, T* axis_out, T* angle_out, index_t 
 
 namespace detail {
 /// Blocked quat_to_axis_angle (see the file comment): a block's quaternions
-/// loaded (rescaled, load_quat_scaled) and split by quat_axis_parts, one
-/// vectorised atan2 of the block (eigrot/atan2.hpp), then per element
-/// quat_axis_finish and f(i, axis, angle); zero quaternions go to zero(i)
-/// instead and are counted in the returned status. Per element exactly
-/// eigrot::quat_to_axis_angle; a block is loaded before anything is stored.
+/// in structure-of-arrays locals, one vectorised pass that does
+/// eigrot::quat_to_axis_angle's steps before its atan2 (quat_axis_parts) for
+/// the common case, one vectorised atan2 of the block (eigrot/atan2.hpp),
+/// one vectorised pass of quat_axis_finish; then f(i, axis, angle) per
+/// element. The common case is the one where those steps need no branch:
+/// |q|^2 well inside [sq_low, sq_high] (load_quat_scaled does not rescale; a
+/// factor 4 of margin covers the order of the sum), s != 0 (quat_canonical
+/// only looks at its sign) and |v|^2 inside quat_axis_parts' direct range, or
+/// v = 0.
+/// The others (zero, NaN, tiny or huge q, s = 0, ...) take the element-wise
+/// path, eigrot::quat_to_axis_angle of the rescaled q; zero quaternions go
+/// to zero(i) instead and are counted in the returned status. Either way
+/// per element exactly eigrot::quat_to_axis_angle (the same operations in
+/// the same order); a block is loaded before anything is stored.
 template <class T, class G, class F>
 inline BatchStatus quat_axis_angle_blocked(const T* q, index_t n, G&& zero, F&& f) noexcept {
+  using eigrot::detail::select_neg;
   BatchStatus st;
   constexpr index_t B = kBlock;
+  // quat_axis_parts' direct range of |v|^2
+  constexpr T lo = std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon();
+  constexpr T hi = std::numeric_limits<T>::max() / T(8);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
-    Vec3<T> v[B];
-    T nv[B], w[B], a[B];
-    bool nonzero[B];
+    T qw[B], qx[B], qy[B], qz[B];
     for (index_t j = 0; j < cnt; ++j) {
-      const Quat<T> qj = load_quat_scaled(q + 4 * (i0 + j));
-      nonzero[j] = quat_squared_norm(qj) != T(0);
-      eigrot::detail::quat_axis_parts(qj, v[j], nv[j], w[j]);
+      const T* p = q + 4 * (i0 + j);
+      qw[j] = p[0], qx[j] = p[1], qy[j] = p[2], qz[j] = p[3];
     }
-    for (index_t j = cnt; j < B; ++j) nv[j] = T(0), w[j] = T(1);
+    for (index_t j = cnt; j < B; ++j) qw[j] = T(1), qx[j] = qy[j] = qz[j] = T(0);
+    T vx[B], vy[B], vz[B], nv[B], w[B], slow[B];
+    for (index_t j = 0; j < B; ++j) {
+      const T n2 = (qw[j] * qw[j] + qx[j] * qx[j]) + (qy[j] * qy[j] + qz[j] * qz[j]);
+      // quat_canonical for s != 0: negate (and + 0, as it does) when s < 0
+      const T sg = select_neg(qw[j], T(-1), T(1));
+      const T cx = sg * qx[j] + T(0), cy = sg * qy[j] + T(0), cz = sg * qz[j] + T(0);
+      const T v2 = (cx * cx + cy * cy) + cz * cz;  // quat_axis_parts' order
+      vx[j] = cx, vy[j] = cy, vz[j] = cz;
+      w[j] = sg * qw[j] + T(0);
+      nv[j] = std::sqrt(v2);
+      const bool ok = (n2 >= T(4) * sq_low<T>) & (n2 <= T(0.25) * sq_high<T>) & (qw[j] != T(0)) &
+                      (((v2 >= lo) & (v2 <= hi)) | ((cx == T(0)) & (cy == T(0)) & (cz == T(0))));
+      slow[j] = ok ? T(0) : T(1);
+    }
+    T a[B];
     eigrot::detail::atan2(nv, w, a);
+    T ux[B], uy[B], uz[B], t[B];
+    for (index_t j = 0; j < B; ++j) {  // quat_axis_finish for finite s
+      const T e = T(0) - nv[j];          // sign bit set iff |v| > 0
+      ux[j] = select_neg(e, vx[j] / nv[j], T(1));
+      uy[j] = select_neg(e, vy[j] / nv[j], T(0));
+      uz[j] = select_neg(e, vz[j] / nv[j], T(0));
+      t[j] = select_neg(e, T(2) * a[j], T(0));
+    }
     for (index_t j = 0; j < cnt; ++j) {
       const index_t i = i0 + j;
-      if (!nonzero[j]) {
+      if (slow[j] == T(0)) {
+        f(i, Vec3<T>(ux[j], uy[j], uz[j]), t[j]);
+        continue;
+      }
+      const Quat<T> qj = load_quat_scaled(q + 4 * i);
+      if (quat_squared_norm(qj) == T(0)) {
         st.flag(i);
         zero(i);
         continue;
       }
       Vec3<T> u;
-      T t;
-      eigrot::detail::quat_axis_finish(v[j], nv[j], w[j], a[j], u, t);
-      f(i, u, t);
+      T tj;
+      eigrot::quat_to_axis_angle(qj, u, tj);
+      f(i, u, tj);
     }
   }
   return st;

@@ -324,26 +324,6 @@ constexpr EulerPlan euler_plan(const EulerSequence& seq, bool passive) noexcept 
   return pl;
 }
 
-/// a where the sign bit of e is set (e < 0 or e = -0), else b; bit for bit
-/// (signed zeros and NaN kept). A bit mask rather than e < 0 ? a : b: GCC
-/// turns selects of computed values into branches (and then does not
-/// vectorise the loop under -ftrapping-math), a mask made of e's sign bit it
-/// cannot.
-template <class T>
-inline T select_neg(T e, T a, T b) noexcept {
-  using U = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
-  static_assert(sizeof(U) == sizeof(T), "float and double only");
-  U ue, ua, ub;
-  std::memcpy(&ue, &e, sizeof(T));
-  std::memcpy(&ua, &a, sizeof(T));
-  std::memcpy(&ub, &b, sizeof(T));
-  const U m = U(0) - (ue >> (8 * sizeof(U) - 1));
-  const U r = (ua & m) | (ub & ~m);
-  T out;
-  std::memcpy(&out, &r, sizeof(T));
-  return out;
-}
-
 /// Entries up to this size (2^500 double, 2^60 float) cannot overflow the
 /// products of extract_euler (at most 2^1003, 2^123), and a squared norm h^2
 /// of at least euler_h2_low (2^-968, 2^-100) has lost nothing to underflow;
