@@ -758,26 +758,71 @@ TEST_CASE_TEMPLATE("batch::matrix_to_euler, check = false: any finite matrix, ti
       m[9 * 3 + 4] = scale;
       eigrot::store_mat(Mat3<T>(scale * eigrot::quat_to_matrix(random_quat<T>(rng))),
                         m.data() + 9 * 7);
-      for (bool passive : {false, true}) {
-        std::vector<T> out(3 * N);
-        BatchStatus gimbal;
-        const BatchStatus st = kb::matrix_to_euler(m.data(), out.data(), N, f.seq, passive, false,
-                                                   eigrot::gimbal_atol<T>, gimbal);
-        CHECK(st.count == 0);
-        bool mask[N];
-        kb::is_gimbal_lock(m.data(), mask, N, f.seq, passive, eigrot::gimbal_atol<T>);
-        index_t n_lock = 0;
-        for (index_t i = 0; i < N; ++i) {
-          CAPTURE(i);
-          const Mat3<T> mi = eigrot::load_mat(m.data() + 9 * i);
-          bool lock = false;
-          const Vec3<T> one = eigrot::matrix_to_euler(mi, f.seq, passive, &lock);
-          CHECK(all_finite(out.data() + 3 * i, 3));
-          CHECK(std::memcmp(one.data(), out.data() + 3 * i, 3 * sizeof(T)) == 0);
-          CHECK(mask[i] == lock);
-          n_lock += lock ? 1 : 0;
+      for (bool passive : {false, true})
+        for (index_t n : {N, index_t(5)}) {  // whole blocks, and a short batch
+          std::vector<T> out(3 * N);
+          BatchStatus gimbal;
+          const BatchStatus st = kb::matrix_to_euler(m.data(), out.data(), n, f.seq, passive,
+                                                     false, eigrot::gimbal_atol<T>, gimbal);
+          CHECK(st.count == 0);
+          bool mask[N];
+          kb::is_gimbal_lock(m.data(), mask, n, f.seq, passive, eigrot::gimbal_atol<T>);
+          index_t n_lock = 0;
+          for (index_t i = 0; i < n; ++i) {
+            CAPTURE(i);
+            const Mat3<T> mi = eigrot::load_mat(m.data() + 9 * i);
+            bool lock = false;
+            const Vec3<T> one = eigrot::matrix_to_euler(mi, f.seq, passive, &lock);
+            CHECK(all_finite(out.data() + 3 * i, 3));
+            CHECK(std::memcmp(one.data(), out.data() + 3 * i, 3 * sizeof(T)) == 0);
+            CHECK(mask[i] == lock);
+            n_lock += lock ? 1 : 0;
+          }
+          CHECK(gimbal.count == n_lock);
         }
-        CHECK(gimbal.count == n_lock);
+    }
+  }
+}
+
+TEST_CASE_TEMPLATE("batch::matrix_to_euler: a short batch (element by element) and the same "
+                   "matrices in a whole block give the same angles and statuses",
+                   T, EIGROT_SCALARS) {
+  Rng rng = make_rng(197);
+  constexpr index_t N = 16;
+  for (const Form& f : all_forms()) {
+    CAPTURE(f.name);
+    std::vector<T> m = rotations<T>(rng, N);
+    Mat3<T> refl = Mat3<T>::Identity();
+    refl(1, 1) = T(-1);
+    eigrot::store_mat(refl, m.data() + 9 * 1);                                // rejected
+    eigrot::store_mat(Mat3<T>(Mat3<T>::Constant(T(0.5))), m.data() + 9 * 3);  // rejected
+    eigrot::store_mat(locked(T(0.7), T(-0.2), f), m.data() + 9 * 4);          // locked
+    m[9 * 5 + 7] = eigrot::nan_v<T>;                                           // NaN
+    for (bool check : {true, false}) {
+      CAPTURE(check);
+      std::vector<T> short_out(3 * 6, T(-7)), long_out(3 * N, T(-7));
+      BatchStatus g_short, g_long;
+      const BatchStatus s_short = kb::matrix_to_euler(m.data(), short_out.data(), 6, f.seq, false,
+                                                      check, eigrot::gimbal_atol<T>, g_short);
+      const BatchStatus s_long = kb::matrix_to_euler(m.data(), long_out.data(), N, f.seq, false,
+                                                     check, eigrot::gimbal_atol<T>, g_long);
+      CHECK(s_short.count == (check ? 2 : 0));
+      CHECK(s_long.count == s_short.count);
+      CHECK(s_short.first == (check ? 1 : -1));
+      CHECK(s_long.first == s_short.first);
+      if (check) {  // (unchecked, the reflection can be locked too)
+        CHECK(g_short.count == 1);
+        CHECK(g_short.first == 4);
+      }
+      CHECK(g_long.first == g_short.first);
+      CHECK(short_out[3 * 4 + 2] == T(0));  // locked: third angle 0
+      for (index_t i = 0; i < 6; ++i) {
+        CAPTURE(i);
+        const bool nan_expected = i == 5 || (check && (i == 1 || i == 3));
+        CHECK(all_nan(short_out.data() + 3 * i, 3) == nan_expected);
+        if (!nan_expected)
+          CHECK(std::memcmp(short_out.data() + 3 * i, long_out.data() + 3 * i, 3 * sizeof(T)) ==
+                0);
       }
     }
   }

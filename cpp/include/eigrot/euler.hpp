@@ -769,6 +769,16 @@ template <bool Angles, class T>
 inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequence& seq,
                           bool passive, const T* m, index_t cnt, const bool* use,
                           T (&ang)[3][detail::kBlock], T (&dist)[detail::kBlock]) noexcept {
+  if (cnt < detail::kBlock / 2) {
+    // A short batch (or tail): the single-rotation function (the same results)
+    // costs less than a whole padded block.
+    for (index_t j = 0; j < cnt; ++j)
+      if (use[j]) {
+        const Vec3<T> v = eigrot::detail::extract_euler(load_mat(m + 9 * j), seq, passive, dist[j]);
+        for (int k = 0; k < 3; ++k) ang[k][j] = v[k];
+      }
+    return;
+  }
   if (!pl.proper) {
     if (pl.zero_first)
       extract_block<false, true, Angles>(pl, seq, passive, m, cnt, use, ang, dist);
@@ -814,7 +824,9 @@ BatchStatus matrix_to_euler(const T* m, T* out, index_t n, EulerSequence seq, bo
   bool accept[B];
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
-    if (check) {
+    if (check && cnt < B / 2) {  // short: as extract_block, element by element
+      for (index_t j = 0; j < cnt; ++j) accept[j] = acceptable_rotation(load_mat(m + 9 * (i0 + j)));
+    } else if (check) {
       detail::acceptable_block(m + 9 * i0, cnt, accept);
     } else {
       for (index_t j = 0; j < B; ++j) accept[j] = true;
