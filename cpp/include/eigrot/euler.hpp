@@ -303,7 +303,6 @@ inline Vec3<T> extract_euler_scalar(const Mat3<T>& m_in, const EulerSequence& se
   return out;
 }
 
-
 /// The per-call constants of the extraction for a sequence and form: the
 /// relabelled intrinsic matrix A of the file comment read from a row-major M
 /// (passive: from M^T) as A(r, c) = m[idx[3 r + c]]; s = det P; the family;
