@@ -6,6 +6,7 @@ from __future__ import annotations
 import subprocess
 import sys
 import textwrap
+import warnings
 
 import eigrot
 import numpy as np
@@ -340,3 +341,31 @@ def test_in_place_with_redone_elements(spec, dtype, rng):
         y = [v.copy() for v in x]
         got = spec.call(*y, out=y[i])
         np.testing.assert_array_equal(got, want, err_msg=f"{spec.name} in place on '{spec.args[i].name}'")
+
+
+# ---------------------------------------------------------------------------
+# Every output element is written, whatever the input (a kernel that skips an
+# element would leave whatever the memory held: here a sentinel).
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+@pytest.mark.parametrize("spec", param(pred=lambda s: s.takes_out and not s.out_bool))
+def test_every_output_element_written(spec, dtype, rng):
+    n = 70
+    big = 1e300 if dtype == np.float64 else 1e30
+    x = inputs(spec, (n,), rng)
+    specials = [np.nan, np.inf, -np.inf, big, -big, 1 / big, 0.0]
+    for v in x:
+        for j in range(0, n, 3):
+            v[j].flat[j % v[j].size] = specials[(j // 3) % len(specials)]
+    x = [v.astype(dtype) for v in x]
+    kws = [{"check": False}, {}] if spec.has_check else [{}]
+    for kw in kws:
+        out = np.full((n, *spec.out[0]), 12345.0, dtype)
+        try:
+            with np.errstate(all="ignore"), warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                spec.call(*x, out=out, **kw)
+        except ValueError:
+            continue  # refused (zero quaternion, not a rotation): a documented answer
+        assert not (out == 12345.0).any(), f"{spec.name}{kw}: elements left unwritten"

@@ -658,6 +658,26 @@ BatchStatus quat_to_matrix(const T* q, T* out, index_t n) noexcept {
 /// `check`: count (and set to NaN) matrices that are clearly no rotation
 /// (see eigrot::acceptable_rotation). Blocked: per element exactly
 /// eigrot::matrix_to_quat (detail::shepperd's selects vectorise).
+namespace detail {
+/// The quaternions (eigrot::matrix_to_quat) of the block of cnt <= kBlock
+/// matrices at m, as four arrays, and whether each passed the rotation test
+/// (always, without `check`).
+template <class T>
+inline void matrix_quat_block(const T* m, index_t cnt, bool check, T (&o)[4][kBlock],
+                              bool (&accept)[kBlock]) noexcept {
+  T a[9][kBlock];
+  load_checked_block(m, cnt, check, a, accept);
+  for (index_t j = 0; j < kBlock; ++j) {
+    T w, x, y, z;
+    eigrot::detail::shepperd(a[0][j], a[1][j], a[2][j], a[3][j], a[4][j], a[5][j], a[6][j],
+                             a[7][j], a[8][j], w, x, y, z);
+    eigrot::detail::normalize4(w, x, y, z);
+    o[0][j] = w, o[1][j] = x, o[2][j] = y, o[3][j] = z;
+  }
+  canonical_block(o[0], o[1], o[2], o[3]);
+}
+}  // namespace detail
+
 template <class T>
 BatchStatus matrix_to_quat(const T* m, T* out, index_t n, bool check = true) noexcept {
   BatchStatus st;
@@ -665,18 +685,9 @@ BatchStatus matrix_to_quat(const T* m, T* out, index_t n, bool check = true) noe
   detail::BlockWriter<T> wr(out, 4 * n);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
-    T a[9][B];
-    bool accept[B];
-    detail::load_checked_block(m + 9 * i0, cnt, check, a, accept);
     T o[4][B];
-    for (index_t j = 0; j < B; ++j) {
-      T w, x, y, z;
-      eigrot::detail::shepperd(a[0][j], a[1][j], a[2][j], a[3][j], a[4][j], a[5][j], a[6][j],
-                               a[7][j], a[8][j], w, x, y, z);
-      eigrot::detail::normalize4(w, x, y, z);
-      o[0][j] = w, o[1][j] = x, o[2][j] = y, o[3][j] = z;
-    }
-    detail::canonical_block(o[0], o[1], o[2], o[3]);
+    bool accept[B];
+    detail::matrix_quat_block(m + 9 * i0, cnt, check, o, accept);
     for (index_t j = 0; j < cnt; ++j)
       if (!accept[j]) {
         st.flag(i0 + j);
@@ -818,25 +829,6 @@ BatchStatus axis_angle_to_quat(const T* axis, index_t axis_step, const T* angle,
                                        detail::canonical_quat_block<T>);
 }
 
-template <class T>
-BatchStatus matrix_to_axis_angle(const T* m, T* axis_out, T* angle_out, index_t n,
-                                 bool check = true) noexcept {
-  BatchStatus st;
-  detail::for_each_checked(m, n, check, [&](index_t i, const Mat3<T>& a, bool ok) {
-    if (!ok) {
-      st.flag(i);
-      detail::store_nan(axis_out + 3 * i, 3);
-      angle_out[i] = nan_v<T>;
-      return;
-    }
-    Vec3<T> u;
-    T t;
-    eigrot::matrix_to_axis_angle(a, u, t);
-    store_vec(u, axis_out + 3 * i);
-    angle_out[i] = t;
-  });
-  return st;
-}
 
 namespace detail {
 /// Blocked quat_to_axis_angle (see the file comment): a block's quaternions
@@ -941,18 +933,69 @@ void rotvec_to_quat(const T* r, T* out, index_t n) noexcept {
   detail::rotvec_blocked<4>(r, out, n, detail::canonical_quat_block<T>);
 }
 
+namespace detail {
+/// matrix_to_axis_angle and matrix_to_rotvec, blocked: a block's quaternions
+/// (matrix_quat_block), then the blocked quat_to_axis_angle steps on them,
+/// f(i, axis, angle) per element; matrices that fail the rotation test go
+/// to bad(i) instead and are counted. Per element exactly
+/// quat_to_axis_angle(matrix_to_quat(M)), as the single-rotation functions.
+template <class T, class G, class F>
+inline BatchStatus matrix_axis_angle_blocked(const T* m, index_t n, bool check, G&& bad,
+                                             F&& f) noexcept {
+  BatchStatus st;
+  constexpr index_t B = kBlock;
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    T o[4][B];
+    bool accept[B];
+    matrix_quat_block(m + 9 * i0, cnt, check, o, accept);
+    T q[4 * B];
+    for (index_t j = 0; j < cnt; ++j)
+      for (index_t k = 0; k < 4; ++k) q[4 * j + k] = o[k][j];
+    // A quaternion of a rotation is never zero, but with check = false the
+    // normalisation of a garbage matrix can give 0 (e.g. 1e300 entries):
+    // that is no error here, and gets what eigrot::quat_to_axis_angle gives.
+    quat_axis_angle_blocked(
+        q, cnt,
+        [&](index_t j) {
+          Vec3<T> u;
+          T t;
+          eigrot::quat_to_axis_angle(load_quat(q + 4 * j), u, t);
+          f(i0 + j, u, t);
+        },
+        [&](index_t j, const Vec3<T>& u, T t) { f(i0 + j, u, t); });
+    for (index_t j = 0; j < cnt; ++j)
+      if (!accept[j]) {
+        st.flag(i0 + j);
+        bad(i0 + j);
+      }
+  }
+  return st;
+}
+}  // namespace detail
+
+template <class T>
+BatchStatus matrix_to_axis_angle(const T* m, T* axis_out, T* angle_out, index_t n,
+                                 bool check = true) noexcept {
+  return detail::matrix_axis_angle_blocked(
+      m, n, check,
+      [&](index_t i) {
+        detail::store_nan(axis_out + 3 * i, 3);
+        angle_out[i] = nan_v<T>;
+      },
+      [&](index_t i, const Vec3<T>& u, T t) {
+        store_vec(u, axis_out + 3 * i);
+        angle_out[i] = t;
+      });
+}
+
 template <class T>
 BatchStatus matrix_to_rotvec(const T* m, T* out, index_t n, bool check = true) noexcept {
-  BatchStatus st;
-  detail::for_each_checked(m, n, check, [&](index_t i, const Mat3<T>& a, bool ok) {
-    if (!ok) {
-      st.flag(i);
-      detail::store_nan(out + 3 * i, 3);
-      return;
-    }
-    store_vec(eigrot::matrix_to_rotvec(a), out + 3 * i);
-  });
-  return st;
+  return detail::matrix_axis_angle_blocked(
+      m, n, check, [&](index_t i) { detail::store_nan(out + 3 * i, 3); },
+      [&](index_t i, const Vec3<T>& u, T t) {
+        store_vec(eigrot::detail::rotvec_of(u, t), out + 3 * i);
+      });
 }
 
 /// Zero quaternions get NaN and are counted in the returned status. Blocked
