@@ -81,8 +81,8 @@ if(EIGROT_BUILD_PYTHON)
   find_package(pybind11 CONFIG REQUIRED)
   # No link-time optimisation (which pybind11_add_module turns on by default):
   # the kernels are header-only, so each is compiled whole in its translation
-  # unit anyway, and GCC's LTO pass did not vectorise some of their loops that
-  # the normal compile does (branch-free selects turned back into branches).
+  # unit and LTO has nothing to inline across units; without it the code is
+  # what the per-unit vectorisation reports (-fopt-info-vec) show.
   if(NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)
     set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
   endif()

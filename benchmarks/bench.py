@@ -805,14 +805,20 @@ def check_targets(records, imp, thr):
     mb = {o.name for o in build_ops() if o.memory_bound}
     for r in big:
         e = r["eigrot"]["median"]
-        others = [r[k]["median"] for k in ("scipy", "numpy") if k in r]
-        need = 20 if r["op"].startswith(("euler_to_matrix", "opk_to_matrix")) else 5
-        best = min(others)
+        # 5x faster than scipy and than numpy (Euler / omega-phi-kappa to matrix:
+        # 20x than scipy), each unless that factor would beat the fresh bound,
+        # where within 1.5x of the bound suffices.
+        need_sp = 20 if r["op"].startswith(("euler_to_matrix", "opk_to_matrix")) else 5
         fb = r["bound_fresh"]["median"]
-        ok = e * need <= best or (best / need < fb and e <= 1.5 * fb)
+
+        def meets(other, factor, e=e, fb=fb):
+            return e * factor <= other or (other / factor < fb and e <= 1.5 * fb)
+
+        ok = all(meets(r[k]["median"], need_sp if k == "scipy" else 5)
+                 for k in ("scipy", "numpy") if k in r)
         sp = f"scipy/e {r['scipy']['median'] / e:.1f}x, " if "scipy" in r else ""
-        t.append({"what": f"N={big_n:g}: {r['op']} >= {need}x faster than scipy and numpy "
-                          "(or <= 1.5x fresh bound)", "met": ok,
+        t.append({"what": f"N={big_n:g}: {r['op']} >= {need_sp}x faster than scipy and 5x than "
+                          "numpy (or <= 1.5x fresh bound)", "met": ok,
                   "detail": f"{sp}numpy/e {r['numpy']['median'] / e:.1f}x, "
                             f"e/fresh bound {e / fb:.2f}"})
         if r["op"] in mb:

@@ -944,6 +944,23 @@ inline BatchStatus matrix_axis_angle_blocked(const T* m, index_t n, bool check, 
                                              F&& f) noexcept {
   BatchStatus st;
   constexpr index_t B = kBlock;
+  if (n < B / 2) {
+    // A short batch: the single-rotation functions (the same results) cost
+    // less than a whole padded block.
+    for (index_t i = 0; i < n; ++i) {
+      const Mat3<T> a = load_mat(m + 9 * i);
+      if (check && !acceptable_rotation(a)) {
+        st.flag(i);
+        bad(i);
+        continue;
+      }
+      Vec3<T> u;
+      T t;
+      eigrot::matrix_to_axis_angle(a, u, t);
+      f(i, u, t);
+    }
+    return st;
+  }
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T o[4][B];
