@@ -527,9 +527,11 @@ BatchStatus quat_rotate_each(const T* q, index_t q_step, const T* v, index_t v_s
 }
 
 /// Blocked (see the file comment); per element exactly eigrot::quat_rotate.
-template <class T>
-BatchStatus quat_rotate_blocked(const T* q, index_t q_step, const T* v, index_t v_step, T* out,
-                                index_t n) noexcept {
+/// QS, VS: index_t, or std::integral_constant for the dense case (whose
+/// block loads then vectorise).
+template <class T, class QS, class VS>
+BatchStatus quat_rotate_blocked_steps(const T* q, QS q_step, const T* v, VS v_step, T* out,
+                                      index_t n) noexcept {
   BatchStatus st;
   constexpr index_t B = detail::kBlock;
   BlockWriter<T> wr(out, 3 * n);
@@ -569,11 +571,21 @@ BatchStatus quat_rotate_blocked(const T* q, index_t q_step, const T* v, index_t 
         if (nz[j] != T(0)) {  // from the loaded copies: out may be v itself
           const T qj[4] = {qw[j], qx[j], qy[j], qz[j]};
           const T vj[3] = {vx[j], vy[j], vz[j]};
-          st.merge(quat_rotate_each(qj, 0, vj, 0, out + 3 * (i0 + j), 1), i0 + j);
+          st.merge(quat_rotate_each(qj, index_t(0), vj, index_t(0), out + 3 * (i0 + j), 1), i0 + j);
         }
     }
   }
   return st;
+}
+
+/// quat_rotate_blocked_steps with the steps of the dense case known at compile time.
+template <class T>
+BatchStatus quat_rotate_blocked(const T* q, index_t q_step, const T* v, index_t v_step, T* out,
+                                index_t n) noexcept {
+  if (q_step == 4 && v_step == 3)
+    return quat_rotate_blocked_steps(q, std::integral_constant<index_t, 4>{}, v,
+                                     std::integral_constant<index_t, 3>{}, out, n);
+  return quat_rotate_blocked_steps(q, q_step, v, v_step, out, n);
 }
 }  // namespace detail
 
