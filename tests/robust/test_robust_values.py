@@ -340,7 +340,8 @@ def test_in_place_with_redone_elements(spec, dtype, rng):
     for i in same:
         y = [v.copy() for v in x]
         got = spec.call(*y, out=y[i])
-        np.testing.assert_array_equal(got, want, err_msg=f"{spec.name} in place on '{spec.args[i].name}'")
+        np.testing.assert_array_equal(
+            got, want, err_msg=f"{spec.name} in place on '{spec.args[i].name}'")
 
 
 # ---------------------------------------------------------------------------
