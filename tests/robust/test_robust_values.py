@@ -370,3 +370,35 @@ def test_every_output_element_written(spec, dtype, rng):
         except ValueError:
             continue  # refused (zero quaternion, not a rotation): a documented answer
         assert not (out == 12345.0).any(), f"{spec.name}{kw}: elements left unwritten"
+
+
+# ---------------------------------------------------------------------------
+# The batch kernels' rotation test (a fast vectorised bound, then the exact
+# test where the bound is unsure) refuses exactly the matrices whose deviation
+# from a rotation exceeds 1e-4, also for matrices near that limit.
+
+
+@pytest.mark.parametrize("spec", param(pred=lambda s: s.has_check))
+def test_rotation_check_near_the_tolerance(spec, rng):
+    import re
+
+    from specs import rotation_deviation
+
+    n = 4000
+    R = random_rotations(rng, (n,))
+    E = rng.normal(size=(n, 3, 3))
+    E /= np.abs(E).max(axis=(1, 2), keepdims=True)
+    M = R + E * 10 ** rng.uniform(-6.5, -3, size=(n, 1, 1))  # deviations ~1e-6 .. 1e-3
+    dev = rotation_deviation(M)
+    keep = np.abs(dev / 1e-4 - 1) > 1e-6  # leave out rounding ties at the limit
+    M, dev = M[keep], dev[keep]
+    bad = np.flatnonzero(dev > 1e-4)
+    assert 0 < bad.size < M.shape[0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        with pytest.raises(ValueError) as e:
+            spec.call(M)
+        spec.call(np.delete(M, bad, axis=0))  # all the others are accepted
+    m = re.search(r"\((\d+) of (\d+), first at index \((\d+),\)\)", str(e.value))
+    assert m, str(e.value)
+    assert (int(m.group(1)), int(m.group(2)), int(m.group(3))) == (bad.size, M.shape[0], bad[0])

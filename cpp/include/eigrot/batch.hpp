@@ -307,9 +307,13 @@ class BlockWriter {
 };
 
 
-/// A cheap vectorisable upper estimate of rotation_deviation for a block: the
-/// largest |M M^T - I|, |M^T M - I| and |cof(M) - M| entry, computed in any
-/// order. `accept[j]` is true when that is below half the tolerance of
+/// A cheap vectorisable upper estimate of rotation_deviation for a block,
+/// computed in any order: the largest |M M^T - I| entry d1 and |cof(M) - M|
+/// entry d3. The third deviation, |M^T M - I|, needs no computing: M^T M - I
+/// = V (S^2 - I) V^T and M M^T - I = U (S^2 - I) U^T (M = U S V^T) have the
+/// same 2-norm, which bounds every entry of the one and is at most 3 d1 (a
+/// symmetric 3x3 matrix's 2-norm is at most 3 times its largest entry).
+/// `accept[j]` is true when 3 d1 and d3 are below half the tolerance of
 /// acceptable_rotation; rounding differences between this and the exact
 /// function are a few ulps of the entries, far below the margin, so such an
 /// element is certainly accepted. Everything else (near or above the
@@ -331,13 +335,7 @@ inline void fast_accept_block(const T (&a)[9][kBlock], bool (&accept)[kBlock]) n
     acc(m00 * m10 + m01 * m11 + m02 * m12);
     acc(m00 * m20 + m01 * m21 + m02 * m22);
     acc(m10 * m20 + m11 * m21 + m12 * m22);
-    // M^T M - I (columns orthonormal)
-    acc(m00 * m00 + m10 * m10 + m20 * m20 - T(1));
-    acc(m01 * m01 + m11 * m11 + m21 * m21 - T(1));
-    acc(m02 * m02 + m12 * m12 + m22 * m22 - T(1));
-    acc(m00 * m01 + m10 * m11 + m20 * m21);
-    acc(m00 * m02 + m10 * m12 + m20 * m22);
-    acc(m01 * m02 + m11 * m12 + m21 * m22);
+    d *= T(3);  // bounds |M^T M - I| too (see above)
     // cof(M) - M
     acc(m11 * m22 - m12 * m21 - m00);
     acc(m12 * m20 - m10 * m22 - m01);
