@@ -456,18 +456,24 @@ def _sp_compose(p, q):
 # Timing
 
 
-def timeit(f, repeats, min_time):
-    """Median and min seconds per call of f()."""
+def _calibrate(f, min_time):
+    """After a warm-up call, the number of calls of f() (at most 1e6) that
+    take at least min_time, and the seconds they took."""
     f()
-    loops, dt = 1, 0.0
+    loops = 1
     while True:
         t0 = time.perf_counter()
         for _ in range(loops):
             f()
         dt = time.perf_counter() - t0
         if dt >= min_time or loops >= 10**6:
-            break
+            return loops, dt
         loops = min(10**6, loops * max(2, int(1.3 * min_time / max(dt, 1e-9)) + 1))
+
+
+def timeit(f, repeats, min_time):
+    """Median and min seconds per call of f()."""
+    loops, dt = _calibrate(f, min_time)
     ts = [dt / loops]
     for _ in range(repeats - 1):
         t0 = time.perf_counter()
@@ -480,19 +486,7 @@ def timeit(f, repeats, min_time):
 def timeit_many(fs, repeats, min_time):
     """Like timeit for several callables, interleaved: each repeat round times
     every callable once, so load from other processes hits all of them alike."""
-    loops = {}
-    for k, f in fs.items():
-        f()
-        n = 1
-        while True:
-            t0 = time.perf_counter()
-            for _ in range(n):
-                f()
-            dt = time.perf_counter() - t0
-            if dt >= min_time or n >= 10**6:
-                break
-            n = min(10**6, n * max(2, int(1.3 * min_time / max(dt, 1e-9)) + 1))
-        loops[k] = n
+    loops = {k: _calibrate(f, min_time)[0] for k, f in fs.items()}
     ts = {k: [] for k in fs}
     for _ in range(repeats):
         for k, f in fs.items():

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -27,6 +28,32 @@ using eigrot::Vec3;
 
 /// Both scalar types every test runs in.
 #define EIGROT_SCALARS float, double
+
+/// |got - want| in units of the last place of want (rounded to T): the
+/// spacing of T at want's binade (the smallest subnormal below T's min).
+/// NaN wanted: 0 if got is NaN too, else infinity.
+template <class T>
+long double ulp_error(T got, long double want) {
+  if (std::isnan(want))
+    return std::isnan(got) ? 0.0L : std::numeric_limits<long double>::infinity();
+  const long double a = std::fabs(want);
+  long double u = std::numeric_limits<T>::denorm_min();
+  if (a >= static_cast<long double>(std::numeric_limits<T>::min())) {
+    int e;
+    std::frexp(a, &e);
+    u = std::ldexp(1.0L, e - std::numeric_limits<T>::digits);
+  }
+  return std::fabs(static_cast<long double>(got) - want) / u;
+}
+
+/// long double must be wider than double for it to be a reference of double.
+constexpr bool wide_long_double = std::numeric_limits<long double>::digits >= 64;
+
+/// a and b have the same bits (so +0 and -0 differ, and NaN equals only itself).
+template <class T>
+bool same_bits(T a, T b) {
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
 
 template <class T>
 constexpr T eps() {

@@ -14,29 +14,13 @@
 
 #include "helpers.hpp"
 
+using eigrot_test::same_bits;
+using eigrot_test::ulp_error;
+using eigrot_test::wide_long_double;
+
 namespace {
 
 constexpr std::size_t B = 16;
-
-/// |got - want| in units of the last place of want (rounded to T): the
-/// spacing of T at want's binade (the smallest subnormal below T's min).
-template <class T>
-long double ulp_error(T got, long double want) {
-  if (std::isnan(want)) return std::isnan(got) ? 0.0L : std::numeric_limits<long double>::infinity();
-  const long double a = std::fabs(want);
-  long double u = std::numeric_limits<T>::denorm_min();
-  if (a >= static_cast<long double>(std::numeric_limits<T>::min())) {
-    int e;
-    std::frexp(a, &e);
-    u = std::ldexp(1.0L, e - std::numeric_limits<T>::digits);
-  }
-  return std::fabs(static_cast<long double>(got) - want) / u;
-}
-
-template <class T>
-bool same_bits(T a, T b) {
-  return std::memcmp(&a, &b, sizeof(T)) == 0;
-}
 
 /// Max ulp errors of sin and cos over xs (run through the block version,
 /// and checked bit for bit against the single-value version).
@@ -100,9 +84,6 @@ std::vector<T> special_values() {
   while (v.size() % B != 0) v.push_back(T(0.25));
   return v;
 }
-
-/// long double must be wider than double for it to be a reference.
-constexpr bool wide_long_double = std::numeric_limits<long double>::digits >= 64;
 
 }  // namespace
 

@@ -355,22 +355,6 @@ inline void fast_accept_block(const T (&a)[9][kBlock], bool (&accept)[kBlock]) n
   for (index_t j = 0; j < kBlock; ++j) accept[j] = ok[j] != T(0);
 }
 
-/// acceptable_rotation for each element of a block of n <= kBlock matrices
-/// stored row-major at m (the fast test first, the exact one where it is unsure).
-template <class T>
-inline void acceptable_block(const T* m, index_t cnt, bool (&accept)[kBlock]) noexcept {
-  T a[9][kBlock];
-  for (index_t j = 0; j < cnt; ++j)
-    for (int k = 0; k < 9; ++k) a[k][j] = m[9 * j + k];
-  if (cnt < kBlock) {  // the last block: pad it
-    for (index_t j = cnt; j < kBlock; ++j)
-      for (int k = 0; k < 9; ++k) a[k][j] = (k % 4 == 0) ? T(1) : T(0);
-  }
-  fast_accept_block(a, accept);
-  for (index_t j = 0; j < cnt; ++j)
-    if (!accept[j]) accept[j] = acceptable_rotation(load_mat(m + 9 * j));
-}
-
 /// Load a block of cnt <= kBlock row-major matrices at m as nine arrays
 /// (a[k][j] is entry k of matrix j; the rest of the block is the identity)
 /// and set accept[j] = !check || acceptable_rotation(M_j) (the fast test
@@ -393,24 +377,13 @@ inline void load_checked_block(const T* m, index_t cnt, bool check, T (&a)[9][kB
     if (!accept[j]) accept[j] = acceptable_rotation(load_mat(m + 9 * j));
 }
 
-/// Call f(i, M_i, ok_i) for i = 0..n-1 in order, ok_i = !check ||
-/// acceptable_rotation(M_i), the tests done a block at a time. Each block's
-/// matrices are loaded before f writes anything for them (in-place safety).
-template <class T, class F>
-inline void for_each_checked(const T* m, index_t n, bool check, F&& f) noexcept {
-  constexpr index_t B = kBlock;
-  bool accept[B];
-  Mat3<T> a[B];
-  for (index_t i0 = 0; i0 < n; i0 += B) {
-    const index_t cnt = std::min(B, n - i0);
-    if (check) {
-      acceptable_block(m + 9 * i0, cnt, accept);
-    } else {
-      for (index_t j = 0; j < B; ++j) accept[j] = true;
-    }
-    for (index_t j = 0; j < cnt; ++j) a[j] = load_mat(m + 9 * (i0 + j));
-    for (index_t j = 0; j < cnt; ++j) f(i0 + j, a[j], accept[j]);
-  }
+/// acceptable_rotation for each element of a block of cnt <= kBlock
+/// matrices stored row-major at m (the fast test first, the exact one where
+/// it is unsure).
+template <class T>
+inline void acceptable_block(const T* m, index_t cnt, bool (&accept)[kBlock]) noexcept {
+  T a[9][kBlock];
+  load_checked_block(m, cnt, true, a, accept);
 }
 }  // namespace detail
 
@@ -918,19 +891,37 @@ inline BatchStatus quat_axis_angle_blocked(const T* q, index_t n, G&& zero, F&& 
 }
 }  // namespace detail
 
+namespace detail {
+/// Where the axis-angle and rotation-vector kernels put element i:
+/// (i, axis, angle) stores it, nan(i) stores NaN.
+template <class T>
+struct AxisAngleOut {
+  T* axis;
+  T* angle;
+  void operator()(index_t i, const Vec3<T>& u, T t) const noexcept {
+    store_vec(u, axis + 3 * i);
+    angle[i] = t;
+  }
+  void nan(index_t i) const noexcept {
+    store_nan(axis + 3 * i, 3);
+    angle[i] = nan_v<T>;
+  }
+};
+template <class T>
+struct RotvecOut {
+  T* out;
+  void operator()(index_t i, const Vec3<T>& u, T t) const noexcept {
+    store_vec(eigrot::detail::rotvec_of(u, t), out + 3 * i);
+  }
+  void nan(index_t i) const noexcept { store_nan(out + 3 * i, 3); }
+};
+}  // namespace detail
+
 /// Zero quaternions get NaN and are counted in the returned status.
 template <class T>
 BatchStatus quat_to_axis_angle(const T* q, T* axis_out, T* angle_out, index_t n) noexcept {
-  return detail::quat_axis_angle_blocked(
-      q, n,
-      [&](index_t i) {
-        detail::store_nan(axis_out + 3 * i, 3);
-        angle_out[i] = nan_v<T>;
-      },
-      [&](index_t i, const Vec3<T>& u, T t) {
-        store_vec(u, axis_out + 3 * i);
-        angle_out[i] = t;
-      });
+  const detail::AxisAngleOut<T> o{axis_out, angle_out};
+  return detail::quat_axis_angle_blocked(q, n, [&o](index_t i) { o.nan(i); }, o);
 }
 
 template <class T>
@@ -946,12 +937,12 @@ void rotvec_to_quat(const T* r, T* out, index_t n) noexcept {
 namespace detail {
 /// matrix_to_axis_angle and matrix_to_rotvec, blocked: a block's quaternions
 /// (matrix_quat_block), then the blocked quat_to_axis_angle steps on them,
-/// f(i, axis, angle) per element; matrices that fail the rotation test go
-/// to bad(i) instead and are counted. Per element exactly
+/// out(i, axis, angle) per element; matrices that fail the rotation test go
+/// to out.nan(i) instead and are counted. Per element exactly
 /// quat_to_axis_angle(matrix_to_quat(M)), as the single-rotation functions.
-template <class T, class G, class F>
-inline BatchStatus matrix_axis_angle_blocked(const T* m, index_t n, bool check, G&& bad,
-                                             F&& f) noexcept {
+template <class T, class Out>
+inline BatchStatus matrix_axis_angle_blocked(const T* m, index_t n, bool check,
+                                             const Out& out) noexcept {
   BatchStatus st;
   constexpr index_t B = kBlock;
   if (n < B / 2) {
@@ -961,13 +952,13 @@ inline BatchStatus matrix_axis_angle_blocked(const T* m, index_t n, bool check, 
       const Mat3<T> a = load_mat(m + 9 * i);
       if (check && !acceptable_rotation(a)) {
         st.flag(i);
-        bad(i);
+        out.nan(i);
         continue;
       }
       Vec3<T> u;
       T t;
       eigrot::matrix_to_axis_angle(a, u, t);
-      f(i, u, t);
+      out(i, u, t);
     }
     return st;
   }
@@ -988,13 +979,13 @@ inline BatchStatus matrix_axis_angle_blocked(const T* m, index_t n, bool check, 
           Vec3<T> u;
           T t;
           eigrot::quat_to_axis_angle(load_quat(q + 4 * j), u, t);
-          f(i0 + j, u, t);
+          out(i0 + j, u, t);
         },
-        [&](index_t j, const Vec3<T>& u, T t) { f(i0 + j, u, t); });
+        [&](index_t j, const Vec3<T>& u, T t) { out(i0 + j, u, t); });
     for (index_t j = 0; j < cnt; ++j)
       if (!accept[j]) {
         st.flag(i0 + j);
-        bad(i0 + j);
+        out.nan(i0 + j);
       }
   }
   return st;
@@ -1004,36 +995,21 @@ inline BatchStatus matrix_axis_angle_blocked(const T* m, index_t n, bool check, 
 template <class T>
 BatchStatus matrix_to_axis_angle(const T* m, T* axis_out, T* angle_out, index_t n,
                                  bool check = true) noexcept {
-  return detail::matrix_axis_angle_blocked(
-      m, n, check,
-      [&](index_t i) {
-        detail::store_nan(axis_out + 3 * i, 3);
-        angle_out[i] = nan_v<T>;
-      },
-      [&](index_t i, const Vec3<T>& u, T t) {
-        store_vec(u, axis_out + 3 * i);
-        angle_out[i] = t;
-      });
+  return detail::matrix_axis_angle_blocked(m, n, check,
+                                           detail::AxisAngleOut<T>{axis_out, angle_out});
 }
 
 template <class T>
 BatchStatus matrix_to_rotvec(const T* m, T* out, index_t n, bool check = true) noexcept {
-  return detail::matrix_axis_angle_blocked(
-      m, n, check, [&](index_t i) { detail::store_nan(out + 3 * i, 3); },
-      [&](index_t i, const Vec3<T>& u, T t) {
-        store_vec(eigrot::detail::rotvec_of(u, t), out + 3 * i);
-      });
+  return detail::matrix_axis_angle_blocked(m, n, check, detail::RotvecOut<T>{out});
 }
 
 /// Zero quaternions get NaN and are counted in the returned status. Blocked
 /// like quat_to_axis_angle; per element exactly eigrot::quat_to_rotvec.
 template <class T>
 BatchStatus quat_to_rotvec(const T* q, T* out, index_t n) noexcept {
-  return detail::quat_axis_angle_blocked(
-      q, n, [&](index_t i) { detail::store_nan(out + 3 * i, 3); },
-      [&](index_t i, const Vec3<T>& u, T t) {
-        store_vec(eigrot::detail::rotvec_of(u, t), out + 3 * i);
-      });
+  const detail::RotvecOut<T> o{out};
+  return detail::quat_axis_angle_blocked(q, n, [&o](index_t i) { o.nan(i); }, o);
 }
 
 // --------------------------------------------------------------------------

@@ -134,6 +134,19 @@ constexpr IntrinsicForm intrinsic_form(const EulerSequence& q) noexcept {
   return IntrinsicForm{{q.k, q.j, q.i}, true};
 }
 
+/// What the conversions from angles need to know of a sequence: the
+/// relabelling r (whose sign r.s multiplies the sines) and where the angles
+/// of the relabelled XYZ / XYX form come from: its first and third angle are
+/// the given angles k1 and k3 (its middle one is always the given middle one).
+struct AngleForm {
+  Relabel r;
+  int k1, k3;
+};
+constexpr AngleForm angle_form(const EulerSequence& seq) noexcept {
+  const IntrinsicForm f = intrinsic_form(seq);
+  return AngleForm{relabel(f.a[0], f.a[1], f.a[2]), f.reversed ? 2 : 0, f.reversed ? 0 : 2};
+}
+
 /// R_x(a) R_y(b) R_z(c) from c1 = cos a, s1 = sin a, ... (expanded product).
 /// The entries are written row-major to e[0..8] (shared with the batch kernel).
 template <class T>
@@ -499,14 +512,12 @@ namespace detail {
 template <class T>
 inline Mat3<T> euler_to_matrix_cs(const T* c, const T* s, const EulerSequence& seq,
                                   bool passive) noexcept {
-  const IntrinsicForm f = intrinsic_form(seq);
-  const Relabel r = relabel(f.a[0], f.a[1], f.a[2]);
-  const int k1 = f.reversed ? 2 : 0;
-  const int k3 = f.reversed ? 0 : 2;
+  const AngleForm af = angle_form(seq);
+  const Relabel& r = af.r;
   const T sg = T(r.s);  // sin(s t) = s sin(t) exactly
-  const T c1 = c[k1], s1 = sg * s[k1];
+  const T c1 = c[af.k1], s1 = sg * s[af.k1];
   const T c2 = c[1], s2 = sg * s[1];
-  const T c3 = c[k3], s3 = sg * s[k3];
+  const T c3 = c[af.k3], s3 = sg * s[af.k3];
   const Mat3<T> a = r.proper ? xyx_matrix(c1, s1, c2, s2, c3, s3) : xyz_matrix(c1, s1, c2, s2, c3, s3);
   Mat3<T> m;
   for (int row = 0; row < 3; ++row)
@@ -596,14 +607,12 @@ inline void euler_quat_parts(bool proper, T c1, T s1, T c2, T s2, T c3, T s3, T&
 template <class T>
 inline Quat<T> euler_to_quat_cs(const T* c, const T* s, const EulerSequence& seq,
                                 bool passive) noexcept {
-  const IntrinsicForm f = intrinsic_form(seq);
-  const Relabel r = relabel(f.a[0], f.a[1], f.a[2]);
-  const int k1 = f.reversed ? 2 : 0;
-  const int k3 = f.reversed ? 0 : 2;
+  const AngleForm af = angle_form(seq);
+  const Relabel& r = af.r;
   const T sg = T(r.s);
-  const T c1 = c[k1], s1 = sg * s[k1];
+  const T c1 = c[af.k1], s1 = sg * s[af.k1];
   const T c2 = c[1], s2 = sg * s[1];
-  const T c3 = c[k3], s3 = sg * s[k3];
+  const T c3 = c[af.k3], s3 = sg * s[af.k3];
   T w, v[3];
   euler_quat_parts(r.proper, c1, s1, c2, s2, c3, s3, w, v);
   T q[3];
@@ -696,31 +705,6 @@ inline Vec3<T> quat_to_opk(const Quat<T>& q, bool* gimbal_lock = nullptr,
 namespace eigrot::batch {
 
 namespace euler_detail {
-template <class T>
-inline void fill_nan(T* p, int k) noexcept {
-  for (int i = 0; i < k; ++i) p[i] = nan_v<T>;
-}
-}  // namespace euler_detail
-
-namespace euler_detail {
-/// What the blocked kernels need to know of a sequence: the relabelling
-/// (detail::relabel), where the angles of the relabelled form come from
-/// (k1, k3: the first and third angle of the XYZ / XYX form are the given
-/// angles k1 and k3) and the sign s.
-struct BlockForm {
-  eigrot::detail::Relabel r;
-  int k1, k3;
-  template <class T>
-  T sign() const noexcept {
-    return T(r.s);
-  }
-};
-inline BlockForm block_form(const EulerSequence& seq) noexcept {
-  const eigrot::detail::IntrinsicForm f = eigrot::detail::intrinsic_form(seq);
-  return BlockForm{eigrot::detail::relabel(f.a[0], f.a[1], f.a[2]), f.reversed ? 2 : 0,
-                   f.reversed ? 0 : 2};
-}
-
 /// Blocked Euler conversions (see batch.hpp's file comment): load a block of
 /// kBlock elements' angles (times `scale`: 1, or 0.5 for the half angles of
 /// a quaternion) as three arrays, one vectorised sincos over the block's
@@ -753,8 +737,8 @@ template <class T>
 void euler_to_matrix(const T* angles, T* out, index_t n, EulerSequence seq,
                      bool passive) noexcept {
   constexpr index_t B = detail::kBlock;
-  const euler_detail::BlockForm f = euler_detail::block_form(seq);
-  const T sg = f.sign<T>();
+  const eigrot::detail::AngleForm f = eigrot::detail::angle_form(seq);
+  const T sg = T(f.r.s);
   // A(row, col) is M(p[row], p[col]) (passive: M(p[col], p[row])).
   int dst[9];
   for (int row = 0; row < 3; ++row)
@@ -792,8 +776,8 @@ void euler_to_matrix(const T* angles, T* out, index_t n, EulerSequence seq,
 template <class T>
 void euler_to_quat(const T* angles, T* out, index_t n, EulerSequence seq, bool passive) noexcept {
   constexpr index_t B = detail::kBlock;
-  const euler_detail::BlockForm f = euler_detail::block_form(seq);
-  const T sg = f.sign<T>();
+  const eigrot::detail::AngleForm f = eigrot::detail::angle_form(seq);
+  const T sg = T(f.r.s);
   const T sv = passive ? -sg : sg;  // passive: the conjugate
   detail::BlockWriter<T> wr(out, 4 * n);
   euler_detail::for_each_sincos_block(angles, n, T(0.5), [&](index_t i0, index_t cnt, const T* c,
@@ -902,7 +886,7 @@ inline void store_block(const T (&ang)[3][detail::kBlock], const T (&dist)[detai
     const index_t i = i0 + j;
     if (!use[j]) {
       st.flag(i);
-      fill_nan(out + 3 * i, 3);
+      detail::store_nan(out + 3 * i, 3);
       continue;
     }
     for (int k = 0; k < 3; ++k) out[3 * i + k] = ang[k][j];
