@@ -47,6 +47,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 #if defined(__SSE2__) || defined(_M_X64)
 #include <emmintrin.h>
@@ -176,30 +177,38 @@ inline T eigen_squared_norm(T w, T x, T y, T z) noexcept {
 }
 
 /// quat_canonical applied to a block of quaternions held as structure of
-/// arrays (selects only, so the loop vectorises; the same results bit for
-/// bit). Not inlined: inlined into the kernels, GCC 12 turned the selects
-/// back into branches in most of them (50 % mispredicted for random
-/// rotations), and the call costs less than a nanosecond per block.
+/// arrays, the same results bit for bit (NaN payloads aside). Branch-free
+/// so that the loop vectorises wherever it is inlined: whether to negate is
+/// the bit mask of a non-short-circuit & / | of the comparisons (a select
+/// chain or && / || became branches in some kernels, 50 % mispredicted for
+/// random rotations), and the negation is an xor of the sign bit (what -x
+/// is), then `+ 0` as in quat_canonical.
 template <class T>
-EIGROT_NOINLINE void canonical_block(T (&w)[kBlock], T (&x)[kBlock], T (&y)[kBlock],
+inline void canonical_block(T (&w)[kBlock], T (&x)[kBlock], T (&y)[kBlock],
                             T (&z)[kBlock]) noexcept {
+  using U = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
+  static_assert(sizeof(U) == sizeof(T), "float and double only");
+  constexpr U kSign = U(1) << (8 * sizeof(U) - 1);
+  auto flip_sign = [](T v, U sign) noexcept {
+    U u;
+    std::memcpy(&u, &v, sizeof(T));
+    u ^= sign;
+    std::memcpy(&v, &u, sizeof(T));
+    return v + T(0);
+  };
   for (index_t j = 0; j < kBlock; ++j) {
     const T a = w[j], b = x[j], c = y[j], d = z[j];
-    const T zero = T(0), one = T(1), m1 = T(-1);
-    // The sign of the first non-zero of w, x, y, z (NaN counts as non-zero
-    // and not negative), as nested selects of constants only: written with
-    // && and || (or as selects of the components) GCC branches on it and
-    // the loop does not vectorise.
-    const T s3 = d < zero ? m1 : one;
-    const T s2 = c < zero ? m1 : (c == zero ? s3 : one);
-    const T s1 = b < zero ? m1 : (b == zero ? s2 : one);
-    const T sg = a < zero ? m1 : (a == zero ? s1 : one);
-    // (a multiplication by -1 or 1: the same values as quat_canonical's
-    // negation, and no select of arithmetic results)
-    w[j] = sg * a + zero;
-    x[j] = sg * b + zero;
-    y[j] = sg * c + zero;
-    z[j] = sg * d + zero;
+    const T zero = T(0);
+    // quat_canonical's condition: the first non-zero of w, x, y, z is
+    // negative (NaN is non-zero and not negative)
+    const bool flip =
+        (a < zero) |
+        ((a == zero) & ((b < zero) | ((b == zero) & ((c < zero) | ((c == zero) & (d < zero))))));
+    const U sign = flip ? kSign : U(0);
+    w[j] = flip_sign(a, sign);
+    x[j] = flip_sign(b, sign);
+    y[j] = flip_sign(c, sign);
+    z[j] = flip_sign(d, sign);
   }
 }
 
