@@ -239,6 +239,24 @@ inline bool kernel_ready(const py::array& a, int type_num) noexcept {
 }
 /// A new uninitialised C-contiguous array of type `type_num` and shape `shape`.
 py::array new_array(int type_num, const Shape& shape);
+/// Prepare an output the bindings allocated themselves (`bytes` at `p`) for
+/// the kernel and return the streaming policy for it. A large new output's
+/// pages are not there yet: each first touch faults, and the OS zeroes the
+/// page, which leaves it in the cache, where a streaming store
+/// (eigrot::batch::detail::BlockWriter) must evict it again (quat_to_matrix
+/// into a new 72 MB output: 17 ns per rotation with plain stores, 29 with
+/// streaming). And memory the allocator hands back from an earlier use
+/// (glibc does for requests up to its dynamic mmap threshold, at most
+/// 32 MiB, and for any that fit a free heap chunk) is resident and takes
+/// streaming stores as well as an out= array does (quat_inverse into a
+/// reused 32 MB output: 5.2 ns plain, 3.3 streaming). So outputs of at least
+/// BlockWriter::kStreamBytes are populated first, on Linux >= 5.14 by one
+/// madvise(MADV_POPULATE_WRITE) (a few microseconds for pages already there;
+/// for new ones cheaper than faulting them one by one), and then streamed
+/// (`automatic`); where that is not available, plain stores (`off`).
+/// Smaller outputs: `automatic` (BlockWriter does not stream them). Call
+/// without the GIL: it may take milliseconds.
+eigrot::batch::Streaming fresh_output_streaming(void* p, std::size_t bytes) noexcept;
 /// Validate a user-provided out= array.
 void check_out(const char* fn, const py::array& out, const shape_t& shape, const py::dtype& dt);
 /// The same against a fixed-size shape; fast when everything matches.
@@ -380,11 +398,11 @@ py::object Batch<K>::run(py::handle out, const Core& out_core, const char* what,
     T* op = static_cast<T*>(o.mutable_data());
     eigrot::BatchStatus st;
     const auto n = static_cast<eigrot::index_t>(n_);
-    // no streaming stores into the fresh output (see eigrot::batch::Streaming)
-    const eigrot::batch::StreamingScope streaming(out.is_none() ? eigrot::batch::Streaming::off
-                                                                : eigrot::batch::Streaming::automatic);
+    const auto bytes = static_cast<std::size_t>(o.nbytes());
     if (n_ >= kGilReleaseMin) {
       py::gil_scoped_release nogil;
+      const eigrot::batch::StreamingScope streaming(
+          out.is_none() ? fresh_output_streaming(op, bytes) : eigrot::batch::Streaming::automatic);
       st = simd::call(kernel, op, in, step_, n);
     } else if (n_ > 0) {
       st = simd::call(kernel, op, in, step_, n);
@@ -415,9 +433,15 @@ py::tuple Batch<K>::run2(const Core& core1, const Core& core2, const char* what,
     T* p1 = static_cast<T*>(o1.mutable_data());
     T* p2 = static_cast<T*>(o2.mutable_data());
     const auto n = static_cast<eigrot::index_t>(n_);
-    const eigrot::batch::StreamingScope streaming(eigrot::batch::Streaming::off);  // fresh outputs
+    const auto bytes1 = static_cast<std::size_t>(o1.nbytes());
+    const auto bytes2 = static_cast<std::size_t>(o2.nbytes());
     if (n_ >= kGilReleaseMin) {
       py::gil_scoped_release nogil;
+      // the policy is per thread, not per output: streaming where both allow it
+      const bool ok1 = fresh_output_streaming(p1, bytes1) == eigrot::batch::Streaming::automatic;
+      const bool ok2 = fresh_output_streaming(p2, bytes2) == eigrot::batch::Streaming::automatic;
+      const eigrot::batch::StreamingScope streaming(ok1 && ok2 ? eigrot::batch::Streaming::automatic
+                                                               : eigrot::batch::Streaming::off);
       st = simd::call(kernel, p1, p2, in, step_, n);
     } else if (n_ > 0) {
       st = simd::call(kernel, p1, p2, in, step_, n);

@@ -2,9 +2,15 @@
 // batching.hpp. The topic files (bind_*.cpp) register the functions.
 #include <pybind11/pybind11.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <sstream>
 #include <string>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
 
 #include "batching.hpp"
 #include "eigrot/version.hpp"
@@ -182,6 +188,25 @@ py::array new_array(int type_num, const Shape& shape) {
       nullptr, 0, nullptr);
   if (!r) throw py::error_already_set();
   return py::reinterpret_steal<py::array>(r);
+}
+
+eigrot::batch::Streaming fresh_output_streaming(void* p, std::size_t bytes) noexcept {
+  using eigrot::batch::Streaming;
+  // (smaller outputs are never streamed: BlockWriter's own size test)
+  if (bytes < eigrot::batch::detail::BlockWriter<double>::kStreamBytes) return Streaming::automatic;
+#if defined(__linux__)
+#ifndef MADV_POPULATE_WRITE
+#define MADV_POPULATE_WRITE 23  // Linux 5.14; older kernels say EINVAL
+#endif
+  static const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const auto at = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t start = at - at % page;
+  if (madvise(reinterpret_cast<void*>(start), bytes + (at - start), MADV_POPULATE_WRITE) == 0)
+    return Streaming::automatic;
+#else
+  static_cast<void>(p);
+#endif
+  return Streaming::off;
 }
 
 void check_out(const char* fn, const py::array& out, const Shape& shape, int type_num) {

@@ -143,9 +143,11 @@ def test_avx2_is_the_default_where_available():
 
 
 # ---------------------------------------------------------------------------
-# Large existing outputs are written with streaming stores (batch.hpp's
-# BlockWriter: out= of at least 8 MiB, 16-byte aligned); fresh outputs and
-# smaller or unaligned ones with plain stores. All must hold the same values.
+# Large outputs are written with streaming stores (batch.hpp's BlockWriter:
+# at least 8 MiB, 16-byte aligned): out= arrays, and fresh outputs once the
+# bindings have populated their pages (batching.hpp's fresh_output_streaming;
+# Linux >= 5.14, else plain stores); smaller or unaligned ones with plain
+# stores. All must hold the same values.
 
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
