@@ -316,17 +316,45 @@ class BlockWriter {
 };
 
 
-/// A cheap vectorisable upper estimate of rotation_deviation for a block,
-/// computed in any order: the largest |M M^T - I| entry d1 and |cof(M) - M|
-/// entry d3. The third deviation, |M^T M - I|, needs no computing: M^T M - I
-/// = V (S^2 - I) V^T and M M^T - I = U (S^2 - I) U^T (M = U S V^T) have the
-/// same 2-norm, which bounds every entry of the one and is at most 3 d1 (a
-/// symmetric 3x3 matrix's 2-norm is at most 3 times its largest entry).
-/// `accept[j]` is true when 3 d1 and d3 are below half the tolerance of
-/// acceptable_rotation; rounding differences between this and the exact
-/// function are a few ulps of the entries, far below the margin, so such an
-/// element is certainly accepted. Everything else (near or above the
-/// tolerance, NaN, inf) is decided by acceptable_rotation itself.
+/// Ask for the input of the block kPrefetchBlocks ahead of the one at p
+/// (K scalars per element) to be brought into the cache. A hint only (no
+/// fault for addresses past the end).
+#ifndef EIGROT_PF
+#define EIGROT_PF 2
+#endif
+inline constexpr index_t kPrefetchBlocks = EIGROT_PF;
+template <class T>
+inline void prefetch_ahead(const T* p, index_t K) noexcept {
+#if defined(__GNUC__)
+  // (integer arithmetic: the address may lie past the end of the array)
+  const std::size_t bytes = static_cast<std::size_t>(K) * kBlock * sizeof(T);
+  const std::uintptr_t b = reinterpret_cast<std::uintptr_t>(p) + bytes * kPrefetchBlocks;
+  for (std::size_t off = 0; off < bytes; off += 64)
+    __builtin_prefetch(reinterpret_cast<const void*>(b + off));
+#else
+  static_cast<void>(p);
+  static_cast<void>(K);
+#endif
+}
+
+/// A cheap vectorisable sufficient test of acceptable_rotation for a block,
+/// computed in any order. With M = U S V^T (singular values s_i):
+///  * d1, the largest |M M^T - I| entry, bounds E = M M^T - I = U (S^2 - I)
+///    U^T: |E|_2 <= 3 d1 =: e (a symmetric 3x3 matrix's 2-norm is at most 3
+///    times its largest entry), so |s_i^2 - 1| <= e and |s_i - 1| <= e;
+///  * |M^T M - I| = V (S^2 - I) V^T has the same 2-norm, so its entries are
+///    at most e: no need to compute it;
+///  * cof(M) = det(M) M^-T = det(M) U S^-1 V^T, so cof(M) - M = U D V^T with
+///    D_ii = sign(det U det V) s_j s_k - s_i ({i, j, k} = {0, 1, 2}); when
+///    det M > 0 the sign is +1 and |D_ii| <= |s_j s_k - 1| + |s_i - 1| <=
+///    3 e + e^2, which bounds every entry of cof(M) - M: no need to compute
+///    its nine entries either, det M (three of them) is enough.
+/// `accept[j]` is true when det M > 0 and 3 e + e^2 (hence e) is below half
+/// the tolerance of acceptable_rotation; rounding differences between this
+/// and the exact function are a few ulps of the entries, far below the
+/// margin, so such an element is certainly accepted. Everything else (near
+/// or above the tolerance, about d1 > 5e-6; NaN, inf) is decided by
+/// acceptable_rotation itself.
 template <class T>
 inline void fast_accept_block(const T (&a)[9][kBlock], bool (&accept)[kBlock]) noexcept {
   const T lim = T(0.5) * matrix_check_tolerance<T>;
@@ -344,35 +372,32 @@ inline void fast_accept_block(const T (&a)[9][kBlock], bool (&accept)[kBlock]) n
     acc(m00 * m10 + m01 * m11 + m02 * m12);
     acc(m00 * m20 + m01 * m21 + m02 * m22);
     acc(m10 * m20 + m11 * m21 + m12 * m22);
-    d *= T(3);  // bounds |M^T M - I| too (see above)
-    // cof(M) - M
-    acc(m11 * m22 - m12 * m21 - m00);
-    acc(m12 * m20 - m10 * m22 - m01);
-    acc(m10 * m21 - m11 * m20 - m02);
-    acc(m21 * m02 - m22 * m01 - m10);
-    acc(m22 * m00 - m20 * m02 - m11);
-    acc(m20 * m01 - m21 * m00 - m12);
-    acc(m01 * m12 - m02 * m11 - m20);
-    acc(m02 * m10 - m00 * m12 - m21);
-    acc(m00 * m11 - m01 * m10 - m22);
+    const T e = T(3) * d;
+    const T det = m00 * (m11 * m22 - m12 * m21) + m01 * (m12 * m20 - m10 * m22) +
+                  m02 * (m10 * m21 - m11 * m20);
     // NaN anywhere makes some term NaN, std::max(d, NaN) keeps d: so also
     // require every entry to be finite and small (|m| <= 2 compares false for NaN).
     T big = T(0);
     for (int k = 0; k < 9; ++k) big = std::max(big, std::abs(a[k][j]));
-    ok[j] = (d < lim && big <= T(2)) ? T(1) : T(0);
+    ok[j] = (e * (T(3) + e) < lim && det > T(0) && big <= T(2)) ? T(1) : T(0);
   }
   for (index_t j = 0; j < kBlock; ++j) accept[j] = ok[j] != T(0);
 }
 
-/// Load a block of cnt <= kBlock row-major matrices at m as nine arrays
-/// (a[k][j] is entry k of matrix j; the rest of the block is the identity)
-/// and set accept[j] = !check || acceptable_rotation(M_j) (the fast test
-/// first, the exact one where it is unsure).
-template <class T>
+/// Load a block of cnt <= kBlock row-major matrices at m as nine arrays,
+/// a[k][j] = entry idx(k) of matrix j (the rest of the block is the
+/// identity), and set accept[j] = !check || acceptable_rotation(M_j) (the
+/// fast test first, the exact one where it is unsure). idx is the identity
+/// or a relabelling of the axes, a[.][j] = P M P^T or P M^T P^T for a
+/// permutation matrix P (euler_plan's index tables), which the test does not
+/// see: such a matrix has the entries of M M^T - I (or M^T M - I), of
+/// cof(M) - M and of M, permuted, and the determinant of M.
+template <class T, class Index>
 inline void load_checked_block(const T* m, index_t cnt, bool check, T (&a)[9][kBlock],
-                               bool (&accept)[kBlock]) noexcept {
+                               bool (&accept)[kBlock], Index idx) noexcept {
+  prefetch_ahead(m, 9);
   for (index_t j = 0; j < cnt; ++j)
-    for (index_t k = 0; k < 9; ++k) a[k][j] = m[9 * j + k];
+    for (int k = 0; k < 9; ++k) a[k][j] = m[9 * j + idx(k)];
   if (cnt < kBlock) {  // the last block: pad it
     for (index_t j = cnt; j < kBlock; ++j)
       for (index_t k = 0; k < 9; ++k) a[k][j] = (k % 4 == 0) ? T(1) : T(0);
@@ -385,15 +410,12 @@ inline void load_checked_block(const T* m, index_t cnt, bool check, T (&a)[9][kB
   for (index_t j = 0; j < cnt; ++j)
     if (!accept[j]) accept[j] = acceptable_rotation(load_mat(m + 9 * j));
 }
-
-/// acceptable_rotation for each element of a block of cnt <= kBlock
-/// matrices stored row-major at m (the fast test first, the exact one where
-/// it is unsure).
 template <class T>
-inline void acceptable_block(const T* m, index_t cnt, bool (&accept)[kBlock]) noexcept {
-  T a[9][kBlock];
-  load_checked_block(m, cnt, true, a, accept);
+inline void load_checked_block(const T* m, index_t cnt, bool check, T (&a)[9][kBlock],
+                               bool (&accept)[kBlock]) noexcept {
+  load_checked_block(m, cnt, check, a, accept, [](int k) { return k; });
 }
+
 }  // namespace detail
 
 // --------------------------------------------------------------------------
@@ -755,6 +777,7 @@ inline void rotvec_blocked(const T* r, T* out, index_t n, F&& finish) noexcept {
     const index_t cnt = std::min(B, n - i0);
     T v[3][B], theta[B], h[B], s[B], c[B], slow[B];
     const T* in = r + 3 * i0;
+    prefetch_ahead(in, 3);
     for (index_t j = 0; j < cnt; ++j)
       for (index_t k = 0; k < 3; ++k) v[k][j] = in[3 * j + k];
     if (cnt < B) {  // the last block: pad it
@@ -849,6 +872,7 @@ inline BatchStatus quat_axis_angle_blocked(const T* q, index_t n, G&& zero, F&& 
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T qw[B], qx[B], qy[B], qz[B];
+    prefetch_ahead(q + 4 * i0, 4);
     for (index_t j = 0; j < cnt; ++j) {
       const T* p = q + 4 * (i0 + j);
       qw[j] = p[0], qx[j] = p[1], qy[j] = p[2], qz[j] = p[3];

@@ -700,7 +700,7 @@ inline Vec3<T> quat_to_opk(const Quat<T>& q, bool* gimbal_lock = nullptr,
 // and quaternions around one vectorised sincos per block, matrices and
 // quaternions to angles around the block atan2 of eigrot/atan2.hpp
 // (euler_detail::extract_block), with the rotation test of the matrices done
-// a block at a time too (detail::acceptable_block).
+// a block at a time too, on the relabelled entries (detail::load_checked_block).
 
 namespace eigrot::batch {
 
@@ -718,6 +718,7 @@ inline void for_each_sincos_block(const T* angles, index_t n, T scale, F&& f) no
     const index_t cnt = std::min(B, n - i0);
     T a[3 * B], s[3 * B], c[3 * B];
     const T* in = angles + 3 * i0;
+    detail::prefetch_ahead(in, 3);
     for (index_t j = 0; j < cnt; ++j)
       for (index_t k = 0; k < 3; ++k) a[k * B + j] = scale * in[3 * j + k];
     if (cnt < B) {  // the last block: pad it
@@ -801,30 +802,28 @@ void euler_to_quat(const T* angles, T* out, index_t n, EulerSequence seq, bool p
 }
 
 namespace euler_detail {
-/// extract_euler for a block of cnt <= kBlock row-major matrices at m (see
-/// batch.hpp's file comment): the relabelled entries gathered into
-/// structure-of-arrays locals by the plan's index table, one vectorised pass
-/// of euler_args, the block atan2 (middle angle and distance as pairs, then
-/// the direct and the other outer angles), one pass of euler_finish; then
-/// extract_euler_fallback for the elements euler_args flagged, unless use[j] is
-/// false (their outputs are not used). Angles go to ang[k][j], the distance
-/// to dist[j]; without Angles only the distance is computed. The same steps
-/// as eigrot::detail::extract_euler, so the same results bit for bit.
+/// extract_euler for a block of cnt <= kBlock matrices: A[k][j] is entry k of
+/// the relabelled matrix A of element j (the plan's index table applied, as
+/// detail::load_checked_block does with it; the rest of the block padded)
+/// and m the row-major matrices themselves. One vectorised pass of
+/// euler_args, the block atan2 (middle angle and distance as pairs, then the
+/// direct and the other outer angles), one pass of euler_finish; then
+/// extract_euler_fallback for the elements euler_args flagged, unless use[j]
+/// is false (their outputs are not used). Angles go to ang[k][j], the
+/// distance to dist[j]; without Angles only the distance is computed. The
+/// same steps as eigrot::detail::extract_euler, so the same results bit for
+/// bit.
 template <bool Proper, bool ZeroFirst, bool Angles, class T>
 inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequence& seq,
-                          bool passive, const T* m, index_t cnt, const bool* use,
-                          T (&ang)[3][detail::kBlock], T (&dist)[detail::kBlock]) noexcept {
+                          bool passive, const T (&A)[9][detail::kBlock], const T* m,
+                          index_t cnt, const bool* use, T (&ang)[3][detail::kBlock],
+                          T (&dist)[detail::kBlock]) noexcept {
   constexpr index_t B = detail::kBlock;
-  T a[9][B];
-  for (index_t j = 0; j < cnt; ++j)
-    for (int k = 0; k < 9; ++k) a[k][j] = m[9 * j + pl.idx[k]];
-  for (index_t j = cnt; j < B; ++j)
-    for (int k = 0; k < 9; ++k) a[k][j] = (k % 4 == 0) ? T(1) : T(0);
   const T sg = T(pl.s);
   T my[B], mx[B], dy[B], dx[B], oy[B], ox[B], slow[B];
   for (index_t j = 0; j < B; ++j)
     slow[j] = eigrot::detail::euler_args<Proper, ZeroFirst>(
-        a[0][j], a[1][j], a[2][j], a[3][j], a[4][j], a[5][j], a[6][j], a[7][j], a[8][j], sg,
+        A[0][j], A[1][j], A[2][j], A[3][j], A[4][j], A[5][j], A[6][j], A[7][j], A[8][j], sg,
         my[j], mx[j], dy[j], dx[j], oy[j], ox[j]);
   T mid[B];
   eigrot::detail::atan2_pair<!Proper>(my, mx, mid, dist);
@@ -850,8 +849,9 @@ inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequen
 
 template <bool Angles, class T>
 inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequence& seq,
-                          bool passive, const T* m, index_t cnt, const bool* use,
-                          T (&ang)[3][detail::kBlock], T (&dist)[detail::kBlock]) noexcept {
+                          bool passive, const T (&A)[9][detail::kBlock], const T* m,
+                          index_t cnt, const bool* use, T (&ang)[3][detail::kBlock],
+                          T (&dist)[detail::kBlock]) noexcept {
   if (cnt < detail::kBlock / 2) {
     // A short batch (or tail): the single-rotation function (the same results)
     // costs less than a whole padded block.
@@ -864,15 +864,30 @@ inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequen
   }
   if (!pl.proper) {
     if (pl.zero_first)
-      extract_block<false, true, Angles>(pl, seq, passive, m, cnt, use, ang, dist);
+      extract_block<false, true, Angles>(pl, seq, passive, A, m, cnt, use, ang, dist);
     else
-      extract_block<false, false, Angles>(pl, seq, passive, m, cnt, use, ang, dist);
+      extract_block<false, false, Angles>(pl, seq, passive, A, m, cnt, use, ang, dist);
   } else {
     if (pl.zero_first)
-      extract_block<true, true, Angles>(pl, seq, passive, m, cnt, use, ang, dist);
+      extract_block<true, true, Angles>(pl, seq, passive, A, m, cnt, use, ang, dist);
     else
-      extract_block<true, false, Angles>(pl, seq, passive, m, cnt, use, ang, dist);
+      extract_block<true, false, Angles>(pl, seq, passive, A, m, cnt, use, ang, dist);
   }
+}
+
+/// What extract_block needs of a block of cnt <= kBlock row-major matrices
+/// at m: the relabelled entries (plan index table idx) by
+/// detail::load_checked_block and accept[j] = !check ||
+/// acceptable_rotation(M_j); for a short block, which extract_block does
+/// element by element, only accept, element by element too.
+template <class T, class Index>
+inline void load_block(const T* m, index_t cnt, bool check, Index idx,
+                       T (&a)[9][detail::kBlock], bool (&accept)[detail::kBlock]) noexcept {
+  if (cnt < detail::kBlock / 2) {
+    for (index_t j = 0; j < cnt; ++j) accept[j] = !check || acceptable_rotation(load_mat(m + 9 * j));
+    return;
+  }
+  detail::load_checked_block(m, cnt, check, a, accept, idx);
 }
 
 /// Store a block's angles: elements with use[j] false get NaN and are
@@ -896,7 +911,7 @@ inline void store_block(const T (&ang)[3][detail::kBlock], const T (&dist)[detai
 }  // namespace euler_detail
 
 /// `check`: count (and set to NaN) matrices that are clearly no rotation
-/// (eigrot::acceptable_rotation, by detail::acceptable_block); returned.
+/// (eigrot::acceptable_rotation, by detail::load_checked_block); returned.
 /// Gimbal-lock elements: `gimbal`. Blocked (euler_detail::extract_block).
 template <class T>
 BatchStatus matrix_to_euler(const T* m, T* out, index_t n, EulerSequence seq, bool passive,
@@ -904,18 +919,14 @@ BatchStatus matrix_to_euler(const T* m, T* out, index_t n, EulerSequence seq, bo
   BatchStatus st;
   constexpr index_t B = detail::kBlock;
   const eigrot::detail::EulerPlan pl = eigrot::detail::euler_plan(seq, passive);
+  const auto pl_index = [&pl](int k) { return pl.idx[k]; };
   bool accept[B];
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
-    if (check && cnt < B / 2) {  // short: as extract_block, element by element
-      for (index_t j = 0; j < cnt; ++j) accept[j] = acceptable_rotation(load_mat(m + 9 * (i0 + j)));
-    } else if (check) {
-      detail::acceptable_block(m + 9 * i0, cnt, accept);
-    } else {
-      for (index_t j = 0; j < B; ++j) accept[j] = true;
-    }
+    T a[9][B];
+    euler_detail::load_block(m + 9 * i0, cnt, check, pl_index, a, accept);
     T ang[3][B], dist[B];
-    euler_detail::extract_block<true>(pl, seq, passive, m + 9 * i0, cnt, accept, ang, dist);
+    euler_detail::extract_block<true>(pl, seq, passive, a, m + 9 * i0, cnt, accept, ang, dist);
     euler_detail::store_block(ang, dist, accept, i0, cnt, atol, out, st, gimbal);
   }
   return st;
@@ -930,6 +941,7 @@ BatchStatus quat_to_euler(const T* q, T* out, index_t n, EulerSequence seq, bool
   BatchStatus st;
   constexpr index_t B = detail::kBlock;
   const eigrot::detail::EulerPlan pl = eigrot::detail::euler_plan(seq, passive);
+  const auto pl_index = [&pl](int k) { return pl.idx[k]; };
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T mats[9 * B];
@@ -940,8 +952,11 @@ BatchStatus quat_to_euler(const T* q, T* out, index_t n, EulerSequence seq, bool
       nonzero[j] = quat_squared_norm(a) != T(0);
       store_mat(nonzero[j] ? eigrot::quat_to_matrix(a) : Mat3<T>::Identity().eval(), mats + 9 * j);
     }
+    T a[9][B];
+    bool ignored[B];
+    euler_detail::load_block(mats, cnt, false, pl_index, a, ignored);
     T ang[3][B], dist[B];
-    euler_detail::extract_block<true>(pl, seq, passive, mats, cnt, nonzero, ang, dist);
+    euler_detail::extract_block<true>(pl, seq, passive, a, mats, cnt, nonzero, ang, dist);
     euler_detail::store_block(ang, dist, nonzero, i0, cnt, atol, out, st, gimbal);
   }
   return st;
@@ -953,12 +968,14 @@ void is_gimbal_lock(const T* m, bool* out, index_t n, EulerSequence seq, bool pa
                     T atol) noexcept {
   constexpr index_t B = detail::kBlock;
   const eigrot::detail::EulerPlan pl = eigrot::detail::euler_plan(seq, passive);
+  const auto pl_index = [&pl](int k) { return pl.idx[k]; };
   bool use[B];
-  for (index_t j = 0; j < B; ++j) use[j] = true;
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
+    T a[9][B];
+    euler_detail::load_block(m + 9 * i0, cnt, false, pl_index, a, use);  // (use: all true)
     T ang[3][B], dist[B];
-    euler_detail::extract_block<false>(pl, seq, passive, m + 9 * i0, cnt, use, ang, dist);
+    euler_detail::extract_block<false>(pl, seq, passive, a, m + 9 * i0, cnt, use, ang, dist);
     for (index_t j = 0; j < cnt; ++j) out[i0 + j] = dist[j] <= atol;
   }
 }
