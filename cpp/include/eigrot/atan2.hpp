@@ -50,6 +50,8 @@
 #include <cstring>
 #include <type_traits>
 
+#include "block_util.hpp"
+
 namespace eigrot::detail {
 
 namespace atan2_impl {
@@ -194,9 +196,7 @@ inline void atan2(const T (&y)[N], const T (&x)[N], T (&out)[N]) noexcept {
     for (std::size_t j = 0; j < N; ++j) slow[j] = atan2_impl::kernel(yd[j], xd[j], r[j]);
     for (std::size_t j = 0; j < N; ++j) out[j] = static_cast<T>(r[j]);
   }
-  double any = 0.0;
-  for (std::size_t j = 0; j < N; ++j) any += slow[j];
-  if (any != 0.0) {
+  if (any_flag(slow)) {
     for (std::size_t j = 0; j < N; ++j)
       if (slow[j] != 0.0) out[j] = std::atan2(y[j], x[j]);
   }
@@ -234,9 +234,7 @@ inline void atan2_pair(const T (&y)[N], const T (&x)[N], T (&out)[N], T (&out2)[
     for (std::size_t j = 0; j < N; ++j)
       out[j] = static_cast<T>(r[j]), out2[j] = static_cast<T>(r2[j]);
   }
-  double any = 0.0;
-  for (std::size_t j = 0; j < N; ++j) any += slow[j];
-  if (any != 0.0) {
+  if (any_flag(slow)) {
     for (std::size_t j = 0; j < N; ++j)
       if (slow[j] != 0.0) atan2_pair<Complement>(y[j], x[j], out[j], out2[j]);
   }

@@ -58,6 +58,7 @@
 #include <type_traits>
 
 #include "axis_angle.hpp"
+#include "block_util.hpp"
 #include "matrix.hpp"
 #include "quaternion.hpp"
 #include "sincos.hpp"
@@ -317,23 +318,22 @@ class BlockWriter {
 
 
 /// Ask for the input of the block kPrefetchBlocks ahead of the one at p
-/// (K scalars per element) to be brought into the cache. A hint only (no
-/// fault for addresses past the end).
-#ifndef EIGROT_PF
-#define EIGROT_PF 2
-#endif
-inline constexpr index_t kPrefetchBlocks = EIGROT_PF;
-template <class T>
-inline void prefetch_ahead(const T* p, index_t K) noexcept {
+/// (K scalars per element) to be brought into the cache: the hardware
+/// prefetcher alone leaves the blocked matrix kernels waiting for memory
+/// (matrix_to_quat at N = 1e6: 18.5 -> 16 ns per rotation with it; one to
+/// two blocks ahead measured best). A hint only: no fault for addresses
+/// past the end.
+inline constexpr index_t kPrefetchBlocks = 2;
+template <index_t K, class T>
+inline void prefetch_ahead(const T* p) noexcept {
 #if defined(__GNUC__)
+  constexpr std::size_t bytes = std::size_t(K) * kBlock * sizeof(T);
   // (integer arithmetic: the address may lie past the end of the array)
-  const std::size_t bytes = static_cast<std::size_t>(K) * kBlock * sizeof(T);
   const std::uintptr_t b = reinterpret_cast<std::uintptr_t>(p) + bytes * kPrefetchBlocks;
   for (std::size_t off = 0; off < bytes; off += 64)
     __builtin_prefetch(reinterpret_cast<const void*>(b + off));
 #else
   static_cast<void>(p);
-  static_cast<void>(K);
 #endif
 }
 
@@ -395,7 +395,7 @@ inline void fast_accept_block(const T (&a)[9][kBlock], bool (&accept)[kBlock]) n
 template <class T, class Index>
 inline void load_checked_block(const T* m, index_t cnt, bool check, T (&a)[9][kBlock],
                                bool (&accept)[kBlock], Index idx) noexcept {
-  prefetch_ahead(m, 9);
+  prefetch_ahead<9>(m);
   for (index_t j = 0; j < cnt; ++j)
     for (int k = 0; k < 9; ++k) a[k][j] = m[9 * j + idx(k)];
   if (cnt < kBlock) {  // the last block: pad it
@@ -475,20 +475,20 @@ BatchStatus quat_inverse(const T* q, T* out, index_t n) noexcept {
     for (index_t j = 0; j < B; ++j) {
       const T w = a[0][j], x = a[1][j], y = a[2][j], z = a[3][j];
       const T n2 = detail::eigen_squared_norm(w, x, y, z);  // quat_squared_norm's order
-      slow[j] = (n2 >= detail::sq_low<T> && n2 <= detail::sq_high<T>) ? T(0) : T(1);
+      slow[j] = (n2 >= detail::sq_low<T>) & (n2 <= detail::sq_high<T>) ? T(0) : T(1);
       const T r = T(1) / n2;
       o[0][j] = w * r, o[1][j] = -x * r, o[2][j] = -y * r, o[3][j] = -z * r;
     }
-    T anyslow = T(0);
-    for (index_t j = 0; j < B; ++j) anyslow += slow[j];
-    wr.write(i0, cnt, o);
-    if (anyslow != T(0)) {
+    if (eigrot::detail::any_flag(slow)) {
       for (index_t j = 0; j < cnt; ++j)
         if (slow[j] != T(0)) {  // from the loaded copy: out may be q itself
           const T qj[4] = {a[0][j], a[1][j], a[2][j], a[3][j]};
-          st.merge(detail::quat_inverse_each(qj, out + 4 * (i0 + j), 1), i0 + j);
+          T r[4];
+          st.merge(detail::quat_inverse_each(qj, r, 1), i0 + j);
+          for (int k = 0; k < 4; ++k) o[k][j] = r[k];
         }
     }
+    wr.write(i0, cnt, o);
   }
   return st;
 }
@@ -563,19 +563,19 @@ BatchStatus quat_rotate_blocked_steps(const T* q, QS q_step, const T* v, VS v_st
       oy[j] = vy[j] + (w * ty + (z * tx - x * tz)) * rn;
       oz[j] = vz[j] + (w * tz + (x * ty - y * tx)) * rn;
       // zero, NaN, or needing load_quat_scaled's rescaling: redone element-wise below
-      nz[j] = (nn >= sq_low<T> && nn <= sq_high<T>) ? T(0) : T(1);
+      nz[j] = (nn >= sq_low<T>) & (nn <= sq_high<T>) ? T(0) : T(1);
     }
-    T anyz = T(0);
-    for (index_t j = 0; j < B; ++j) anyz += nz[j];
-    wr.write(i0, cnt, o);
-    if (anyz != T(0)) {
+    if (eigrot::detail::any_flag(nz)) {
       for (index_t j = 0; j < cnt; ++j)
         if (nz[j] != T(0)) {  // from the loaded copies: out may be v itself
           const T qj[4] = {qw[j], qx[j], qy[j], qz[j]};
           const T vj[3] = {vx[j], vy[j], vz[j]};
-          st.merge(quat_rotate_each(qj, index_t(0), vj, index_t(0), out + 3 * (i0 + j), 1), i0 + j);
+          T r[3];
+          st.merge(quat_rotate_each(qj, index_t(0), vj, index_t(0), r, 1), i0 + j);
+          for (int k = 0; k < 3; ++k) o[k][j] = r[k];
         }
     }
+    wr.write(i0, cnt, o);
   }
   return st;
 }
@@ -644,19 +644,19 @@ BatchStatus quat_to_matrix_blocked(const T* q, T* out, index_t n) noexcept {
     for (index_t j = 0; j < B; ++j) {
       T e[9];  // the arithmetic of eigrot::quat_to_matrix
       const T n2 = eigrot::detail::quat_to_matrix_entries(qw[j], qx[j], qy[j], qz[j], e);
-      slow[j] = (n2 >= sq_low<T> && n2 <= sq_high<T>) ? T(0) : T(1);
+      slow[j] = (n2 >= sq_low<T>) & (n2 <= sq_high<T>) ? T(0) : T(1);
       for (int k = 0; k < 9; ++k) o[k][j] = e[k];
     }
-    T anyslow = T(0);
-    for (index_t j = 0; j < B; ++j) anyslow += slow[j];
-    wr.write(i0, cnt, o);
-    if (anyslow != T(0)) {
+    if (eigrot::detail::any_flag(slow)) {
       for (index_t j = 0; j < cnt; ++j)
         if (slow[j] != T(0)) {  // from the loaded copy, like the other blocked kernels
           const T qj[4] = {qw[j], qx[j], qy[j], qz[j]};
-          st.merge(quat_to_matrix_each(qj, out + 9 * (i0 + j), 1), i0 + j);
+          T r[9];
+          st.merge(quat_to_matrix_each(qj, r, 1), i0 + j);
+          for (int k = 0; k < 9; ++k) o[k][j] = r[k];
         }
     }
+    wr.write(i0, cnt, o);
   }
   return st;
 }
@@ -777,7 +777,7 @@ inline void rotvec_blocked(const T* r, T* out, index_t n, F&& finish) noexcept {
     const index_t cnt = std::min(B, n - i0);
     T v[3][B], theta[B], h[B], s[B], c[B], slow[B];
     const T* in = r + 3 * i0;
-    prefetch_ahead(in, 3);
+    prefetch_ahead<3>(in);
     for (index_t j = 0; j < cnt; ++j)
       for (index_t k = 0; k < 3; ++k) v[k][j] = in[3 * j + k];
     if (cnt < B) {  // the last block: pad it
@@ -786,14 +786,12 @@ inline void rotvec_blocked(const T* r, T* out, index_t n, F&& finish) noexcept {
     // theta = safe_norm(v): its common case vectorised, the rest redone
     for (index_t j = 0; j < B; ++j) {
       const T n2 = eigrot::detail::squared_norm3(v[0][j], v[1][j], v[2][j]);
-      slow[j] = (n2 >= eigrot::detail::safe_norm_lo<T> && n2 <= eigrot::detail::safe_norm_hi<T>)
+      slow[j] = (n2 >= eigrot::detail::safe_norm_lo<T>) & (n2 <= eigrot::detail::safe_norm_hi<T>)
                     ? T(0)
                     : T(1);
       theta[j] = std::sqrt(n2);
     }
-    T anyslow = T(0);
-    for (index_t j = 0; j < B; ++j) anyslow += slow[j];
-    if (anyslow != T(0)) {
+    if (eigrot::detail::any_flag(slow)) {
       for (index_t j = 0; j < cnt; ++j)
         if (slow[j] != T(0))
           theta[j] = eigrot::detail::safe_norm(Vec3<T>(v[0][j], v[1][j], v[2][j]));
@@ -872,7 +870,7 @@ inline BatchStatus quat_axis_angle_blocked(const T* q, index_t n, G&& zero, F&& 
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T qw[B], qx[B], qy[B], qz[B];
-    prefetch_ahead(q + 4 * i0, 4);
+    prefetch_ahead<4>(q + 4 * i0);
     for (index_t j = 0; j < cnt; ++j) {
       const T* p = q + 4 * (i0 + j);
       qw[j] = p[0], qx[j] = p[1], qy[j] = p[2], qz[j] = p[3];

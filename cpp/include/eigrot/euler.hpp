@@ -718,7 +718,7 @@ inline void for_each_sincos_block(const T* angles, index_t n, T scale, F&& f) no
     const index_t cnt = std::min(B, n - i0);
     T a[3 * B], s[3 * B], c[3 * B];
     const T* in = angles + 3 * i0;
-    detail::prefetch_ahead(in, 3);
+    detail::prefetch_ahead<3>(in);
     for (index_t j = 0; j < cnt; ++j)
       for (index_t k = 0; k < 3; ++k) a[k * B + j] = scale * in[3 * j + k];
     if (cnt < B) {  // the last block: pad it
@@ -835,9 +835,7 @@ inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequen
       eigrot::detail::euler_finish(sg, other[j], mid[j], direct[j], ang[0][j], ang[1][j],
                                    ang[2][j]);
   }
-  T any = T(0);
-  for (index_t j = 0; j < B; ++j) any += slow[j];
-  if (any != T(0)) {
+  if (eigrot::detail::any_flag(slow)) {
     for (index_t j = 0; j < cnt; ++j)
       if (slow[j] != T(0) && use[j]) {
         const Vec3<T> v =
@@ -897,6 +895,17 @@ template <class T>
 inline void store_block(const T (&ang)[3][detail::kBlock], const T (&dist)[detail::kBlock],
                         const bool* use, index_t i0, index_t cnt, T atol, T* out,
                         BatchStatus& st, BatchStatus& gimbal) noexcept {
+  bool all_used = true, any_lock = false;
+  for (index_t j = 0; j < cnt; ++j) {
+    all_used &= use[j];
+    any_lock |= dist[j] <= atol;
+  }
+  if (all_used && !any_lock) {  // the common case, without a branch per element
+    T* o = out + 3 * i0;
+    for (index_t j = 0; j < cnt; ++j)
+      for (int k = 0; k < 3; ++k) o[3 * j + k] = ang[k][j];
+    return;
+  }
   for (index_t j = 0; j < cnt; ++j) {
     const index_t i = i0 + j;
     if (!use[j]) {

@@ -41,6 +41,8 @@
 #include <cstddef>
 #include <type_traits>
 
+#include "block_util.hpp"
+
 namespace eigrot::detail {
 
 namespace sincos_impl {
@@ -140,9 +142,7 @@ inline void sincos(const T (&x)[N], T (&s)[N], T (&c)[N]) noexcept {
       c[j] = static_cast<T>(cd[j]);
     }
   }
-  double any = 0.0;
-  for (std::size_t j = 0; j < N; ++j) any += slow[j];
-  if (any != 0.0) {
+  if (any_flag(slow)) {
     for (std::size_t j = 0; j < N; ++j)
       if (slow[j] != 0.0) {
         s[j] = std::sin(x[j]);
