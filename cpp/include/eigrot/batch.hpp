@@ -475,7 +475,7 @@ BatchStatus quat_inverse(const T* q, T* out, index_t n) noexcept {
     for (index_t j = 0; j < B; ++j) {
       const T w = a[0][j], x = a[1][j], y = a[2][j], z = a[3][j];
       const T n2 = detail::eigen_squared_norm(w, x, y, z);  // quat_squared_norm's order
-      slow[j] = (n2 >= detail::sq_low<T>) & (n2 <= detail::sq_high<T>) ? T(0) : T(1);
+      slow[j] = ((n2 >= detail::sq_low<T>) & (n2 <= detail::sq_high<T>)) ? T(0) : T(1);
       const T r = T(1) / n2;
       o[0][j] = w * r, o[1][j] = -x * r, o[2][j] = -y * r, o[3][j] = -z * r;
     }
@@ -563,7 +563,7 @@ BatchStatus quat_rotate_blocked_steps(const T* q, QS q_step, const T* v, VS v_st
       oy[j] = vy[j] + (w * ty + (z * tx - x * tz)) * rn;
       oz[j] = vz[j] + (w * tz + (x * ty - y * tx)) * rn;
       // zero, NaN, or needing load_quat_scaled's rescaling: redone element-wise below
-      nz[j] = (nn >= sq_low<T>) & (nn <= sq_high<T>) ? T(0) : T(1);
+      nz[j] = ((nn >= sq_low<T>) & (nn <= sq_high<T>)) ? T(0) : T(1);
     }
     if (eigrot::detail::any_flag(nz)) {
       for (index_t j = 0; j < cnt; ++j)
@@ -644,7 +644,7 @@ BatchStatus quat_to_matrix_blocked(const T* q, T* out, index_t n) noexcept {
     for (index_t j = 0; j < B; ++j) {
       T e[9];  // the arithmetic of eigrot::quat_to_matrix
       const T n2 = eigrot::detail::quat_to_matrix_entries(qw[j], qx[j], qy[j], qz[j], e);
-      slow[j] = (n2 >= sq_low<T>) & (n2 <= sq_high<T>) ? T(0) : T(1);
+      slow[j] = ((n2 >= sq_low<T>) & (n2 <= sq_high<T>)) ? T(0) : T(1);
       for (int k = 0; k < 9; ++k) o[k][j] = e[k];
     }
     if (eigrot::detail::any_flag(slow)) {
@@ -786,7 +786,7 @@ inline void rotvec_blocked(const T* r, T* out, index_t n, F&& finish) noexcept {
     // theta = safe_norm(v): its common case vectorised, the rest redone
     for (index_t j = 0; j < B; ++j) {
       const T n2 = eigrot::detail::squared_norm3(v[0][j], v[1][j], v[2][j]);
-      slow[j] = (n2 >= eigrot::detail::safe_norm_lo<T>) & (n2 <= eigrot::detail::safe_norm_hi<T>)
+      slow[j] = ((n2 >= eigrot::detail::safe_norm_lo<T>) & (n2 <= eigrot::detail::safe_norm_hi<T>))
                     ? T(0)
                     : T(1);
       theta[j] = std::sqrt(n2);
