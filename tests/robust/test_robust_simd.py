@@ -143,16 +143,20 @@ def test_avx2_is_the_default_where_available():
 
 
 # ---------------------------------------------------------------------------
-# Large outputs are written with streaming stores (batch.hpp's BlockWriter:
-# at least 8 MiB, 16-byte aligned): out= arrays, and fresh outputs once the
-# bindings have populated their pages (batching.hpp's fresh_output_streaming;
-# Linux >= 5.14, else plain stores); smaller or unaligned ones with plain
-# stores. All must hold the same values.
+# Large outputs are written with streaming stores (batch.hpp's BlockWriter: at
+# least 8 MiB): out= arrays, and fresh outputs once the bindings have
+# populated their pages (batching.hpp's fresh_output_streaming; Linux >= 5.14,
+# else plain stores). Only whole 64-byte lines are streamed; the first and
+# last line of the output, which it may share with other data, get plain
+# stores of its own bytes, and a block's last partial line is held back until
+# the next block completes it. Whatever the output's offset within a line,
+# the values must be those of plain stores (smaller outputs: the same call on
+# chunks) and the bytes around the output untouched.
 
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
 @pytest.mark.parametrize("spec", param(pred=lambda s: s.takes_out and not s.out_bool))
-def test_streamed_out_equals_fresh(spec, dtype):
+def test_streamed_out_equals_plain(spec, dtype):
     itemsize = np.dtype(dtype).itemsize
     per = int(np.prod(spec.out[0], dtype=int)) * itemsize
     n = (9 << 20) // per + 7  # over the 8 MiB threshold, and a partial last block
@@ -160,15 +164,17 @@ def test_streamed_out_equals_fresh(spec, dtype):
     x = [v.astype(dtype) for v in inputs(spec, (n,), rng)]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        fresh = spec.call(*x)
-        out = np.full((n, *spec.out[0]), -7.0, dtype)
-        assert out.ctypes.data % 16 == 0
-        got = spec.call(*x, out=out)
-        # not 16-byte aligned: a view one item into an aligned buffer (plain stores)
-        buf = np.empty(out.nbytes + 16, np.uint8)
-        start = (-buf.ctypes.data) % 16 + itemsize
-        odd = buf[start:start + out.nbytes].view(dtype).reshape(out.shape)
-        got_odd = spec.call(*x, out=odd)
-    assert got is out and got_odd is odd
-    for g in (got, got_odd):
-        _same(("ok", (fresh,)), ("ok", (g,)), spec.name)
+        chunks = np.array_split(np.arange(n), 4)  # each below the threshold: plain stores
+        plain = np.concatenate([spec.call(*[v[c[0]:c[-1] + 1] for v in x]) for c in chunks])
+        _same(("ok", (plain,)), ("ok", (spec.call(*x),)), spec.name + " (fresh)")
+        nbytes = n * per
+        for off in (0, itemsize, 16, 48 + itemsize, 64 - itemsize):
+            buf = np.empty(nbytes + 256, np.uint8)
+            start = (-buf.ctypes.data) % 64 + 64 + off  # off bytes into a line, 64 after buf
+            buf[:] = 0xA5
+            view = buf[start:start + nbytes].view(dtype).reshape((n, *spec.out[0]))
+            got = spec.call(*x, out=view)
+            assert got is view
+            _same(("ok", (plain,)), ("ok", (got,)), f"{spec.name} (out= at {off} mod 64)")
+            assert (buf[:start] == 0xA5).all() and (buf[start + nbytes:] == 0xA5).all(), (
+                f"{spec.name}: bytes around an out= at {off} mod 64 overwritten")

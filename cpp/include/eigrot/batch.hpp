@@ -167,6 +167,9 @@ inline BatchStatus for_each_nonzero_quat(const T* q, index_t q_step, index_t n, 
 
 /// Elements per block of the blocked kernels (see the file comment).
 inline constexpr index_t kBlock = 16;
+/// The rotation-vector kernels' blocks (rotvec_blocked): twice as long, 20 %
+/// faster there (more independent work per loop); slower in the others.
+inline constexpr index_t kRotvecBlock = 2 * kBlock;
 
 /// Eigen's quaternion squared norm, q.coeffs().squaredNorm(), written out in
 /// the order Eigen's SSE reduction adds (coeffs are [x, y, z, w]; the packets
@@ -184,9 +187,8 @@ inline T eigen_squared_norm(T w, T x, T y, T z) noexcept {
 /// chain or && / || became branches in some kernels, 50 % mispredicted for
 /// random rotations), and the negation is an xor of the sign bit (what -x
 /// is), then `+ 0` as in quat_canonical.
-template <class T>
-inline void canonical_block(T (&w)[kBlock], T (&x)[kBlock], T (&y)[kBlock],
-                            T (&z)[kBlock]) noexcept {
+template <class T, std::size_t N>
+inline void canonical_block(T (&w)[N], T (&x)[N], T (&y)[N], T (&z)[N]) noexcept {
   using U = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
   static_assert(sizeof(U) == sizeof(T), "float and double only");
   constexpr U kSign = U(1) << (8 * sizeof(U) - 1);
@@ -197,7 +199,7 @@ inline void canonical_block(T (&w)[kBlock], T (&x)[kBlock], T (&y)[kBlock],
     std::memcpy(&v, &u, sizeof(T));
     return v + T(0);
   };
-  for (index_t j = 0; j < kBlock; ++j) {
+  for (std::size_t j = 0; j < N; ++j) {
     const T a = w[j], b = x[j], c = y[j], d = z[j];
     const T zero = T(0);
     // quat_canonical's condition: the first non-zero of w, x, y, z is
@@ -241,17 +243,27 @@ class StreamingScope {
 
 namespace detail {
 /// Where the blocked kernels write their results: out, dense, K scalars per
-/// element. Large outputs are written with non-temporal (streaming) stores:
-/// a normal store first reads the cache line it writes into (read for
-/// ownership), so a kernel that writes more than it reads moves up to twice
-/// the bytes of the output; streaming stores write whole lines without that,
-/// as memcpy does, and keep the output from evicting the input from the
-/// caches. They pay only for outputs much larger than the caches; for smaller
-/// ones (which the caller will likely read again soon) the stores are plain.
-/// Each block is assembled in a local aligned buffer and streamed out in
-/// 16-byte pieces (SSE2, part of every x86-64), which needs out 16-byte
-/// aligned (numpy's allocations are); the destructor's sfence orders the
-/// streamed stores before anything the caller does next.
+/// element, one block after the other (each write continuing where the
+/// previous one ended, as the kernels do). Large outputs are written with
+/// non-temporal (streaming) stores: a normal store first reads the cache line
+/// it writes into (read for ownership), so a kernel that writes more than it
+/// reads moves up to twice the bytes of the output; streaming stores write
+/// whole lines without that, as memcpy does, and keep the output from
+/// evicting the input from the caches. They pay only for outputs much larger
+/// than the caches; for smaller ones (which the caller will likely read
+/// again soon) the stores are plain.
+/// Only whole 64-byte lines are streamed: a line streamed in two pieces at
+/// different times (a block's output seldom ends on a line boundary, and
+/// numpy's large arrays start at 16 mod 64) can reach memory as two partial
+/// writes, which cost more than plain stores. So each block is assembled in
+/// a local buffer at the output's offset within a line, the part of its last
+/// line that it does not fill is held back and completed by the next block,
+/// and only the first and the last line of the whole output, which other
+/// data may share, get plain stores (the last one in the destructor, whose
+/// sfence then orders the streamed stores before anything the caller does
+/// next). Streaming uses SSE2, part of every x86-64. A block must be written
+/// after every input it reads was loaded (in place: out = in), as the
+/// kernels do; the held-back bytes are outputs of elements already loaded.
 template <class T>
 class BlockWriter {
  public:
@@ -262,33 +274,54 @@ class BlockWriter {
       : out_(out),
         stream_(kCanStream && streaming() == Streaming::automatic &&
                 static_cast<std::size_t>(n_scalars) * sizeof(T) >= kStreamBytes &&
-                reinterpret_cast<std::uintptr_t>(out) % 16 == 0) {}
+                reinterpret_cast<std::uintptr_t>(out) % sizeof(T) == 0) {}
   BlockWriter(const BlockWriter&) = delete;
   BlockWriter& operator=(const BlockWriter&) = delete;
   ~BlockWriter() {
+    if (!stream_) return;
+    flush();
 #if EIGROT_HAVE_SSE2
-    if (stream_) _mm_sfence();
+    _mm_sfence();
 #endif
   }
 
   /// Write the cnt elements of the block starting at element i0: fill(dst)
   /// stores them as dense AoS at dst (K scalars each).
-  template <std::size_t K, class F>
+  template <std::size_t K, std::size_t Bs = std::size_t(kBlock), class F>
   void write(index_t i0, index_t cnt, F&& fill) noexcept {
     T* dst = out_ + static_cast<index_t>(K) * i0;
     if (!stream_) {
       fill(dst);
       return;
     }
-    alignas(16) T buf[K * kBlock];
-    fill(buf);
-    stream_copy(buf, dst, static_cast<std::size_t>(K) * static_cast<std::size_t>(cnt));
+    const auto d = reinterpret_cast<std::uintptr_t>(dst);
+    const std::size_t off = d % 64;  // the block's bytes go to buf[off, end)
+    const std::size_t end =
+        off + static_cast<std::size_t>(K) * static_cast<std::size_t>(cnt) * sizeof(T);
+    auto* const line = reinterpret_cast<unsigned char*>(d - off);
+    if (held_ != 0 && (line_ != line || held_ != off)) flush();  // (not contiguous)
+    alignas(64) unsigned char buf[64 + K * Bs * sizeof(T) + 64];
+    std::memcpy(buf, carry_, 64);  // (fixed size: no call) the held-back start of the line
+    fill(reinterpret_cast<T*>(buf + off));
+    std::size_t from = 0;  // the first byte of buf to stream, a line boundary
+    if (held_ == 0 && off != 0) {
+      // the line holds bytes that are not ours: plain stores of our part
+      const std::size_t first = std::min<std::size_t>(end, 64);
+      std::memcpy(line + off, buf + off, first - off);
+      from = 64;
+    }
+    const std::size_t full = std::max(from, end / 64 * 64);  // the end of the last whole line
+    if (full > from) stream_lines(buf + from, line + from, (full - from) / 64);
+    // the part of the last line this block fills waits for the next one
+    held_ = end > full ? end - full : 0;
+    line_ = line + full;
+    std::memcpy(carry_, buf + full, 64);
   }
 
   /// Write a block held as K arrays (o[k][j] is component k of element j).
-  template <std::size_t K>
-  void write(index_t i0, index_t cnt, const T (&o)[K][kBlock]) noexcept {
-    write<K>(i0, cnt, [&](T* d) {
+  template <std::size_t K, std::size_t Bs>
+  void write(index_t i0, index_t cnt, const T (&o)[K][Bs]) noexcept {
+    write<K, Bs>(i0, cnt, [&](T* d) {
       for (index_t j = 0; j < cnt; ++j) {
         T* e = d + static_cast<index_t>(K) * j;
         for (std::size_t k = 0; k < K; ++k) e[k] = o[k][j];
@@ -299,23 +332,28 @@ class BlockWriter {
  private:
 #if EIGROT_HAVE_SSE2
   static constexpr bool kCanStream = true;
-  static void stream_copy(const T* src, T* dst, std::size_t n) noexcept {
-    const std::size_t bytes = n * sizeof(T), chunks = bytes / 16;
-    auto* d = reinterpret_cast<__m128i*>(dst);
-    const auto* s = reinterpret_cast<const __m128i*>(src);
-    for (std::size_t c = 0; c < chunks; ++c) _mm_stream_si128(d + c, _mm_load_si128(s + c));
-    for (std::size_t i = chunks * 16 / sizeof(T); i < n; ++i) dst[i] = src[i];
+  /// Stream `lines` 64-byte lines from src to dst (both 64-byte aligned).
+  static void stream_lines(const unsigned char* src, unsigned char* dst,
+                           std::size_t lines) noexcept {
+    auto* dv = reinterpret_cast<__m128i*>(dst);
+    const auto* sv = reinterpret_cast<const __m128i*>(src);
+    for (std::size_t c = 0; c < 4 * lines; ++c) _mm_stream_si128(dv + c, _mm_load_si128(sv + c));
   }
 #else
   static constexpr bool kCanStream = false;
-  static void stream_copy(const T* src, T* dst, std::size_t n) noexcept {
-    for (std::size_t i = 0; i < n; ++i) dst[i] = src[i];
-  }
+  static void stream_lines(const unsigned char*, unsigned char*, std::size_t) noexcept {}
 #endif
+  /// The held-back bytes: plain stores.
+  void flush() noexcept {
+    if (held_ != 0) std::memcpy(line_, carry_, held_);
+    held_ = 0;
+  }
   T* out_;
   bool stream_;
+  unsigned char* line_ = nullptr;  // the line the held-back bytes start
+  std::size_t held_ = 0;           // how many bytes are held back
+  alignas(64) unsigned char carry_[64] = {};
 };
-
 
 /// Ask for the input of the block kPrefetchBlocks ahead of the one at p
 /// (K scalars per element) to be brought into the cache: the hardware
@@ -771,13 +809,13 @@ inline BatchStatus axis_angle_blocked(const T* axis, index_t axis_step, const T*
 /// Per element exactly rotvec_to_matrix_cs / rotvec_to_quat_cs.
 template <std::size_t K, class T, class F>
 inline void rotvec_blocked(const T* r, T* out, index_t n, F&& finish) noexcept {
-  constexpr index_t B = kBlock;
+  constexpr index_t B = kRotvecBlock;
   BlockWriter<T> wr(out, static_cast<index_t>(K) * n);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T v[3][B], theta[B], h[B], s[B], c[B], slow[B];
     const T* in = r + 3 * i0;
-    prefetch_ahead<3>(in);
+    prefetch_ahead<3 * kRotvecBlock / kBlock>(in);
     for (index_t j = 0; j < cnt; ++j)
       for (index_t k = 0; k < 3; ++k) v[k][j] = in[3 * j + k];
     if (cnt < B) {  // the last block: pad it
@@ -811,20 +849,20 @@ inline void rotvec_blocked(const T* r, T* out, index_t n, F&& finish) noexcept {
 }
 
 /// The matrices of a block of quaternions (eigrot::quat_to_matrix).
-template <class T>
-inline void matrix_block(T (&q)[4][kBlock], T (&o)[9][kBlock]) noexcept {
-  for (index_t j = 0; j < kBlock; ++j) {
+template <class T, std::size_t N>
+inline void matrix_block(T (&q)[4][N], T (&o)[9][N]) noexcept {
+  for (std::size_t j = 0; j < N; ++j) {
     T e[9];
     eigrot::detail::quat_to_matrix_entries(q[0][j], q[1][j], q[2][j], q[3][j], e);
     for (int k = 0; k < 9; ++k) o[k][j] = e[k];
   }
 }
 /// The canonical quaternions of a block (eigrot::quat_canonical).
-template <class T>
-inline void canonical_quat_block(T (&q)[4][kBlock], T (&o)[4][kBlock]) noexcept {
+template <class T, std::size_t N>
+inline void canonical_quat_block(T (&q)[4][N], T (&o)[4][N]) noexcept {
   canonical_block(q[0], q[1], q[2], q[3]);
   for (int k = 0; k < 4; ++k)
-    for (index_t j = 0; j < kBlock; ++j) o[k][j] = q[k][j];
+    for (std::size_t j = 0; j < N; ++j) o[k][j] = q[k][j];
 }
 }  // namespace detail
 
@@ -832,14 +870,14 @@ template <class T>
 BatchStatus axis_angle_to_matrix(const T* axis, index_t axis_step, const T* angle,
                                  index_t angle_step, T* out, index_t n) noexcept {
   return detail::axis_angle_blocked<9>(axis, axis_step, angle, angle_step, out, n,
-                                       detail::matrix_block<T>);
+                                       detail::matrix_block<T, detail::kBlock>);
 }
 
 template <class T>
 BatchStatus axis_angle_to_quat(const T* axis, index_t axis_step, const T* angle,
                                index_t angle_step, T* out, index_t n) noexcept {
   return detail::axis_angle_blocked<4>(axis, axis_step, angle, angle_step, out, n,
-                                       detail::canonical_quat_block<T>);
+                                       detail::canonical_quat_block<T, detail::kBlock>);
 }
 
 
@@ -957,12 +995,12 @@ BatchStatus quat_to_axis_angle(const T* q, T* axis_out, T* angle_out, index_t n)
 
 template <class T>
 void rotvec_to_matrix(const T* r, T* out, index_t n) noexcept {
-  detail::rotvec_blocked<9>(r, out, n, detail::matrix_block<T>);
+  detail::rotvec_blocked<9>(r, out, n, detail::matrix_block<T, detail::kRotvecBlock>);
 }
 
 template <class T>
 void rotvec_to_quat(const T* r, T* out, index_t n) noexcept {
-  detail::rotvec_blocked<4>(r, out, n, detail::canonical_quat_block<T>);
+  detail::rotvec_blocked<4>(r, out, n, detail::canonical_quat_block<T, detail::kRotvecBlock>);
 }
 
 namespace detail {
