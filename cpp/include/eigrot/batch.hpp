@@ -462,9 +462,27 @@ inline void load_checked_block(const T* m, index_t cnt, bool check, T (&a)[9][kB
 template <class T>
 void quat_multiply(const T* p, index_t p_step, const T* q, index_t q_step, T* out,
                    index_t n) noexcept {
-  for (index_t i = 0; i < n; ++i) {
-    store_quat(eigrot::quat_multiply(load_quat(p + i * p_step), load_quat(q + i * q_step)),
-               out + 4 * i);
+  // Element by element (Eigen's product vectorises well per element; a
+  // structure-of-arrays block was slower); for double a block at a time into
+  // the BlockWriter, which streams large outputs (N = 1e6: 4.3 -> 3.9 ns; for
+  // float, 2.5 -> 2.9: there the detour through the buffer costs more).
+  if constexpr (std::is_same_v<T, float>) {
+    for (index_t i = 0; i < n; ++i)
+      store_quat(eigrot::quat_multiply(load_quat(p + i * p_step), load_quat(q + i * q_step)),
+                 out + 4 * i);
+    return;
+  }
+  constexpr index_t B = detail::kBlock;
+  detail::BlockWriter<T> wr(out, 4 * n);
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    wr.template write<4>(i0, cnt, [&](T* d) {
+      for (index_t j = 0; j < cnt; ++j) {
+        const index_t i = i0 + j;
+        store_quat(eigrot::quat_multiply(load_quat(p + i * p_step), load_quat(q + i * q_step)),
+                   d + 4 * j);
+      }
+    });
   }
 }
 
