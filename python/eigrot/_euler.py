@@ -83,9 +83,13 @@ def _check_gimbal(fn: str, gimbal: object) -> None:
         )
 
 
-def _angles_out(fn: str, res: tuple, gimbal: str, degrees: bool, what: str) -> np.ndarray:
-    """Turn the kernel's (angles, n_gimbal, first_index) into the result."""
+def _angles_out(fn: str, res: tuple, gimbal: str, degrees: bool, seq: str | None) -> np.ndarray:
+    """Turn the kernel's (angles, n_gimbal, first_index) into the result (the
+    callers return the angles themselves when there is nothing to do: a call on
+    one rotation costs a few hundred nanoseconds, this function a fifth of it).
+    seq: the sequence, None for omega-phi-kappa."""
     angles, count, first = res
+    what = f"sequence {seq!r}" if seq is not None else "omega-phi-kappa (phi = +-90 deg)"
     if count and gimbal != "ignore":
         total = angles.size // 3
         msg = (
@@ -221,7 +225,9 @@ def matrix_to_euler(
     """
     _check_gimbal("matrix_to_euler", gimbal)
     res = _core.matrix_to_euler(M, seq, passive, check, GIMBAL_ATOL, out)
-    return _angles_out("matrix_to_euler", res, gimbal, degrees, f"sequence {seq!r}")
+    if res[1] or degrees:
+        return _angles_out("matrix_to_euler", res, gimbal, degrees, seq)
+    return res[0]
 
 
 def euler_to_quat(
@@ -314,7 +320,9 @@ def quat_to_euler(
     """
     _check_gimbal("quat_to_euler", gimbal)
     res = _core.quat_to_euler(q, seq, passive, GIMBAL_ATOL, out)
-    return _angles_out("quat_to_euler", res, gimbal, degrees, f"sequence {seq!r}")
+    if res[1] or degrees:
+        return _angles_out("quat_to_euler", res, gimbal, degrees, seq)
+    return res[0]
 
 
 def opk_to_matrix(
@@ -398,7 +406,9 @@ def matrix_to_opk(
     """
     _check_gimbal("matrix_to_opk", gimbal)
     res = _core.matrix_to_opk(M, check, GIMBAL_ATOL, out)
-    return _angles_out("matrix_to_opk", res, gimbal, degrees, "omega-phi-kappa (phi = +-90 deg)")
+    if res[1] or degrees:
+        return _angles_out("matrix_to_opk", res, gimbal, degrees, None)
+    return res[0]
 
 
 def opk_to_quat(
@@ -463,7 +473,9 @@ def quat_to_opk(
     """
     _check_gimbal("quat_to_opk", gimbal)
     res = _core.quat_to_opk(q, GIMBAL_ATOL, out)
-    return _angles_out("quat_to_opk", res, gimbal, degrees, "omega-phi-kappa (phi = +-90 deg)")
+    if res[1] or degrees:
+        return _angles_out("quat_to_opk", res, gimbal, degrees, None)
+    return res[0]
 
 
 def is_gimbal_lock(
