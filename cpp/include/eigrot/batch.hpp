@@ -413,11 +413,11 @@ inline void fast_accept_block(const T (&a)[9][kBlock], bool (&accept)[kBlock]) n
     const T e = T(3) * d;
     const T det = m00 * (m11 * m22 - m12 * m21) + m01 * (m12 * m20 - m10 * m22) +
                   m02 * (m10 * m21 - m11 * m20);
-    // NaN anywhere makes some term NaN, std::max(d, NaN) keeps d: so also
-    // require every entry to be finite and small (|m| <= 2 compares false for NaN).
-    T big = T(0);
-    for (int k = 0; k < 9; ++k) big = std::max(big, std::abs(a[k][j]));
-    ok[j] = (e * (T(3) + e) < lim && det > T(0) && big <= T(2)) ? T(1) : T(0);
+    // Non-finite input fails one of the two: std::max(d, NaN) keeps d, but a
+    // NaN entry makes det NaN (every entry is in it); an infinite entry, or
+    // products that overflow, make d infinite. And e < lim bounds every
+    // entry by sqrt(1 + e), so the rounding of these sums stays far below lim.
+    ok[j] = ((e * (T(3) + e) < lim) & (det > T(0))) ? T(1) : T(0);
   }
   for (index_t j = 0; j < kBlock; ++j) accept[j] = ok[j] != T(0);
 }
