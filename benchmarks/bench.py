@@ -541,18 +541,30 @@ def import_time(runs):
 
 
 def thread_test(n, repeats):
-    """Wall time of two threads converting one batch each, vs one thread one batch."""
+    """Wall time of two threads converting one batch each, vs one thread one
+    batch: the best (min) of at least 9 repeats each, as the machine is shared.
+    Two controls that release the GIL: hashlib (compute-bound: the two cores)
+    and a numpy copy of 96 bytes per element (memory-bound: what two threads
+    get of the memory bandwidth; a kernel near memory speed cannot do better)."""
     import hashlib
 
     rng = np.random.default_rng(7)
     res = {}
     blob = b"x" * (n * 8)
+    repeats = max(repeats, 9)
 
     def sha(x, out=None):  # control: hashlib releases the GIL for big buffers
         hashlib.sha256(x).digest()
 
+    def copy(x, out=None):  # control: numpy releases the GIL for large copies
+        if out is None:
+            return np.empty_like(x)
+        np.copyto(out, x)
+        return out
+
     for name, mk, f in [
         ("control: hashlib.sha256", lambda: blob, sha),
+        ("control: numpy copy", lambda: np.ones(n * 12, np.float64), copy),
         ("rotvec_to_matrix", lambda: _rotvecs(n, np.float64, rng), eigrot.rotvec_to_matrix),
         ("matrix_to_quat", lambda: _matrices(n, np.float64, rng), eigrot.matrix_to_quat),
         ("quat_to_matrix", lambda: _unit_quats(n, np.float64, rng), eigrot.quat_to_matrix),
@@ -569,9 +581,9 @@ def thread_test(n, repeats):
             f(a, out=oa)
             t.join()
 
-        t1 = timeit(one, repeats, 0.0)[0]
+        t1 = timeit(one, repeats, 0.0)[1]
         c0, w0 = time.process_time(), time.perf_counter()
-        t2 = timeit(two, repeats, 0.0)[0]
+        t2 = timeit(two, repeats, 0.0)[1]
         cpu_per_wall = (time.process_time() - c0) / (time.perf_counter() - w0)
         res[name] = {"one_thread_s": t1, "two_threads_s": t2, "ratio": t2 / t1,
                      "cpu_per_wall_two": cpu_per_wall}
@@ -733,8 +745,10 @@ def main(argv=None):
         print(f"  {k:24s} one {v['one_thread_s'] * 1e3:7.1f} ms, two {v['two_threads_s'] * 1e3:7.1f}"
               f" ms: ratio {v['ratio']:.2f} (2.0 = serialised, 1.0 = perfect); "
               f"CPU/wall with two {v['cpu_per_wall_two']:.2f}")
-    print("  (if the hashlib control, which releases the GIL, is also near 2.0 and CPU/wall"
-          " stays near 1, the machine gave this process only one core: rerun when idle)")
+    print("  (best of >= 9 each; if the hashlib control, which releases the GIL, is also near"
+          " 2.0 and CPU/wall stays near 1, the machine gave this process only one core: rerun"
+          " when idle; the numpy-copy control shows what two threads get of the memory"
+          " bandwidth, the limit of the kernels that run near memory speed)")
 
     targets = check_targets(records, imp, thr)
     print("\n## targets (float64; issue #4)")
@@ -836,11 +850,13 @@ def check_targets(records, imp, thr):
         t.append({"what": "import eigrot <= 20 ms after numpy", "met": ms <= 20,
                   "detail": f"{ms:.1f} ms"})
     ctl = thr.get("control: hashlib.sha256", {}).get("ratio", 0)
+    mem = thr.get("control: numpy copy", {}).get("ratio", 0)
     for k, v in thr.items():
         if k.startswith("control"):
             continue
         note = (f" (control hashlib {ctl:.2f}x: only one core free, inconclusive)"
-                if ctl >= 1.6 else "")
+                if ctl >= 1.6 else
+                f" (control numpy copy {mem:.2f}x: memory bandwidth shared)" if mem >= 1.6 else "")
         t.append({"what": f"two threads ({k}) clearly < 2x one thread", "met": v["ratio"] < 1.6,
                   "detail": f"{v['ratio']:.2f}x{note}"})
     return t
