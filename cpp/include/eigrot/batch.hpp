@@ -463,15 +463,9 @@ template <class T>
 void quat_multiply(const T* p, index_t p_step, const T* q, index_t q_step, T* out,
                    index_t n) noexcept {
   // Element by element (Eigen's product vectorises well per element; a
-  // structure-of-arrays block was slower); for double a block at a time into
-  // the BlockWriter, which streams large outputs (N = 1e6: 4.3 -> 3.9 ns; for
-  // float, 2.5 -> 2.9: there the detour through the buffer costs more).
-  if constexpr (std::is_same_v<T, float>) {
-    for (index_t i = 0; i < n; ++i)
-      store_quat(eigrot::quat_multiply(load_quat(p + i * p_step), load_quat(q + i * q_step)),
-                 out + 4 * i);
-    return;
-  }
+  // structure-of-arrays block was slower), a block at a time into the
+  // BlockWriter, which streams large outputs (N = 1e6, double: out= 4.3 ->
+  // 3.9 ns; float: out= 2.5 -> 2.9, but fresh outputs 5.5 -> ~3).
   constexpr index_t B = detail::kBlock;
   detail::BlockWriter<T> wr(out, 4 * n);
   for (index_t i0 = 0; i0 < n; i0 += B) {
