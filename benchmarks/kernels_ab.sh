@@ -11,7 +11,7 @@ root=$(cd "$here/.." && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 eigen=/usr/include/eigen3
-if [ ! -d "$eigen/Eigen" ]; then eigen="$(python -m cmeel cmake)/include/eigen3"; fi
+if [ ! -d "$eigen/Eigen" ]; then eigen="$(python -m cmeel cmake 2>/dev/null)/include/eigen3"; fi
 mkdir -p "$work/A"
 (cd "$root" && git archive "${1:?usage: kernels_ab.sh REV [NAMES] [SIZES]}" cpp/include) | tar -x -C "$work/A"
 flags=(-std=c++17 -O3 -DNDEBUG -fno-math-errno -fno-trapping-math -isystem "$eigen")

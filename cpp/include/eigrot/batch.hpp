@@ -41,7 +41,7 @@
 // -fno-trapping-math (the Python extension does; neither flag changes a
 // result, see the README's C++ section). The extension also runs every kernel
 // from a copy compiled for AVX2 when the CPU has it (cpp/bindings/simd.hpp).
-// Large existing outputs are written with streaming stores (BlockWriter).
+// Large outputs are written with streaming stores (BlockWriter; see Streaming).
 #pragma once
 
 #include <algorithm>
@@ -91,10 +91,8 @@ inline constexpr T sq_high = std::is_same_v<T, float> ? T(0x1p60f) : T(0x1p500);
 /// a quaternion's rotation and an axis' direction unchanged.
 #if defined(__GNUC__)
 #define EIGROT_COLD __attribute__((cold, noinline))
-#define EIGROT_NOINLINE __attribute__((noinline))
 #else
 #define EIGROT_COLD
-#define EIGROT_NOINLINE
 #endif
 
 /// The rare part of scale_exponent, out of line so that the common path of
@@ -220,10 +218,11 @@ inline void canonical_block(T (&w)[N], T (&x)[N], T (&y)[N], T (&z)[N]) noexcept
 /// Whether the blocked kernels may write large outputs with streaming stores
 /// (see BlockWriter), per thread: `automatic` (the default: outputs of at
 /// least BlockWriter::kStreamBytes) or `off`. Streaming pays for an output
-/// that already exists (memory written before); for freshly allocated memory,
-/// whose pages the OS zeroes on first touch (so they are in the cache when
-/// the kernel writes them), it costs more than it saves: the Python bindings
-/// turn it off when they allocate the output themselves (no out=).
+/// whose pages exist (memory written before); into pages that are new, which
+/// the OS zeroes on first touch (so they are in the cache when the kernel
+/// writes them), it costs more than it saves. The Python bindings populate
+/// the outputs they allocate first and turn streaming off where they cannot
+/// (cpp/bindings/batching.hpp's fresh_output_streaming).
 enum class Streaming { automatic, off };
 inline Streaming& streaming() noexcept {
   thread_local Streaming policy = Streaming::automatic;

@@ -874,18 +874,18 @@ inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequen
 }
 
 /// What extract_block needs of a block of cnt <= kBlock row-major matrices
-/// at m: the relabelled entries (plan index table idx) by
+/// at m: the relabelled entries (the plan's index table pl.idx) by
 /// detail::load_checked_block and accept[j] = !check ||
 /// acceptable_rotation(M_j); for a short block, which extract_block does
 /// element by element, only accept, element by element too.
-template <class T, class Index>
-inline void load_block(const T* m, index_t cnt, bool check, Index idx,
+template <class T>
+inline void load_block(const T* m, index_t cnt, bool check, const eigrot::detail::EulerPlan& pl,
                        T (&a)[9][detail::kBlock], bool (&accept)[detail::kBlock]) noexcept {
   if (cnt < detail::kBlock / 2) {
     for (index_t j = 0; j < cnt; ++j) accept[j] = !check || acceptable_rotation(load_mat(m + 9 * j));
     return;
   }
-  detail::load_checked_block(m, cnt, check, a, accept, idx);
+  detail::load_checked_block(m, cnt, check, a, accept, [&pl](int k) { return pl.idx[k]; });
 }
 
 /// Store a block's angles: elements with use[j] false get NaN and are
@@ -928,12 +928,11 @@ BatchStatus matrix_to_euler(const T* m, T* out, index_t n, EulerSequence seq, bo
   BatchStatus st;
   constexpr index_t B = detail::kBlock;
   const eigrot::detail::EulerPlan pl = eigrot::detail::euler_plan(seq, passive);
-  const auto pl_index = [&pl](int k) { return pl.idx[k]; };
   bool accept[B];
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T a[9][B];
-    euler_detail::load_block(m + 9 * i0, cnt, check, pl_index, a, accept);
+    euler_detail::load_block(m + 9 * i0, cnt, check, pl, a, accept);
     T ang[3][B], dist[B];
     euler_detail::extract_block<true>(pl, seq, passive, a, m + 9 * i0, cnt, accept, ang, dist);
     euler_detail::store_block(ang, dist, accept, i0, cnt, atol, out, st, gimbal);
@@ -950,7 +949,6 @@ BatchStatus quat_to_euler(const T* q, T* out, index_t n, EulerSequence seq, bool
   BatchStatus st;
   constexpr index_t B = detail::kBlock;
   const eigrot::detail::EulerPlan pl = eigrot::detail::euler_plan(seq, passive);
-  const auto pl_index = [&pl](int k) { return pl.idx[k]; };
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T mats[9 * B];
@@ -963,7 +961,7 @@ BatchStatus quat_to_euler(const T* q, T* out, index_t n, EulerSequence seq, bool
     }
     T a[9][B];
     bool ignored[B];
-    euler_detail::load_block(mats, cnt, false, pl_index, a, ignored);
+    euler_detail::load_block(mats, cnt, false, pl, a, ignored);
     T ang[3][B], dist[B];
     euler_detail::extract_block<true>(pl, seq, passive, a, mats, cnt, nonzero, ang, dist);
     euler_detail::store_block(ang, dist, nonzero, i0, cnt, atol, out, st, gimbal);
@@ -977,12 +975,11 @@ void is_gimbal_lock(const T* m, bool* out, index_t n, EulerSequence seq, bool pa
                     T atol) noexcept {
   constexpr index_t B = detail::kBlock;
   const eigrot::detail::EulerPlan pl = eigrot::detail::euler_plan(seq, passive);
-  const auto pl_index = [&pl](int k) { return pl.idx[k]; };
   bool use[B];
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T a[9][B];
-    euler_detail::load_block(m + 9 * i0, cnt, false, pl_index, a, use);  // (use: all true)
+    euler_detail::load_block(m + 9 * i0, cnt, false, pl, a, use);  // (use: all true)
     T ang[3][B], dist[B];
     euler_detail::extract_block<false>(pl, seq, passive, a, m + 9 * i0, cnt, use, ang, dist);
     for (index_t j = 0; j < cnt; ++j) out[i0 + j] = dist[j] <= atol;
