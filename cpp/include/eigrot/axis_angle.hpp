@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "atan2.hpp"
+#include "half_angle.hpp"
 #include "quaternion.hpp"
 #include "sincos.hpp"
 
@@ -61,20 +62,30 @@ inline Quat<T> axis_angle_to_quat_cs(const Vec3<T>& axis, T c, T s) noexcept {
 }
 /// The quaternion (c, (s / theta) r) of rotvec_to_quat / _matrix, theta = |r|
 /// (safe_norm); at theta = 0 the factor is its limit 1/2. Not canonicalised.
+/// The path for |r|^2 beyond half_angle's range (and inf / NaN).
 template <class T>
 inline Quat<T> rotvec_quat_cs(const Vec3<T>& r, T theta, T c, T s) noexcept {
   const T f = theta > T(0) ? s / theta : T(0.5);
   return Quat<T>(c, f * r[0], f * r[1], f * r[2]);
 }
-/// rotvec_to_quat(r), theta = safe_norm(r).
+/// |r|^2 in double (exact for float r), as the batch kernels compute it.
 template <class T>
-inline Quat<T> rotvec_to_quat_cs(const Vec3<T>& r, T theta, T c, T s) noexcept {
-  return quat_canonical(rotvec_quat_cs(r, theta, c, s));
+inline double rotvec_n2(T x, T y, T z) noexcept {
+  return squared_norm3(double(x), double(y), double(z));
 }
-/// rotvec_to_matrix(r), theta = safe_norm(r).
+/// The quaternion (cos(theta/2), (sin(theta/2)/theta) r) of a rotation
+/// vector, theta = |r|, not canonicalised: from n2 = |r|^2 by half_angle
+/// (no sqrt, no division) where it applies (theta <= 4), else by
+/// safe_norm, sincos and a division. In double for float too, rounded once.
 template <class T>
-inline Mat3<T> rotvec_to_matrix_cs(const Vec3<T>& r, T theta, T c, T s) noexcept {
-  return quat_to_matrix(rotvec_quat_cs(r, theta, c, s));
+inline Quat<T> rotvec_quat(const Vec3<T>& r) noexcept {
+  double c = 0, f = 0;
+  if (half_angle(rotvec_n2(r[0], r[1], r[2]), c, f) == 0.0)
+    return Quat<T>(T(c), T(f * double(r[0])), T(f * double(r[1])), T(f * double(r[2])));
+  const T theta = safe_norm(r);
+  T s, cs;
+  sincos(T(0.5) * theta, s, cs);
+  return rotvec_quat_cs(r, theta, cs, s);
 }
 }  // namespace detail
 
@@ -188,23 +199,18 @@ inline Vec3<T> matrix_to_rotvec(const Mat3<T>& m) noexcept {
 
 /// Quaternion of a rotation vector r = theta u: s = cos(theta/2),
 /// v = (sin(theta/2)/theta) r; at theta = 0 the factor is its limit 1/2.
-/// Canonical sign.
+/// Canonical sign. (Computed from |r|^2 without a square root for
+/// theta <= 4: eigrot/half_angle.hpp.)
 template <class T>
 inline Quat<T> rotvec_to_quat(const Vec3<T>& r) noexcept {
-  const T theta = detail::safe_norm(r);
-  T s, c;
-  detail::sincos(T(0.5) * theta, s, c);
-  return detail::rotvec_to_quat_cs(r, theta, c, s);
+  return quat_canonical(detail::rotvec_quat(r));
 }
 
 /// Rotation matrix of a rotation vector (identity for r = 0): the matrix of
 /// rotvec_to_quat(r), see axis_angle_to_matrix for why the half-angle form.
 template <class T>
 inline Mat3<T> rotvec_to_matrix(const Vec3<T>& r) noexcept {
-  const T theta = detail::safe_norm(r);
-  T s, c;
-  detail::sincos(T(0.5) * theta, s, c);
-  return detail::rotvec_to_matrix_cs(r, theta, c, s);
+  return quat_to_matrix(detail::rotvec_quat(r));
 }
 
 }  // namespace eigrot

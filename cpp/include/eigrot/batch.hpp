@@ -799,32 +799,79 @@ inline BatchStatus axis_angle_blocked(const T* axis, index_t axis_step, const T*
       for (int k = 0; k < 3; ++k) q[1 + k][j] = s[j] * (u[k][j] / nu[j]);
     }
     T o[K][B];
-    finish(q, o);
+    T(&res)[K][B] = finish(q, o);
     for (index_t j = 0; j < cnt; ++j) {
       if (nu[j] != T(0)) continue;
       // zero axis: the identity for a zero angle, else NaN
       const bool ident = t[j] == T(0);
       if (!ident && !(t[j] != t[j])) st.flag(i0 + j);  // a NaN angle is NaN in, NaN out
       for (std::size_t k = 0; k < K; ++k)  // identity: entries 0, 4, 8 or w = 1
-        o[k][j] = ident ? (k % 4 == 0 ? T(1) : T(0)) : nan_v<T>;
+        res[k][j] = ident ? (k % 4 == 0 ? T(1) : T(0)) : nan_v<T>;
     }
-    wr.write(i0, cnt, o);
+    wr.write(i0, cnt, res);
   }
   return st;
 }
 
-/// Blocked rotation-vector conversions: a block's vectors and their norms
-/// (safe_norm), one vectorised sincos of the half angles, then the
-/// quaternion (c, (s / theta) r) (factor 1/2 at theta = 0) of every element
-/// in one vectorised loop, which `finish(q, o)` turns into the K outputs.
-/// Per element exactly rotvec_to_matrix_cs / rotvec_to_quat_cs.
+/// rotvec_blocked's elements outside half_angle's range (slow[j] != 0):
+/// q[.][j] = detail::rotvec_quat's sqrt + sincos path. Few of them: one by
+/// one; more than a quarter of the block: the path vectorised over the whole
+/// block (safe_norm's common case, block sincos), taken where slow.
+template <class T, std::size_t B>
+EIGROT_COLD void rotvec_redo(const T (&v)[3][B], const double (&slow)[B], index_t cnt,
+                             T (&q)[4][B]) noexcept {
+  index_t many = 0;
+  for (index_t j = 0; j < cnt; ++j) many += slow[j] != 0.0;
+  if (4 * many <= static_cast<index_t>(B)) {
+    for (index_t j = 0; j < cnt; ++j) {
+      if (slow[j] == 0.0) continue;
+      const Vec3<T> rj(v[0][j], v[1][j], v[2][j]);
+      const T theta = eigrot::detail::safe_norm(rj);
+      T s, c;
+      eigrot::detail::sincos(T(0.5) * theta, s, c);
+      const Quat<T> qj = eigrot::detail::rotvec_quat_cs(rj, theta, c, s);
+      q[0][j] = qj.w(), q[1][j] = qj.x(), q[2][j] = qj.y(), q[3][j] = qj.z();
+    }
+    return;
+  }
+  T theta[B], h[B], s[B], c[B], odd[B];
+  for (std::size_t j = 0; j < B; ++j) {
+    const T n2 = eigrot::detail::squared_norm3(v[0][j], v[1][j], v[2][j]);
+    odd[j] = ((n2 >= eigrot::detail::safe_norm_lo<T>) & (n2 <= eigrot::detail::safe_norm_hi<T>))
+                 ? T(0)
+                 : T(1);
+    theta[j] = std::sqrt(n2);
+  }
+  for (index_t j = 0; j < cnt; ++j)
+    if (odd[j] != T(0)) theta[j] = eigrot::detail::safe_norm(Vec3<T>(v[0][j], v[1][j], v[2][j]));
+  for (std::size_t j = 0; j < B; ++j) h[j] = T(0.5) * theta[j];
+  eigrot::detail::sincos(h, s, c);
+  for (std::size_t j = 0; j < B; ++j) {
+    const T fj = theta[j] > T(0) ? s[j] / theta[j] : T(0.5);
+    const bool use = slow[j] != 0.0;
+    q[0][j] = use ? c[j] : q[0][j];
+    for (int k = 0; k < 3; ++k) {
+      const T x = fj * v[k][j];
+      q[1 + k][j] = use ? x : q[1 + k][j];
+    }
+  }
+}
+
+/// Blocked rotation-vector conversions: a block's vectors, their squared
+/// norms in double and one vectorised half_angle pass (eigrot/half_angle.hpp:
+/// no sqrt, no division), giving the quaternion (c, f r) of every element,
+/// which `finish(q, o)` turns into the K outputs. The elements half_angle
+/// does not cover (|r| > 4, inf, NaN) are redone by the sqrt +
+/// sincos path: one by one when they are few, else for the whole block at
+/// once (vectorised) and taken where needed - the same arithmetic either way.
+/// Per element exactly detail::rotvec_quat (rotvec_to_quat / _matrix).
 template <std::size_t K, class T, class F>
 inline void rotvec_blocked(const T* r, T* out, index_t n, F&& finish) noexcept {
   constexpr index_t B = kRotvecBlock;
   BlockWriter<T> wr(out, static_cast<index_t>(K) * n);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
-    T v[3][B], theta[B], h[B], s[B], c[B], slow[B];
+    T v[3][B];
     const T* in = r + 3 * i0;
     prefetch_ahead<3 * kRotvecBlock / kBlock>(in);
     for (index_t j = 0; j < cnt; ++j)
@@ -832,48 +879,37 @@ inline void rotvec_blocked(const T* r, T* out, index_t n, F&& finish) noexcept {
     if (cnt < B) {  // the last block: pad it
       for (index_t j = cnt; j < B; ++j) v[0][j] = v[1][j] = v[2][j] = T(0);
     }
-    // theta = safe_norm(v): its common case vectorised, the rest redone
-    for (index_t j = 0; j < B; ++j) {
-      const T n2 = eigrot::detail::squared_norm3(v[0][j], v[1][j], v[2][j]);
-      slow[j] = ((n2 >= eigrot::detail::safe_norm_lo<T>) & (n2 <= eigrot::detail::safe_norm_hi<T>))
-                    ? T(0)
-                    : T(1);
-      theta[j] = std::sqrt(n2);
-    }
-    if (eigrot::detail::any_flag(slow)) {
-      for (index_t j = 0; j < cnt; ++j)
-        if (slow[j] != T(0))
-          theta[j] = eigrot::detail::safe_norm(Vec3<T>(v[0][j], v[1][j], v[2][j]));
-    }
-    for (index_t j = 0; j < B; ++j) h[j] = T(0.5) * theta[j];
-    eigrot::detail::sincos(h, s, c);
+    double n2[B], c[B], f[B], slow[B];
+    for (index_t j = 0; j < B; ++j) n2[j] = eigrot::detail::rotvec_n2(v[0][j], v[1][j], v[2][j]);
+    for (index_t j = 0; j < B; ++j) slow[j] = eigrot::detail::half_angle(n2[j], c[j], f[j]);
     T q[4][B];
     for (index_t j = 0; j < B; ++j) {
-      const T f = theta[j] > T(0) ? s[j] / theta[j] : T(0.5);
-      q[0][j] = c[j];
-      for (int k = 0; k < 3; ++k) q[1 + k][j] = f * v[k][j];
+      q[0][j] = static_cast<T>(c[j]);
+      for (int k = 0; k < 3; ++k) q[1 + k][j] = static_cast<T>(f[j] * double(v[k][j]));
     }
+    if (eigrot::detail::any_flag(slow)) rotvec_redo(v, slow, cnt, q);
     T o[K][B];
-    finish(q, o);
-    wr.write(i0, cnt, o);
+    wr.write(i0, cnt, finish(q, o));
   }
 }
 
+/// The blocks' finishers: the K outputs of a block of quaternions q, in o
+/// or (quat_canonical) in q itself (no copy); returns the one holding them.
 /// The matrices of a block of quaternions (eigrot::quat_to_matrix).
 template <class T, std::size_t N>
-inline void matrix_block(T (&q)[4][N], T (&o)[9][N]) noexcept {
+inline T (&matrix_block(T (&q)[4][N], T (&o)[9][N]) noexcept)[9][N] {
   for (std::size_t j = 0; j < N; ++j) {
     T e[9];
     eigrot::detail::quat_to_matrix_entries(q[0][j], q[1][j], q[2][j], q[3][j], e);
     for (int k = 0; k < 9; ++k) o[k][j] = e[k];
   }
+  return o;
 }
-/// The canonical quaternions of a block (eigrot::quat_canonical).
+/// The canonical quaternions of a block (eigrot::quat_canonical), in place.
 template <class T, std::size_t N>
-inline void canonical_quat_block(T (&q)[4][N], T (&o)[4][N]) noexcept {
+inline T (&canonical_quat_block(T (&q)[4][N], T (&)[4][N]) noexcept)[4][N] {
   canonical_block(q[0], q[1], q[2], q[3]);
-  for (int k = 0; k < 4; ++k)
-    for (std::size_t j = 0; j < N; ++j) o[k][j] = q[k][j];
+  return q;
 }
 }  // namespace detail
 

@@ -1,0 +1,203 @@
+// Tests of eigrot/half_angle.hpp: cos(theta/2) and sin(theta/2)/theta from
+// n2 = theta^2 against long double cosl / sinl of sqrtl(n2) over the whole
+// range and near its edges (theta = 0, the split between the two
+// polynomial pieces, theta = pi, the range limit), the exact values at 0, the
+// sign of c through theta = pi, and what lies outside the range. Then the
+// rotation-vector conversions built on it: the sqrt + sincos path beyond the
+// range, and the batch kernels equal to the single functions bit for bit
+// whatever mix of the two paths a block holds.
+#include "eigrot/half_angle.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "eigrot/axis_angle.hpp"
+#include "eigrot/batch.hpp"
+#include "helpers.hpp"
+
+using namespace eigrot_test;
+using eigrot::index_t;
+using eigrot::detail::half_angle;
+namespace ha = eigrot::detail::half_angle_impl;
+
+namespace {
+
+/// cos(sqrt(n2)/2) in long double, accurate relative to itself near
+/// n2 = pi^2 too: there cosl(sqrtl(n2)/2) is not (sqrtl's rounding alone is
+/// 1e-19 absolute against c ~ 1e-16), so c = sin(delta) with
+/// delta = pi/2 - theta/2 = (x0 - x) / (pi/2 + theta/2), x = n2/4 and
+/// x0 = (pi/2)^2 in two long doubles (x0_hi - x exact, Sterbenz).
+long double reference_c(double n2) {
+  const long double t = std::sqrt(static_cast<long double>(n2));
+  const long double x = static_cast<long double>(n2) / 4;
+  const long double pio2 = 1.570796326794896619231321691639751442L;
+  const long double x0_hi = 2.467401100272339654708622749969037783L;
+  const long double x0_lo = 7.3594011585953182746e-20L;  // (pi/2)^2 - x0_hi (mpmath)
+  if (x < x0_hi / 2) return std::cos(t / 2);
+  const long double d = (x0_hi - x) + x0_lo;
+  return std::sin(d / (pio2 + t / 2));
+}
+
+/// Max errors of c and f over n2s, in ulps (ulp_error against long double).
+struct Errors {
+  long double c = 0, f = 0;
+  double c_at = 0, f_at = 0;
+};
+void measure(const std::vector<double>& n2s, Errors& e) {
+  for (const double n2 : n2s) {
+    double c = 0, f = 0;
+    REQUIRE(half_angle(n2, c, f) == 0.0);
+    const long double t = std::sqrt(static_cast<long double>(n2));
+    const long double want_c = reference_c(n2);
+    const long double want_f = t == 0 ? 0.5L : std::sin(t / 2) / t;
+    const long double ec = ulp_error(c, want_c), ef = ulp_error(f, want_f);
+    if (ec > e.c) e.c = ec, e.c_at = n2;
+    if (ef > e.f) e.f = ef, e.f_at = n2;
+  }
+}
+std::vector<double> uniform_n2(unsigned seed, std::size_t n, double lo, double hi) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> d(lo, hi);
+  std::vector<double> v(n);
+  for (auto& x : v) x = d(rng);
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("half_angle: c and f within 3 ulp of cosl / sinl over [0, kMaxN2]") {
+  if (!wide_long_double) {
+    MESSAGE("long double is no wider than double here: accuracy not measured");
+    return;
+  }
+  const double split = 4 * ha::kSplit, pi2 = 9.869604401089358;
+  struct Range {
+    const char* name;
+    double lo, hi;
+  };
+  for (const Range& r : {Range{"[0, kMaxN2]", 0.0, ha::kMaxN2}, Range{"[0, 1e-6]", 0.0, 1e-6},
+                         Range{"around the split", split - 1e-3, split + 1e-3},
+                         Range{"around theta = pi", pi2 - 1e-6, pi2 + 1e-6},
+                         Range{"below the limit", ha::kMaxN2 - 1e-3, ha::kMaxN2}}) {
+    const std::string name = r.name;
+    CAPTURE(name);
+    Errors e;
+    measure(uniform_n2(29, 400000, r.lo, r.hi), e);
+    MESSAGE(name << ": max ulp c " << double(e.c) << " (n2 = " << e.c_at << "), f " << double(e.f)
+                 << " (n2 = " << e.f_at << ")");
+    CHECK(e.c < 3.0L);
+    CHECK(e.f < 3.0L);
+  }
+  // the doubles next to the split, to pi^2 and the limit themselves
+  std::vector<double> edges;
+  for (const double x : {split, pi2, ha::kMaxN2, 1e-300, 4.9e-324, 1e-16, 1.0}) {
+    double y = x;
+    for (int k = 0; k < 4; ++k) y = std::nextafter(y, 0.0);
+    for (int k = 0; k < 9; ++k, y = std::nextafter(y, 1e300))
+      if (y <= ha::kMaxN2) edges.push_back(y);
+  }
+  Errors e;
+  measure(edges, e);
+  MESSAGE("edges: max ulp c " << double(e.c) << " (n2 = " << e.c_at << "), f " << double(e.f)
+                              << " (n2 = " << e.f_at << ")");
+  CHECK(e.c < 3.0L);
+  CHECK(e.f < 3.0L);
+}
+
+TEST_CASE("half_angle: exact at 0, c > 0 below pi^2 and < 0 above, outside the range flagged") {
+  double c = 0, f = 0;
+  CHECK(half_angle(0.0, c, f) == 0.0);
+  CHECK(c == 1.0);
+  CHECK(f == 0.5);
+  CHECK(half_angle(1e-40, c, f) == 0.0);
+  CHECK(c == 1.0);
+  CHECK(f == 0.5);
+  // around theta = pi, c has the sign of pi^2 - n2 (n2 to 1e-15 of pi^2)
+  const long double pi2 = 9.869604401089358618834490999876151135L;
+  double n2 = 9.869604401089358;
+  for (int k = 0; k < 6; ++k) n2 = std::nextafter(n2, 0.0);
+  for (int k = 0; k < 12; ++k, n2 = std::nextafter(n2, 100.0)) {
+    CAPTURE(n2);
+    REQUIRE(half_angle(n2, c, f) == 0.0);
+    CHECK((c > 0) == (static_cast<long double>(n2) < pi2));
+    CHECK(c != 0.0);
+  }
+  CHECK(half_angle(ha::kMaxN2, c, f) == 0.0);
+  for (const double bad : {std::nextafter(ha::kMaxN2, 100.0), 1e300,
+                           std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::quiet_NaN()})
+    CHECK(half_angle(bad, c, f) == 1.0);
+}
+
+TEST_CASE_TEMPLATE("rotvec_to_quat: both paths accurate, half turns about the axes canonical", T,
+                   EIGROT_SCALARS) {
+  // |r| from 0 to 12 (the sqrt + sincos path beyond 4) against the
+  // reference quaternion (cos(t/2), sin(t/2) u) in long double
+  Rng rng = make_rng(71);
+  for (int n = 0; n < 4000; ++n) {
+    const Vec3<T> u = random_unit<T>(rng);
+    const T t = uniform<T>(rng, T(0), T(12));
+    const Vec3<T> r = t * u;
+    const Quat<T> q = eigrot::detail::rotvec_quat(r);
+    const long double tl = std::sqrt(static_cast<long double>(r[0]) * r[0] +
+                                     static_cast<long double>(r[1]) * r[1] +
+                                     static_cast<long double>(r[2]) * r[2]);
+    const long double s = tl == 0 ? 0.5L : std::sin(tl / 2) / tl;
+    // beyond |r| = 4 the rounding of theta = |r| in T adds ~|r| eps / 2
+    const long double bound = (tl <= 4 ? 2 : 2 + tl) * static_cast<long double>(eps<T>());
+    CHECK(std::abs(q.w() - std::cos(tl / 2)) <= bound);
+    for (int k = 0; k < 3; ++k) CHECK(std::abs(q.vec()[k] - s * r[k]) <= bound);
+  }
+  // T(pi) * e_a: a rotation by T(pi), which is below pi in double (so
+  // w > 0 and v = +-e_a as given) and above it in float (w < 0 before
+  // canonicalising: v = -+e_a)
+  const bool below = static_cast<long double>(pi<T>()) < 3.141592653589793238462643383279503L;
+  for (int a = 0; a < 3; ++a)
+    for (const T s : {T(1), T(-1)}) {
+      const Vec3<T> r = s * pi<T>() * Vec3<T>::Unit(a);
+      const Quat<T> q = eigrot::rotvec_to_quat(r);
+      CHECK(is_canonical(q));
+      CHECK(q.w() > T(0));
+      CHECK(q.w() <= tol<T>(1));
+      CHECK(q.vec()[a] == doctest::Approx(double(below ? s : -s)).epsilon(double(tol<T>(1))));
+    }
+}
+
+TEST_CASE_TEMPLATE("rotation-vector batches equal the single functions for any mix of paths", T,
+                   EIGROT_SCALARS) {
+  // blocks of 32: all within |r| <= 4; one or two beyond (one by one); most
+  // beyond (the vectorised sqrt + sincos path); then NaN, inf, huge, tiny,
+  // zero and a short tail
+  Rng rng = make_rng(73);
+  const index_t n = 32 * 4 + 11;
+  std::vector<T> r(static_cast<std::size_t>(3 * n));
+  for (index_t i = 0; i < n; ++i) {
+    T t = uniform<T>(rng, T(0), T(3.9));
+    if (i / 32 == 1 && (i % 32 == 5 || i % 32 == 30)) t = T(7.5);
+    if (i / 32 == 2 && i % 32 != 0) t = uniform<T>(rng, T(4.1), T(40));
+    const Vec3<T> v = t * random_unit<T>(rng);
+    for (int k = 0; k < 3; ++k) r[static_cast<std::size_t>(3 * i + k)] = v[k];
+  }
+  const T odd[] = {std::numeric_limits<T>::quiet_NaN(), std::numeric_limits<T>::infinity(),
+                   std::numeric_limits<T>::max() / T(4), std::numeric_limits<T>::denorm_min(),
+                   T(0), T(4), std::nextafter(T(4), T(5)), T(-1e-20)};
+  for (std::size_t k = 0; k < sizeof odd / sizeof odd[0]; ++k)
+    r[static_cast<std::size_t>(3 * (96 + 3 * k))] = odd[k];
+  std::vector<T> q(static_cast<std::size_t>(4 * n)), m(static_cast<std::size_t>(9 * n));
+  eigrot::batch::rotvec_to_quat(r.data(), q.data(), n);
+  eigrot::batch::rotvec_to_matrix(r.data(), m.data(), n);
+  for (index_t i = 0; i < n; ++i) {
+    CAPTURE(i);
+    const Vec3<T> v = eigrot::load_vec(r.data() + 3 * i);
+    T wq[4], wm[9];
+    eigrot::store_quat(eigrot::rotvec_to_quat(v), wq);
+    eigrot::store_mat(eigrot::rotvec_to_matrix(v), wm);
+    for (int k = 0; k < 4; ++k) CHECK(same_bits(q[static_cast<std::size_t>(4 * i + k)], wq[k]));
+    for (int k = 0; k < 9; ++k) CHECK(same_bits(m[static_cast<std::size_t>(9 * i + k)], wm[k]));
+  }
+}
