@@ -32,9 +32,9 @@ namespace {
 /// 1e-19 absolute against c ~ 1e-16), so c = sin(delta) with
 /// delta = pi/2 - theta/2 = (x0 - x) / (pi/2 + theta/2), x = n2/4 and
 /// x0 = (pi/2)^2 in two long doubles (x0_hi - x exact, Sterbenz).
-long double reference_c(double n2) {
-  const long double t = std::sqrt(static_cast<long double>(n2));
-  const long double x = static_cast<long double>(n2) / 4;
+long double reference_c(long double n2) {
+  const long double t = std::sqrt(n2);
+  const long double x = n2 / 4;
   const long double pio2 = 1.570796326794896619231321691639751442L;
   const long double x0_hi = 2.467401100272339654708622749969037783L;
   const long double x0_lo = 7.3594011585953182746e-20L;  // (pi/2)^2 - x0_hi (mpmath)
@@ -43,15 +43,18 @@ long double reference_c(double n2) {
   return std::sin(d / (pio2 + t / 2));
 }
 
-/// Max errors of c and f over n2s, in ulps (ulp_error against long double).
+/// Max errors of c and f over n2s, in ulps of T (ulp_error against long
+/// double); every value must be in the range.
+template <class T>
 struct Errors {
   long double c = 0, f = 0;
-  double c_at = 0, f_at = 0;
+  T c_at = 0, f_at = 0;
 };
-void measure(const std::vector<double>& n2s, Errors& e) {
-  for (const double n2 : n2s) {
-    double c = 0, f = 0;
-    REQUIRE(half_angle(n2, c, f) == 0.0);
+template <class T>
+void measure(const std::vector<T>& n2s, Errors<T>& e) {
+  for (const T n2 : n2s) {
+    T c = 0, f = 0;
+    REQUIRE(half_angle(n2, c, f) == T(0));
     const long double t = std::sqrt(static_cast<long double>(n2));
     const long double want_c = reference_c(n2);
     const long double want_f = t == 0 ? 0.5L : std::sin(t / 2) / t;
@@ -60,48 +63,52 @@ void measure(const std::vector<double>& n2s, Errors& e) {
     if (ef > e.f) e.f = ef, e.f_at = n2;
   }
 }
-std::vector<double> uniform_n2(unsigned seed, std::size_t n, double lo, double hi) {
+template <class T>
+std::vector<T> uniform_n2(unsigned seed, std::size_t n, double lo, double hi) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> d(lo, hi);
-  std::vector<double> v(n);
-  for (auto& x : v) x = d(rng);
+  std::vector<T> v(n);
+  for (auto& x : v) x = static_cast<T>(d(rng));
   return v;
 }
 
 }  // namespace
 
-TEST_CASE("half_angle: c and f within 3 ulp of cosl / sinl over [0, kMaxN2]") {
+TEST_CASE_TEMPLATE("half_angle: c and f within 3 ulp of cosl / sinl over [0, kMaxN2]", T,
+                   EIGROT_SCALARS) {
   if (!wide_long_double) {
     MESSAGE("long double is no wider than double here: accuracy not measured");
     return;
   }
-  const double split = 4 * ha::kSplit, pi2 = 9.869604401089358;
+  const T max_n2 = T(ha::kMaxN2);
+  const double split = 4 * double(ha::Constants<T>::kSplit), pi2 = 9.869604401089358;
   struct Range {
     const char* name;
     double lo, hi;
   };
   for (const Range& r : {Range{"[0, kMaxN2]", 0.0, ha::kMaxN2}, Range{"[0, 1e-6]", 0.0, 1e-6},
                          Range{"around the split", split - 1e-3, split + 1e-3},
-                         Range{"around theta = pi", pi2 - 1e-6, pi2 + 1e-6},
+                         Range{"around theta = pi", pi2 - 1e-5, pi2 + 1e-5},
                          Range{"below the limit", ha::kMaxN2 - 1e-3, ha::kMaxN2}}) {
     const std::string name = r.name;
     CAPTURE(name);
-    Errors e;
-    measure(uniform_n2(29, 400000, r.lo, r.hi), e);
+    Errors<T> e;
+    measure(uniform_n2<T>(29, 400000, r.lo, r.hi), e);
     MESSAGE(name << ": max ulp c " << double(e.c) << " (n2 = " << e.c_at << "), f " << double(e.f)
                  << " (n2 = " << e.f_at << ")");
     CHECK(e.c < 3.0L);
     CHECK(e.f < 3.0L);
   }
-  // the doubles next to the split, to pi^2 and the limit themselves
-  std::vector<double> edges;
-  for (const double x : {split, pi2, ha::kMaxN2, 1e-300, 4.9e-324, 1e-16, 1.0}) {
-    double y = x;
-    for (int k = 0; k < 4; ++k) y = std::nextafter(y, 0.0);
-    for (int k = 0; k < 9; ++k, y = std::nextafter(y, 1e300))
-      if (y <= ha::kMaxN2) edges.push_back(y);
+  // the values next to the split, to pi^2 and the limit themselves
+  std::vector<T> edges;
+  for (const T x : {T(split), T(pi2), max_n2, T(1e-30), std::numeric_limits<T>::denorm_min(),
+                    T(1e-16), T(1)}) {
+    T y = x;
+    for (int k = 0; k < 4; ++k) y = std::nextafter(y, T(0));
+    for (int k = 0; k < 9; ++k, y = std::nextafter(y, max_n2 + 1))
+      if (y <= max_n2) edges.push_back(y);
   }
-  Errors e;
+  Errors<T> e;
   measure(edges, e);
   MESSAGE("edges: max ulp c " << double(e.c) << " (n2 = " << e.c_at << "), f " << double(e.f)
                               << " (n2 = " << e.f_at << ")");
@@ -109,29 +116,30 @@ TEST_CASE("half_angle: c and f within 3 ulp of cosl / sinl over [0, kMaxN2]") {
   CHECK(e.f < 3.0L);
 }
 
-TEST_CASE("half_angle: exact at 0, c > 0 below pi^2 and < 0 above, outside the range flagged") {
-  double c = 0, f = 0;
-  CHECK(half_angle(0.0, c, f) == 0.0);
-  CHECK(c == 1.0);
-  CHECK(f == 0.5);
-  CHECK(half_angle(1e-40, c, f) == 0.0);
-  CHECK(c == 1.0);
-  CHECK(f == 0.5);
-  // around theta = pi, c has the sign of pi^2 - n2 (n2 to 1e-15 of pi^2)
-  const long double pi2 = 9.869604401089358618834490999876151135L;
-  double n2 = 9.869604401089358;
-  for (int k = 0; k < 6; ++k) n2 = std::nextafter(n2, 0.0);
-  for (int k = 0; k < 12; ++k, n2 = std::nextafter(n2, 100.0)) {
-    CAPTURE(n2);
-    REQUIRE(half_angle(n2, c, f) == 0.0);
-    CHECK((c > 0) == (static_cast<long double>(n2) < pi2));
-    CHECK(c != 0.0);
+TEST_CASE_TEMPLATE(
+    "half_angle: exact at 0, c > 0 below pi^2 and < 0 above, outside the range flagged", T,
+    EIGROT_SCALARS) {
+  T c = 0, f = 0;
+  for (const T tiny : {T(0), std::numeric_limits<T>::denorm_min(), T(1e-30)}) {
+    CHECK(half_angle(tiny, c, f) == T(0));
+    CHECK(c == T(1));
+    CHECK(f == T(0.5));
   }
-  CHECK(half_angle(ha::kMaxN2, c, f) == 0.0);
-  for (const double bad : {std::nextafter(ha::kMaxN2, 100.0), 1e300,
-                           std::numeric_limits<double>::infinity(),
-                           std::numeric_limits<double>::quiet_NaN()})
-    CHECK(half_angle(bad, c, f) == 1.0);
+  // around theta = pi, c has the sign of pi^2 - n2
+  const long double pi2 = 9.869604401089358618834490999876151135L;
+  T n2 = T(9.869604401089358);
+  for (int k = 0; k < 6; ++k) n2 = std::nextafter(n2, T(0));
+  for (int k = 0; k < 12; ++k, n2 = std::nextafter(n2, T(100))) {
+    CAPTURE(n2);
+    REQUIRE(half_angle(n2, c, f) == T(0));
+    CHECK((c > 0) == (static_cast<long double>(n2) < pi2));
+    CHECK(c != T(0));
+  }
+  const T max_n2 = T(ha::kMaxN2);
+  CHECK(half_angle(max_n2, c, f) == T(0));
+  for (const T bad : {std::nextafter(max_n2, T(100)), std::numeric_limits<T>::max(),
+                      std::numeric_limits<T>::infinity(), std::numeric_limits<T>::quiet_NaN()})
+    CHECK(half_angle(bad, c, f) == T(1));
 }
 
 TEST_CASE_TEMPLATE("rotvec_to_quat: both paths accurate, half turns about the axes canonical", T,
@@ -149,7 +157,7 @@ TEST_CASE_TEMPLATE("rotvec_to_quat: both paths accurate, half turns about the ax
                                      static_cast<long double>(r[2]) * r[2]);
     const long double s = tl == 0 ? 0.5L : std::sin(tl / 2) / tl;
     // beyond |r| = 4 the rounding of theta = |r| in T adds ~|r| eps / 2
-    const long double bound = (tl <= 4 ? 2 : 2 + tl) * static_cast<long double>(eps<T>());
+    const long double bound = (tl <= 4 ? 3 : 2 + tl) * static_cast<long double>(eps<T>());
     CHECK(std::abs(q.w() - std::cos(tl / 2)) <= bound);
     for (int k = 0; k < 3; ++k) CHECK(std::abs(q.vec()[k] - s * r[k]) <= bound);
   }

@@ -68,20 +68,15 @@ inline Quat<T> rotvec_quat_cs(const Vec3<T>& r, T theta, T c, T s) noexcept {
   const T f = theta > T(0) ? s / theta : T(0.5);
   return Quat<T>(c, f * r[0], f * r[1], f * r[2]);
 }
-/// |r|^2 in double (exact for float r), as the batch kernels compute it.
-template <class T>
-inline double rotvec_n2(T x, T y, T z) noexcept {
-  return squared_norm3(double(x), double(y), double(z));
-}
 /// The quaternion (cos(theta/2), (sin(theta/2)/theta) r) of a rotation
 /// vector, theta = |r|, not canonicalised: from n2 = |r|^2 by half_angle
-/// (no sqrt, no division) where it applies (theta <= 4), else by
-/// safe_norm, sincos and a division. In double for float too, rounded once.
+/// (no sqrt, no division; in T arithmetic) where it applies (theta <= 4),
+/// else by safe_norm, sincos and a division.
 template <class T>
 inline Quat<T> rotvec_quat(const Vec3<T>& r) noexcept {
-  double c = 0, f = 0;
-  if (half_angle(rotvec_n2(r[0], r[1], r[2]), c, f) == 0.0)
-    return Quat<T>(T(c), T(f * double(r[0])), T(f * double(r[1])), T(f * double(r[2])));
+  T c = 0, f = 0;
+  if (half_angle(squared_norm3(r[0], r[1], r[2]), c, f) == T(0))
+    return Quat<T>(c, f * r[0], f * r[1], f * r[2]);
   const T theta = safe_norm(r);
   T s, cs;
   sincos(T(0.5) * theta, s, cs);

@@ -818,13 +818,13 @@ inline BatchStatus axis_angle_blocked(const T* axis, index_t axis_step, const T*
 /// one; more than a quarter of the block: the path vectorised over the whole
 /// block (safe_norm's common case, block sincos), taken where slow.
 template <class T, std::size_t B>
-EIGROT_COLD void rotvec_redo(const T (&v)[3][B], const double (&slow)[B], index_t cnt,
+EIGROT_COLD void rotvec_redo(const T (&v)[3][B], const T (&slow)[B], index_t cnt,
                              T (&q)[4][B]) noexcept {
   index_t many = 0;
-  for (index_t j = 0; j < cnt; ++j) many += slow[j] != 0.0;
+  for (index_t j = 0; j < cnt; ++j) many += slow[j] != T(0);
   if (4 * many <= static_cast<index_t>(B)) {
     for (index_t j = 0; j < cnt; ++j) {
-      if (slow[j] == 0.0) continue;
+      if (slow[j] == T(0)) continue;
       const Vec3<T> rj(v[0][j], v[1][j], v[2][j]);
       const T theta = eigrot::detail::safe_norm(rj);
       T s, c;
@@ -848,7 +848,7 @@ EIGROT_COLD void rotvec_redo(const T (&v)[3][B], const double (&slow)[B], index_
   eigrot::detail::sincos(h, s, c);
   for (std::size_t j = 0; j < B; ++j) {
     const T fj = theta[j] > T(0) ? s[j] / theta[j] : T(0.5);
-    const bool use = slow[j] != 0.0;
+    const bool use = slow[j] != T(0);
     q[0][j] = use ? c[j] : q[0][j];
     for (int k = 0; k < 3; ++k) {
       const T x = fj * v[k][j];
@@ -858,7 +858,7 @@ EIGROT_COLD void rotvec_redo(const T (&v)[3][B], const double (&slow)[B], index_
 }
 
 /// Blocked rotation-vector conversions: a block's vectors, their squared
-/// norms in double and one vectorised half_angle pass (eigrot/half_angle.hpp:
+/// norms and one vectorised half_angle pass (eigrot/half_angle.hpp:
 /// no sqrt, no division), giving the quaternion (c, f r) of every element,
 /// which `finish(q, o)` turns into the K outputs. The elements half_angle
 /// does not cover (|r| > 4, inf, NaN) are redone by the sqrt +
@@ -879,13 +879,14 @@ inline void rotvec_blocked(const T* r, T* out, index_t n, F&& finish) noexcept {
     if (cnt < B) {  // the last block: pad it
       for (index_t j = cnt; j < B; ++j) v[0][j] = v[1][j] = v[2][j] = T(0);
     }
-    double n2[B], c[B], f[B], slow[B];
-    for (index_t j = 0; j < B; ++j) n2[j] = eigrot::detail::rotvec_n2(v[0][j], v[1][j], v[2][j]);
-    for (index_t j = 0; j < B; ++j) slow[j] = eigrot::detail::half_angle(n2[j], c[j], f[j]);
+    T c[B], f[B], slow[B];
+    for (index_t j = 0; j < B; ++j)
+      slow[j] = eigrot::detail::half_angle(
+          eigrot::detail::squared_norm3(v[0][j], v[1][j], v[2][j]), c[j], f[j]);
     T q[4][B];
     for (index_t j = 0; j < B; ++j) {
-      q[0][j] = static_cast<T>(c[j]);
-      for (int k = 0; k < 3; ++k) q[1 + k][j] = static_cast<T>(f[j] * double(v[k][j]));
+      q[0][j] = c[j];
+      for (int k = 0; k < 3; ++k) q[1 + k][j] = f[j] * v[k][j];
     }
     if (eigrot::detail::any_flag(slow)) rotvec_redo(v, slow, cnt, q);
     T o[K][B];
