@@ -5,7 +5,8 @@
 // sign of c through theta = pi, and what lies outside the range. Then the
 // rotation-vector conversions built on it: the sqrt + sincos path beyond the
 // range, and the batch kernels equal to the single functions bit for bit
-// whatever mix of the two paths a block holds.
+// whatever mix of the two paths a block holds; the same for the axis-angle
+// conversions, which use it for the angle.
 #include "eigrot/half_angle.hpp"
 
 #include <doctest/doctest.h>
@@ -43,8 +44,14 @@ long double reference_c(long double n2) {
   return std::sin(d / (pio2 + t / 2));
 }
 
+/// Whether n2 lies within half_angle's gap around a half turn.
+template <class T>
+bool at_half_turn(T n2) {
+  return std::abs(T(0.25) * n2 - ha::Constants<T>::kX0Hi) < ha::kHalfTurnGap<T>;
+}
+
 /// Max errors of c and f over n2s, in ulps of T (ulp_error against long
-/// double); every value must be in the range.
+/// double); every value must be in the range, those at a half turn flagged.
 template <class T>
 struct Errors {
   long double c = 0, f = 0;
@@ -54,6 +61,10 @@ template <class T>
 void measure(const std::vector<T>& n2s, Errors<T>& e) {
   for (const T n2 : n2s) {
     T c = 0, f = 0;
+    if (at_half_turn(n2)) {
+      CHECK(half_angle(n2, c, f) == T(1));
+      continue;
+    }
     REQUIRE(half_angle(n2, c, f) == T(0));
     const long double t = std::sqrt(static_cast<long double>(n2));
     const long double want_c = reference_c(n2);
@@ -88,7 +99,7 @@ TEST_CASE_TEMPLATE("half_angle: c and f within 3 ulp of cosl / sinl over [0, kMa
   };
   for (const Range& r : {Range{"[0, kMaxN2]", 0.0, ha::kMaxN2}, Range{"[0, 1e-6]", 0.0, 1e-6},
                          Range{"around the split", split - 1e-3, split + 1e-3},
-                         Range{"around theta = pi", pi2 - 1e-5, pi2 + 1e-5},
+                         Range{"around theta = pi", pi2 - 1e-3, pi2 + 1e-3},
                          Range{"below the limit", ha::kMaxN2 - 1e-3, ha::kMaxN2}}) {
     const std::string name = r.name;
     CAPTURE(name);
@@ -125,16 +136,27 @@ TEST_CASE_TEMPLATE(
     CHECK(c == T(1));
     CHECK(f == T(0.5));
   }
-  // around theta = pi, c has the sign of pi^2 - n2
+  // at a half turn the caller is sent to sincos; around it (the 64 values
+  // on either side of the gap), c has the sign of pi^2 - n2
   const long double pi2 = 9.869604401089358618834490999876151135L;
-  T n2 = T(9.869604401089358);
-  for (int k = 0; k < 6; ++k) n2 = std::nextafter(n2, T(0));
-  for (int k = 0; k < 12; ++k, n2 = std::nextafter(n2, T(100))) {
-    CAPTURE(n2);
-    REQUIRE(half_angle(n2, c, f) == T(0));
-    CHECK((c > 0) == (static_cast<long double>(n2) < pi2));
-    CHECK(c != T(0));
+  CHECK(half_angle(T(9.869604401089358), c, f) == T(1));
+  int outside = 0;
+  for (const T dir : {T(0), T(100)}) {
+    T n2 = T(9.869604401089358);
+    for (int k = 0; k < 400 && outside < (dir == T(0) ? 64 : 128); ++k) {
+      n2 = std::nextafter(n2, dir);
+      if (at_half_turn(n2)) {
+        CHECK(half_angle(n2, c, f) == T(1));
+        continue;
+      }
+      ++outside;
+      CAPTURE(n2);
+      REQUIRE(half_angle(n2, c, f) == T(0));
+      CHECK((c > 0) == (static_cast<long double>(n2) < pi2));
+      CHECK(c != T(0));
+    }
   }
+  CHECK(outside == 128);
   const T max_n2 = T(ha::kMaxN2);
   CHECK(half_angle(max_n2, c, f) == T(0));
   for (const T bad : {std::nextafter(max_n2, T(100)), std::numeric_limits<T>::max(),
@@ -171,7 +193,8 @@ TEST_CASE_TEMPLATE("rotvec_to_quat: both paths accurate, half turns about the ax
       const Quat<T> q = eigrot::rotvec_to_quat(r);
       CHECK(is_canonical(q));
       CHECK(q.w() > T(0));
-      CHECK(q.w() <= tol<T>(1));
+      // (through sqrt + sincos: T(pi) is exactly |r|) the tiny w to 1 ulp
+      CHECK(ulp_error(q.w(), std::abs(std::cos(static_cast<long double>(pi<T>()) / 2))) <= 1.0L);
       CHECK(q.vec()[a] == doctest::Approx(double(below ? s : -s)).epsilon(double(tol<T>(1))));
     }
 }
@@ -205,6 +228,66 @@ TEST_CASE_TEMPLATE("rotation-vector batches equal the single functions for any m
     T wq[4], wm[9];
     eigrot::store_quat(eigrot::rotvec_to_quat(v), wq);
     eigrot::store_mat(eigrot::rotvec_to_matrix(v), wm);
+    for (int k = 0; k < 4; ++k) CHECK(same_bits(q[static_cast<std::size_t>(4 * i + k)], wq[k]));
+    for (int k = 0; k < 9; ++k) CHECK(same_bits(m[static_cast<std::size_t>(9 * i + k)], wm[k]));
+  }
+}
+
+TEST_CASE_TEMPLATE("axis_angle_to_quat: the canonical sign right at every angle next to pi", T,
+                   EIGROT_SCALARS) {
+  // cos(t/2) > 0 exactly when t < pi: the quaternion keeps the axis' direction
+  // below pi and reverses it above. half_angle works from t^2, whose rounding
+  // (2e-16 in x = t^2/4 in double) is larger than c at t = T(pi)
+  // (c ~ 6e-17): it leaves a gap around the half turn to sincos
+  const long double pi_l = 3.141592653589793238462643383279503L;
+  for (const T s : {T(1), T(-1)}) {
+    T t = s * pi<T>();
+    for (int k = 0; k < 40; ++k) t = std::nextafter(t, T(0));
+    for (int k = 0; k < 80; ++k, t = std::nextafter(t, s * T(4))) {
+      CAPTURE(t);
+      const Quat<T> q = eigrot::axis_angle_to_quat(Vec3<T>(T(0), T(0), T(2)), t);
+      CHECK(is_canonical(q));
+      const bool below = std::abs(static_cast<long double>(t)) < pi_l;
+      // the rotation by t about +z: (cos(t/2), 0, 0, sin(t/2)), negated when cos < 0
+      CHECK((q.z() * s > T(0)) == below);
+      // and the tiny w accurate relative to itself: these angles (40 ulps on
+      // either side of T(pi)) all lie in the gap (~50 ulps), so sincos of t/2
+      CHECK(ulp_error(q.w(), std::abs(std::cos(static_cast<long double>(t) / 2))) <= 1.0L);
+    }
+  }
+}
+
+TEST_CASE_TEMPLATE("axis-angle batches equal the single functions for any mix of paths", T,
+                   EIGROT_SCALARS) {
+  // blocks of 16: angles within |t| <= 4; one or two beyond (one by one); most
+  // beyond (a block sincos); half turns; NaN, inf, 0 and 4 angles; a tail
+  Rng rng = make_rng(79);
+  const index_t n = 16 * 5 + 5;
+  std::vector<T> ax(static_cast<std::size_t>(3 * n)), t(static_cast<std::size_t>(n));
+  for (index_t i = 0; i < n; ++i) {
+    const auto iu = static_cast<std::size_t>(i);
+    t[iu] = uniform<T>(rng, T(-3.9), T(3.9));
+    if (i / 16 == 1 && (i % 16 == 3 || i % 16 == 12)) t[iu] = T(-6.5);
+    if (i / 16 == 2 && i % 16 != 0) t[iu] = uniform<T>(rng, T(4.1), T(30));
+    if (i / 16 == 3) t[iu] = (i % 2 ? T(1) : T(-1)) * pi<T>();
+    const Vec3<T> u = uniform<T>(rng, T(0.2), T(5)) * random_unit<T>(rng);
+    for (int k = 0; k < 3; ++k) ax[static_cast<std::size_t>(3 * i + k)] = u[k];
+  }
+  t[64] = std::numeric_limits<T>::quiet_NaN();
+  t[65] = std::numeric_limits<T>::infinity();
+  t[66] = T(0);
+  t[67] = T(4);
+  t[68] = std::nextafter(T(4), T(5));
+  std::vector<T> q(static_cast<std::size_t>(4 * n)), m(static_cast<std::size_t>(9 * n));
+  REQUIRE_FALSE(eigrot::batch::axis_angle_to_quat(ax.data(), 3, t.data(), 1, q.data(), n));
+  REQUIRE_FALSE(eigrot::batch::axis_angle_to_matrix(ax.data(), 3, t.data(), 1, m.data(), n));
+  for (index_t i = 0; i < n; ++i) {
+    CAPTURE(i);
+    const Vec3<T> u = eigrot::load_vec(ax.data() + 3 * i);
+    const T ti = t[static_cast<std::size_t>(i)];
+    T wq[4], wm[9];
+    eigrot::store_quat(eigrot::axis_angle_to_quat(u, ti), wq);
+    eigrot::store_mat(eigrot::axis_angle_to_matrix(u, ti), wm);
     for (int k = 0; k < 4; ++k) CHECK(same_bits(q[static_cast<std::size_t>(4 * i + k)], wq[k]));
     for (int k = 0; k < 9; ++k) CHECK(same_bits(m[static_cast<std::size_t>(9 * i + k)], wm[k]));
   }

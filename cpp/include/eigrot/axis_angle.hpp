@@ -44,21 +44,34 @@ inline T safe_norm(const Vec3<T>& r) noexcept {
 }
 
 // The closed forms of the conversions below from c = cos(theta/2) and
-// s = sin(theta/2) (theta/2 computed as 0.5 * theta), shared by the
-// single-rotation functions and the batch kernels, which compute the sincos
-// of a whole block at once (eigrot/sincos.hpp).
+// s = sin(theta/2), shared by the single-rotation functions and the batch
+// kernels, which compute the half-angle functions of a whole block at once.
 
-/// axis_angle_to_matrix(axis, theta). Precondition: axis != 0.
+/// c = cos(t/2) and s = sin(t/2) of an angle t by half_angle of t^2 (no
+/// argument reduction; s = t sin(|t|/2)/|t|); returns 1 where that does not
+/// apply (|t| > 4, inf, NaN, a half turn to 64 ulps; c and s are then
+/// meaningless), else 0. Branch-free, for the batch kernels. Near a half
+/// turn (beyond those 64 ulps) c carries the rounding of t^2: ~1e-16
+/// absolute, not relative to the tiny c as sincos of t/2 would be; its sign,
+/// which picks the canonical quaternion, is right.
 template <class T>
-inline Mat3<T> axis_angle_to_matrix_cs(const Vec3<T>& axis, T c, T s) noexcept {
-  const Vec3<T> u = axis / axis.norm();
-  return quat_to_matrix(Quat<T>(c, s * u[0], s * u[1], s * u[2]));
+inline T half_angle_of(T t, T& c, T& s) noexcept {
+  T f;
+  const T out = half_angle(t * t, c, f);
+  s = f * t;
+  return out;
 }
-/// axis_angle_to_quat(axis, theta). Precondition: axis != 0.
+/// c = cos(t/2), s = sin(t/2): half_angle_of, else sincos(t/2).
 template <class T>
-inline Quat<T> axis_angle_to_quat_cs(const Vec3<T>& axis, T c, T s) noexcept {
-  const Vec3<T> u = axis / axis.norm();
-  return quat_canonical(Quat<T>(c, s * u[0], s * u[1], s * u[2]));
+inline void half_angle_cs(T t, T& c, T& s) noexcept {
+  if (half_angle_of(t, c, s) != T(0)) sincos(T(0.5) * t, s, c);
+}
+/// The quaternion (c, (s / |axis|) axis), not canonicalised.
+/// Precondition: axis != 0 (and |axis|^2 does not overflow).
+template <class T>
+inline Quat<T> axis_angle_quat_cs(const Vec3<T>& axis, T c, T s) noexcept {
+  const T g = s / std::sqrt(squared_norm3(axis[0], axis[1], axis[2]));
+  return Quat<T>(c, g * axis[0], g * axis[1], g * axis[2]);
 }
 /// The quaternion (c, (s / theta) r) of rotvec_to_quat / _matrix, theta = |r|
 /// (safe_norm); at theta = 0 the factor is its limit 1/2. Not canonicalised.
@@ -91,24 +104,26 @@ inline Quat<T> rotvec_quat(const Vec3<T>& r) noexcept {
 ///   M = I + sin(theta) [u]_x + (1 - cos(theta)) [u]_x^2.
 /// It is evaluated in half angles, sin(theta) = 2 s c and 1 - cos(theta) = 2 s^2
 /// with (c, s) = (cos, sin)(theta/2), which is exactly quat_to_matrix of the
-/// quaternion (c, s u): one sincos, no cancellation in 1 - cos for small
-/// theta, and every entry within a few 1e-16 of the exact value.
+/// quaternion (c, s u): c and s from theta^2 (eigrot/half_angle.hpp, for
+/// |theta| <= 4; else one sincos), no cancellation in
+/// 1 - cos for small theta, and every entry within a few 1e-16 of the exact
+/// value.
 /// Precondition: axis != 0 (for a zero axis with angle 0 the batch kernel
 /// returns the identity; with a non-zero angle it reports an error).
 template <class T>
 inline Mat3<T> axis_angle_to_matrix(const Vec3<T>& axis, T angle) noexcept {
-  T s, c;
-  detail::sincos(T(0.5) * angle, s, c);
-  return detail::axis_angle_to_matrix_cs(axis, c, s);
+  T c, s;
+  detail::half_angle_cs(angle, c, s);
+  return quat_to_matrix(detail::axis_angle_quat_cs(axis, c, s));
 }
 
 /// Quaternion of a rotation by `angle` about `axis` (normalised here):
 /// s = cos(theta/2), v = sin(theta/2) u, canonical sign. Precondition: axis != 0.
 template <class T>
 inline Quat<T> axis_angle_to_quat(const Vec3<T>& axis, T angle) noexcept {
-  T s, c;
-  detail::sincos(T(0.5) * angle, s, c);
-  return detail::axis_angle_to_quat_cs(axis, c, s);
+  T c, s;
+  detail::half_angle_cs(angle, c, s);
+  return quat_canonical(detail::axis_angle_quat_cs(axis, c, s));
 }
 
 namespace detail {

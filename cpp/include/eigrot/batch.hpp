@@ -765,14 +765,40 @@ BatchStatus matrix_to_quat(const T* m, T* out, index_t n, bool check = true) noe
 // Axis-angle and rotation vectors
 
 namespace detail {
+/// axis_angle_blocked's elements that half_angle_of leaves to sincos
+/// (slow[j] != 0): c[j], s[j] = cos, sin(t[j] / 2). Few of them: one by one;
+/// more than a quarter of the block: a block sincos, taken where slow.
+template <class T, std::size_t B>
+EIGROT_COLD void half_angle_redo(const T (&t)[B], const T (&slow)[B], index_t cnt, T (&c)[B],
+                                 T (&s)[B]) noexcept {
+  index_t many = 0;
+  for (index_t j = 0; j < cnt; ++j) many += slow[j] != T(0);
+  if (4 * many <= static_cast<index_t>(B)) {
+    for (index_t j = 0; j < cnt; ++j)
+      if (slow[j] != T(0)) eigrot::detail::sincos(T(0.5) * t[j], s[j], c[j]);
+    return;
+  }
+  T h[B], sb[B], cb[B];
+  for (std::size_t j = 0; j < B; ++j) h[j] = T(0.5) * t[j];
+  eigrot::detail::sincos(h, sb, cb);
+  for (std::size_t j = 0; j < B; ++j) {
+    const bool use = slow[j] != T(0);
+    c[j] = use ? cb[j] : c[j];
+    s[j] = use ? sb[j] : s[j];
+  }
+}
+
 /// Blocked axis-angle conversions (see the file comment): load a block's
-/// axes (rescaled, load_axis_scaled, and their norms) and angles, one
-/// vectorised sincos of the half angles, then the quaternion (c, s u / |u|)
-/// of every element in one vectorised loop, which `finish(q, o)` turns into
-/// the K outputs o[k][j] (a matrix or the canonical quaternion). A zero axis
-/// gives the identity for a zero angle, else NaN (reported unless the angle
-/// is NaN). A block is loaded completely before anything is stored.
-/// Per element exactly axis_angle_to_matrix_cs / axis_angle_to_quat_cs.
+/// axes and angles; the axes' squared norms (the axes rescaled,
+/// load_axis_scaled, where they are outside [sq_low, sq_high]); c and s of
+/// the half angles by one vectorised half_angle_of pass (the rest by
+/// sincos, half_angle_redo); then the quaternion (c, (s / |u|) u) of every
+/// element in one vectorised loop, which `finish(q, o)` turns into the K
+/// outputs (a matrix or the canonical quaternion). A zero axis gives the
+/// identity for a zero angle, else NaN (reported unless the angle is NaN).
+/// A block is loaded completely before anything is stored.
+/// Per element exactly axis_angle_to_matrix / axis_angle_to_quat (for axes
+/// that need no rescaling).
 template <std::size_t K, class T, class F>
 inline BatchStatus axis_angle_blocked(const T* axis, index_t axis_step, const T* angle,
                                       index_t angle_step, T* out, index_t n, F&& finish) noexcept {
@@ -781,27 +807,39 @@ inline BatchStatus axis_angle_blocked(const T* axis, index_t axis_step, const T*
   BlockWriter<T> wr(out, static_cast<index_t>(K) * n);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
-    T u[3][B], nu[B], t[B], h[B], s[B], c[B];
+    T u[3][B], n2[B], t[B], c[B], s[B], odd[B], slow[B];
     for (index_t j = 0; j < cnt; ++j) {
-      const Vec3<T> a = load_axis_scaled(axis + (i0 + j) * axis_step);
+      const T* a = axis + (i0 + j) * axis_step;
       u[0][j] = a[0], u[1][j] = a[1], u[2][j] = a[2];
-      nu[j] = a.norm();
       t[j] = angle[(i0 + j) * angle_step];
-      h[j] = T(0.5) * t[j];
     }
     if (cnt < B) {  // the last block: pad it
-      for (index_t j = cnt; j < B; ++j) u[0][j] = nu[j] = T(1), u[1][j] = u[2][j] = h[j] = t[j] = T(0);
+      for (index_t j = cnt; j < B; ++j) u[0][j] = T(1), u[1][j] = u[2][j] = t[j] = T(0);
     }
-    eigrot::detail::sincos(h, s, c);
+    for (index_t j = 0; j < B; ++j) {
+      n2[j] = eigrot::detail::squared_norm3(u[0][j], u[1][j], u[2][j]);
+      odd[j] = ((n2[j] >= sq_low<T>) & (n2[j] <= sq_high<T>)) ? T(0) : T(1);
+    }
+    if (eigrot::detail::any_flag(odd)) {  // tiny, huge, zero, inf, NaN: rescale
+      for (index_t j = 0; j < cnt; ++j) {
+        if (odd[j] == T(0)) continue;
+        const Vec3<T> a = load_axis_scaled(axis + (i0 + j) * axis_step);
+        u[0][j] = a[0], u[1][j] = a[1], u[2][j] = a[2];
+        n2[j] = eigrot::detail::squared_norm3(a[0], a[1], a[2]);
+      }
+    }
+    for (index_t j = 0; j < B; ++j) slow[j] = eigrot::detail::half_angle_of(t[j], c[j], s[j]);
+    if (eigrot::detail::any_flag(slow)) half_angle_redo(t, slow, cnt, c, s);
     T q[4][B];
     for (index_t j = 0; j < B; ++j) {
+      const T g = s[j] / std::sqrt(n2[j]);
       q[0][j] = c[j];
-      for (int k = 0; k < 3; ++k) q[1 + k][j] = s[j] * (u[k][j] / nu[j]);
+      for (int k = 0; k < 3; ++k) q[1 + k][j] = g * u[k][j];
     }
     T o[K][B];
     T(&res)[K][B] = finish(q, o);
     for (index_t j = 0; j < cnt; ++j) {
-      if (nu[j] != T(0)) continue;
+      if (n2[j] != T(0)) continue;
       // zero axis: the identity for a zero angle, else NaN
       const bool ident = t[j] == T(0);
       if (!ident && !(t[j] != t[j])) st.flag(i0 + j);  // a NaN angle is NaN in, NaN out

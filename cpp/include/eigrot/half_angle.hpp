@@ -34,11 +34,16 @@
 // by up to ~tan(theta/2) eps relative); the rounding of n2 itself (from r's
 // components) is carried either way.
 //
-// Outside [0, kMaxN2] (theta > 4, inf, NaN) the kernel says so and the
-// callers use sqrt + sincos instead (eigrot/axis_angle.hpp, batch.hpp).
+// Outside [0, kMaxN2] (theta > 4, inf, NaN) and within 64 ulps of a half
+// turn (where the rounding of n2 would cost the tiny c its relative
+// accuracy) the kernel says so and the callers use sqrt + sincos instead
+// (eigrot/axis_angle.hpp, batch.hpp).
 // Single and block evaluations run the same arithmetic in the same order, so
 // they agree bit for bit (see the file comment of batch.hpp).
 #pragma once
+
+#include <cmath>
+#include <limits>
 
 namespace eigrot::detail {
 
@@ -46,6 +51,13 @@ namespace half_angle_impl {
 
 /// Largest n2 = theta^2 handled here (theta <= 4).
 inline constexpr double kMaxN2 = 16.0;
+/// |x - x0| below which (x = n2 / 4: within 64 ulps of a half turn) the
+/// callers use sqrt + sincos instead: there c is tiny and carries the
+/// rounding of n2 (~1e-16 absolute), while sincos, which reduces theta
+/// itself, gives it to full relative accuracy (cos(T(pi)/2) exactly for the
+/// half turns about the axes).
+template <class T>
+inline constexpr T kHalfTurnGap = T(64) * std::numeric_limits<T>::epsilon() * T(2.4674011);
 
 /// The constants for T (tools/half_angle_coefficients.py prints them):
 /// x0 = (pi/2)^2 in two parts (kX0Hi + kX0Lo); the split (x below it: the
@@ -140,8 +152,9 @@ struct Constants<float> {
 
 /// c = cos(theta/2) and f = sin(theta/2)/theta (1/2 at theta = 0) for
 /// n2 = theta^2 >= 0, in T (float or double) arithmetic. Returns 0, or 1
-/// where n2 is not in [0, kMaxN2] (NaN included; c and f are then
-/// meaningless and the caller must not use them). Branch-free: selects only
+/// where n2 is not in [0, kMaxN2] (NaN included) or within kHalfTurnGap of
+/// a half turn (c and f are then meaningless and the caller must use sqrt +
+/// sincos). Branch-free: selects only
 /// (no arithmetic under a condition, which GCC would not if-convert under
 /// -ftrapping-math).
 template <class T>
@@ -158,7 +171,8 @@ inline T half_angle(T n2, T& c, T& f) noexcept {
   T p = lo ? K::kF[K::kDegree] : K::kG[K::kDegree];
   for (int k = K::kDegree - 1; k >= 0; --k) p = p * z + (lo ? K::kF[k] : K::kG[k]);
   f = p;
-  return n2 <= T(half_angle_impl::kMaxN2) ? T(0) : T(1);
+  const bool half_turn = std::abs(x - K::kX0Hi) < half_angle_impl::kHalfTurnGap<T>;
+  return ((n2 <= T(half_angle_impl::kMaxN2)) & !half_turn) ? T(0) : T(1);
 }
 
 }  // namespace eigrot::detail
