@@ -17,6 +17,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "eigrot/types.hpp"
 
@@ -28,6 +29,16 @@ using eigrot::Vec3;
 
 /// Both scalar types every test runs in.
 #define EIGROT_SCALARS float, double
+
+/// n values uniform in [lo, hi) (drawn in double, rounded to T), seeded.
+template <class T>
+std::vector<T> uniform_values(unsigned seed, std::size_t n, double lo, double hi) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> d(lo, hi);
+  std::vector<T> v(n);
+  for (auto& x : v) x = static_cast<T>(d(rng));
+  return v;
+}
 
 /// |got - want| in units of the last place of want (rounded to T): the
 /// spacing of T at want's binade (the smallest subnormal below T's min).

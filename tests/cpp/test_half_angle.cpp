@@ -13,7 +13,6 @@
 
 #include <cmath>
 #include <limits>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -74,14 +73,6 @@ void measure(const std::vector<T>& n2s, Errors<T>& e) {
     if (ef > e.f) e.f = ef, e.f_at = n2;
   }
 }
-template <class T>
-std::vector<T> uniform_n2(unsigned seed, std::size_t n, double lo, double hi) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> d(lo, hi);
-  std::vector<T> v(n);
-  for (auto& x : v) x = static_cast<T>(d(rng));
-  return v;
-}
 
 }  // namespace
 
@@ -104,7 +95,7 @@ TEST_CASE_TEMPLATE("half_angle: c and f within 3 ulp of cosl / sinl over [0, kMa
     const std::string name = r.name;
     CAPTURE(name);
     Errors<T> e;
-    measure(uniform_n2<T>(29, 400000, r.lo, r.hi), e);
+    measure(uniform_values<T>(29, 400000, r.lo, r.hi), e);
     MESSAGE(name << ": max ulp c " << double(e.c) << " (n2 = " << e.c_at << "), f " << double(e.f)
                  << " (n2 = " << e.f_at << ")");
     CHECK(e.c < 3.0L);

@@ -8,7 +8,6 @@
 #include <cstddef>
 #include <cstring>
 #include <limits>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -16,6 +15,7 @@
 
 using eigrot_test::same_bits;
 using eigrot_test::ulp_error;
+using eigrot_test::uniform_values;
 using eigrot_test::wide_long_double;
 
 namespace {
@@ -47,15 +47,6 @@ void measure(const std::vector<T>& xs, Errors<T>& err) {
       if (!same_bits(s1, s[j]) || !same_bits(c1, c[j])) ++err.mismatches;
     }
   }
-}
-
-template <class T>
-std::vector<T> uniform_values(unsigned seed, std::size_t n, double lo, double hi) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> d(lo, hi);
-  std::vector<T> v(n);
-  for (auto& x : v) x = static_cast<T>(d(rng));
-  return v;
 }
 
 /// Special values: zeros, tiny and subnormal, the doubles nearest to k pi/2
