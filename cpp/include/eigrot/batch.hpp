@@ -29,11 +29,13 @@
 // functions in the same order, mostly through shared inline functions
 // (quat_to_matrix_entries, shepperd, xyz_entries, ...), with no
 // reassociation and no FMA contraction, so results are bit for bit those of
-// the single-rotation functions. The trigonometric conversions (axis-angle
-// and rotation vectors here, Euler angles and omega-phi-kappa in euler.hpp)
-// compute a block's sines and cosines in one vectorised pass of
-// eigrot/sincos.hpp (and the extractions their arctangents with
-// eigrot/atan2.hpp). quat_multiply, quat_conjugate, quat_norm and
+// the single-rotation functions. The trigonometric conversions compute a
+// block's sines and cosines in one vectorised pass: of eigrot/half_angle.hpp
+// (the half angles from theta^2, no argument reduction) for axis-angle and
+// rotation vectors here, of eigrot/sincos.hpp for Euler angles and
+// omega-phi-kappa in euler.hpp and for what half_angle does not cover; the
+// extractions their arctangents with eigrot/atan2.hpp. quat_multiply,
+// quat_conjugate, quat_norm and
 // quat_normalize stay element by element: Eigen's per-element SIMD code is
 // faster there than transposing the blocks.
 //
