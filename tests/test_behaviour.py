@@ -583,3 +583,70 @@ def test_interpreter_exits_cleanly_after_broadcasting():
                           timeout=60)
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert proc.stdout.strip() == "ok"
+
+
+# ---------------------------------------------------------------------------
+# boolean keywords
+# ---------------------------------------------------------------------------
+
+_R = ref.random_rotations(np.random.default_rng(5), 2)
+#: one valid call per public function that has boolean keywords
+FLAG_CALLS = {
+    "axis_angle_to_matrix": lambda **kw: eigrot.axis_angle_to_matrix([0, 0, 1], 0.5, **kw),
+    "axis_angle_to_quat": lambda **kw: eigrot.axis_angle_to_quat([0, 0, 1], 0.5, **kw),
+    "elementary_matrix": lambda **kw: eigrot.elementary_matrix("y", 0.5, **kw),
+    "euler_to_matrix": lambda **kw: eigrot.euler_to_matrix([0.1, 0.2, 0.3], "ZYX", **kw),
+    "euler_to_quat": lambda **kw: eigrot.euler_to_quat([0.1, 0.2, 0.3], "ZYX", **kw),
+    "is_gimbal_lock": lambda **kw: eigrot.is_gimbal_lock(_R, "ZYX", **kw),
+    "matrix_to_axis_angle": lambda **kw: eigrot.matrix_to_axis_angle(_R, **kw),
+    "matrix_to_euler": lambda **kw: eigrot.matrix_to_euler(_R, "ZYX", **kw),
+    "matrix_to_opk": lambda **kw: eigrot.matrix_to_opk(_R, **kw),
+    "matrix_to_quat": lambda **kw: eigrot.matrix_to_quat(_R, **kw),
+    "matrix_to_rotvec": lambda **kw: eigrot.matrix_to_rotvec(_R, **kw),
+    "opk_to_matrix": lambda **kw: eigrot.opk_to_matrix([0.1, 0.2, 0.3], **kw),
+    "opk_to_quat": lambda **kw: eigrot.opk_to_quat([0.1, 0.2, 0.3], **kw),
+    "quat_to_axis_angle": lambda **kw: eigrot.quat_to_axis_angle([1, 2, 3, 4], **kw),
+    "quat_to_euler": lambda **kw: eigrot.quat_to_euler([1, 2, 3, 4], "ZYX", **kw),
+    "quat_to_opk": lambda **kw: eigrot.quat_to_opk([1, 2, 3, 4], **kw),
+    "quat_to_rotvec": lambda **kw: eigrot.quat_to_rotvec([1, 2, 3, 4], **kw),
+    "rotvec_to_matrix": lambda **kw: eigrot.rotvec_to_matrix([0.1, 0.2, 0.3], **kw),
+    "rotvec_to_quat": lambda **kw: eigrot.rotvec_to_quat([0.1, 0.2, 0.3], **kw),
+}
+
+
+def _flags_of(name):
+    import inspect
+
+    params = inspect.signature(getattr(eigrot, name)).parameters.values()
+    return [p.name for p in params if isinstance(p.default, bool)]
+
+
+def test_every_function_with_a_boolean_keyword_is_covered():
+    import inspect
+
+    funcs = [n for n in eigrot.__all__ if inspect.isfunction(getattr(eigrot, n))]
+    have = {n for n in funcs if _flags_of(n)}
+    assert have == set(FLAG_CALLS)
+
+
+@pytest.mark.parametrize("name", sorted(FLAG_CALLS))
+@pytest.mark.parametrize("bad", [None, 2, -1, 1.0, "no", "", [True], np.int64(1), 2**80],
+                         ids=repr)
+def test_boolean_keywords_take_only_bools(name, bad):
+    # None would read as False (check=None must not switch the rotation test
+    # off), "no" as True; 0 and 1 are accepted (..._take_numpy_bools_and_0_1)
+    for flag in _flags_of(name):
+        msg = f"{name}: argument '{flag}' must be True or False, got {bad!r}"
+        with pytest.raises(TypeError, match=re.escape(msg)):
+            FLAG_CALLS[name](**{flag: bad})
+
+
+@pytest.mark.parametrize("name", sorted(FLAG_CALLS))
+def test_boolean_keywords_take_numpy_bools_and_0_1(name):
+    for flag in _flags_of(name):
+        for value in (True, False):
+            want = FLAG_CALLS[name](**{flag: value})
+            for same in (np.bool_(value), int(value)):
+                got = FLAG_CALLS[name](**{flag: same})
+                for g, w in zip(*(r if isinstance(r, tuple) else (r,) for r in (got, want))):
+                    np.testing.assert_array_equal(g, w)

@@ -27,7 +27,8 @@ py::object axis_angle_to_quat(py::handle axis, py::handle angle, py::handle out)
   });
 }
 
-py::tuple matrix_to_axis_angle(py::handle M, bool check) {
+py::tuple matrix_to_axis_angle(py::handle M, py::handle check_arg) {
+  const bool check = flag_arg(check_arg, "matrix_to_axis_angle", "check");
   Batch<1> b("matrix_to_axis_angle", {{{M, "M", {3, 3}}}});
   return b.run2({3}, {}, kNotRotation,
                 [check](auto* o1, auto* o2, const auto& in, const auto&, index_t n) {
@@ -58,7 +59,8 @@ py::object rotvec_to_quat(py::handle r, py::handle out) {
   });
 }
 
-py::object matrix_to_rotvec(py::handle M, bool check, py::handle out) {
+py::object matrix_to_rotvec(py::handle M, py::handle check_arg, py::handle out) {
+  const bool check = flag_arg(check_arg, "matrix_to_rotvec", "check");
   Batch<1> b("matrix_to_rotvec", {{{M, "M", {3, 3}}}});
   return b.run(out, {3}, kNotRotation, [check](auto* o, const auto& in, const auto&, index_t n) {
     return kb::matrix_to_rotvec(in[0], o, n, check);

@@ -44,7 +44,9 @@ py::tuple with_gimbal(const Batch<K>& b, py::object angles, const BatchStatus& g
                         g.count ? index_str(g.first, b.batch_shape()) : std::string());
 }
 
-py::object euler_to_matrix(py::handle angles, py::handle seq, bool passive, py::handle out) {
+py::object euler_to_matrix(py::handle angles, py::handle seq, py::handle passive_arg,
+                           py::handle out) {
+  const bool passive = flag_arg(passive_arg, "euler_to_matrix", "passive");
   const EulerSequence q = parse_seq("euler_to_matrix", seq);
   Batch<1> b("euler_to_matrix", {{{angles, "angles", {3}}}});
   return b.run(out, {3, 3}, "", [q, passive](auto* o, const auto& in, const auto&, index_t n) {
@@ -53,7 +55,9 @@ py::object euler_to_matrix(py::handle angles, py::handle seq, bool passive, py::
   });
 }
 
-py::object euler_to_quat(py::handle angles, py::handle seq, bool passive, py::handle out) {
+py::object euler_to_quat(py::handle angles, py::handle seq, py::handle passive_arg,
+                         py::handle out) {
+  const bool passive = flag_arg(passive_arg, "euler_to_quat", "passive");
   const EulerSequence q = parse_seq("euler_to_quat", seq);
   Batch<1> b("euler_to_quat", {{{angles, "angles", {3}}}});
   return b.run(out, {4}, "", [q, passive](auto* o, const auto& in, const auto&, index_t n) {
@@ -62,8 +66,10 @@ py::object euler_to_quat(py::handle angles, py::handle seq, bool passive, py::ha
   });
 }
 
-py::tuple matrix_to_euler(py::handle M, py::handle seq, bool passive, bool check, double atol,
-                          py::handle out) {
+py::tuple matrix_to_euler(py::handle M, py::handle seq, py::handle passive_arg,
+                          py::handle check_arg, double atol, py::handle out) {
+  const bool passive = flag_arg(passive_arg, "matrix_to_euler", "passive");
+  const bool check = flag_arg(check_arg, "matrix_to_euler", "check");
   const EulerSequence q = parse_seq("matrix_to_euler", seq);
   Batch<1> b("matrix_to_euler", {{{M, "M", {3, 3}}}});
   BatchStatus g;
@@ -77,8 +83,9 @@ py::tuple matrix_to_euler(py::handle M, py::handle seq, bool passive, bool check
   return with_gimbal(b, std::move(r), g);
 }
 
-py::tuple quat_to_euler(py::handle qa, py::handle seq, bool passive, double atol,
+py::tuple quat_to_euler(py::handle qa, py::handle seq, py::handle passive_arg, double atol,
                         py::handle out) {
+  const bool passive = flag_arg(passive_arg, "quat_to_euler", "passive");
   const EulerSequence q = parse_seq("quat_to_euler", seq);
   Batch<1> b("quat_to_euler", {{{qa, "q", {4}}}});
   BatchStatus g;
@@ -91,8 +98,9 @@ py::tuple quat_to_euler(py::handle qa, py::handle seq, bool passive, double atol
   return with_gimbal(b, std::move(r), g);
 }
 
-py::object is_gimbal_lock(py::handle M, py::handle seq, bool passive, double atol,
+py::object is_gimbal_lock(py::handle M, py::handle seq, py::handle passive_arg, double atol,
                           py::handle out) {
+  const bool passive = flag_arg(passive_arg, "is_gimbal_lock", "passive");
   const EulerSequence q = parse_seq("is_gimbal_lock", seq);
   if (!(atol >= 0.0))
     throw py::value_error("is_gimbal_lock: argument 'atol' must be >= 0, got " +
@@ -120,7 +128,8 @@ py::object opk_to_quat(py::handle opk, py::handle out) {
   });
 }
 
-py::tuple matrix_to_opk(py::handle M, bool check, double atol, py::handle out) {
+py::tuple matrix_to_opk(py::handle M, py::handle check_arg, double atol, py::handle out) {
+  const bool check = flag_arg(check_arg, "matrix_to_opk", "check");
   Batch<1> b("matrix_to_opk", {{{M, "M", {3, 3}}}});
   BatchStatus g;
   py::object r = b.run(out, {3}, kNotRotation,

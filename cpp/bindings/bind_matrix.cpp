@@ -24,7 +24,9 @@ eigrot::Axis parse_axis(const char* fn, py::handle axis) {
                         std::string(py::repr(axis)));
 }
 
-py::object elementary_matrix(py::handle axis, py::handle angle, bool passive, py::handle out) {
+py::object elementary_matrix(py::handle axis, py::handle angle, py::handle passive_arg,
+                             py::handle out) {
+  const bool passive = flag_arg(passive_arg, "elementary_matrix", "passive");
   const eigrot::Axis a = parse_axis("elementary_matrix", axis);
   Batch<1> b("elementary_matrix", {{{angle, "angle", {}}}});
   return b.run(out, {3, 3}, "", [a, passive](auto* o, const auto& in, const auto&, index_t n) {

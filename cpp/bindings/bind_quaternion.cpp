@@ -73,7 +73,8 @@ py::object quat_to_matrix(py::handle q, py::handle out) {
   });
 }
 
-py::object matrix_to_quat(py::handle M, bool check, py::handle out) {
+py::object matrix_to_quat(py::handle M, py::handle check_arg, py::handle out) {
+  const bool check = flag_arg(check_arg, "matrix_to_quat", "check");
   Batch<1> b("matrix_to_quat", {{{M, "M", {3, 3}}}});
   return b.run(out, {4}, kNotRotation,
                [check](auto* o, const auto& in, const auto&, index_t n) {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 #include <string>
 
@@ -54,6 +55,22 @@ std::string type_name(py::handle obj) {
   return py::str(py::type::handle_of(obj).attr("__name__"));
 }
 }  // namespace
+
+bool flag_arg(py::handle value, const char* fn, const char* arg) {
+  if (value.ptr() == Py_True) return true;
+  if (value.ptr() == Py_False) return false;
+  // numpy's bool scalar (named numpy.bool in numpy 2, numpy.bool_ before)
+  const char* type = Py_TYPE(value.ptr())->tp_name;
+  if (std::strcmp(type, "numpy.bool") == 0 || std::strcmp(type, "numpy.bool_") == 0)
+    return PyObject_IsTrue(value.ptr()) == 1;
+  if (PyLong_CheckExact(value.ptr())) {  // 0 and 1 are unambiguous too
+    const long v = PyLong_AsLong(value.ptr());
+    if (v == 0 || v == 1) return v == 1;
+    PyErr_Clear();  // (an int too large for long)
+  }
+  throw py::type_error(std::string(fn) + ": argument '" + arg + "' must be True or False, got " +
+                       std::string(py::repr(value)));
+}
 
 py::array to_array(py::handle obj, const char* fn, const char* arg, Precision& prec) {
   py::array a = null_array();

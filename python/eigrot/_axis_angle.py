@@ -13,6 +13,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from . import _core
+from ._util import flag as _flag
 from ._util import radians_in as _deg
 
 if TYPE_CHECKING:
@@ -64,6 +65,8 @@ def axis_angle_to_matrix(axis: ArrayLike, angle: ArrayLike, *, degrees: bool = F
            [ 1.,  0.,  0.],
            [ 0.,  0.,  1.]])
     """
+    if degrees is not False:
+        _flag("axis_angle_to_matrix", "degrees", degrees)
     return _core.axis_angle_to_matrix(axis, _deg(angle, degrees), out)
 
 
@@ -79,6 +82,8 @@ def axis_angle_to_quat(axis: ArrayLike, angle: ArrayLike, *, degrees: bool = Fal
     >>> eigrot.axis_angle_to_quat([1.0, 0, 0], np.pi)
     array([6.123234e-17, 1.000000e+00, 0.000000e+00, 0.000000e+00])
     """
+    if degrees is not False:
+        _flag("axis_angle_to_quat", "degrees", degrees)
     return _core.axis_angle_to_quat(axis, _deg(angle, degrees), out)
 
 
@@ -112,6 +117,8 @@ def matrix_to_axis_angle(M: ArrayLike, *, degrees: bool = False, check: bool = T
     >>> axis, float(angle) == np.pi
     (array([0., 1., 0.]), True)
     """
+    if degrees is not False:
+        _flag("matrix_to_axis_angle", "degrees", degrees)
     axis, angle = _core.matrix_to_axis_angle(M, check)
     if degrees:
         import numpy as np
@@ -133,6 +140,8 @@ def quat_to_axis_angle(q: ArrayLike, *, degrees: bool = False
     >>> axis, round(float(angle), 12)
     (array([0., 0., 1.]), 3.14159265359)
     """
+    if degrees is not False:
+        _flag("quat_to_axis_angle", "degrees", degrees)
     axis, angle = _core.quat_to_axis_angle(q)
     if degrees:
         import numpy as np
@@ -153,6 +162,8 @@ def rotvec_to_matrix(rotvec: ArrayLike, *, degrees: bool = False,
            [ 0.,  0., -1.],
            [ 0.,  1.,  0.]])
     """
+    if degrees is not False:
+        _flag("rotvec_to_matrix", "degrees", degrees)
     return _core.rotvec_to_matrix(_deg(rotvec, degrees), out)
 
 
@@ -166,6 +177,8 @@ def rotvec_to_quat(rotvec: ArrayLike, *, degrees: bool = False,
     >>> eigrot.rotvec_to_quat([0.0, 0.0, 0.0])
     array([1., 0., 0., 0.])
     """
+    if degrees is not False:
+        _flag("rotvec_to_quat", "degrees", degrees)
     return _core.rotvec_to_quat(_deg(rotvec, degrees), out)
 
 
@@ -179,6 +192,8 @@ def matrix_to_rotvec(M: ArrayLike, *, degrees: bool = False, check: bool = True,
     >>> eigrot.matrix_to_rotvec(np.eye(3))
     array([0., 0., 0.])
     """
+    if degrees is not False:
+        _flag("matrix_to_rotvec", "degrees", degrees)
     r = _core.matrix_to_rotvec(M, check, out)
     if degrees:
         import numpy as np
@@ -197,6 +212,8 @@ def quat_to_rotvec(q: ArrayLike, *, degrees: bool = False,
     >>> eigrot.quat_to_rotvec([np.cos(0.5), 0.0, np.sin(0.5), 0.0])
     array([0., 1., 0.])
     """
+    if degrees is not False:
+        _flag("quat_to_rotvec", "degrees", degrees)
     r = _core.quat_to_rotvec(q, out)
     if degrees:
         import numpy as np

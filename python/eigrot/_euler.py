@@ -38,6 +38,7 @@ from numpy.typing import ArrayLike
 
 from . import _core
 from ._errors import GimbalLockError, GimbalLockWarning
+from ._util import flag as _flag
 from ._util import radians_in
 
 __all__ = [
@@ -156,6 +157,8 @@ def euler_to_matrix(
     >>> eigrot.euler_to_matrix(np.zeros((5, 2, 3)), "ZYX").shape
     (5, 2, 3, 3)
     """
+    if degrees is not False:
+        _flag("euler_to_matrix", "degrees", degrees)
     return _core.euler_to_matrix(radians_in(angles, degrees), seq, passive, out)
 
 
@@ -223,6 +226,8 @@ def matrix_to_euler(
     >>> np.round(eigrot.matrix_to_euler(M, "ZYX", degrees=True, gimbal="ignore"), 10) + 0.0
     array([30., 90.,  0.])
     """
+    if degrees is not False:
+        _flag("matrix_to_euler", "degrees", degrees)
     _check_gimbal("matrix_to_euler", gimbal)
     res = _core.matrix_to_euler(M, seq, passive, check, GIMBAL_ATOL, out)
     if res[1] or degrees:
@@ -269,6 +274,8 @@ def euler_to_quat(
     >>> np.round(eigrot.euler_to_quat([0, 0, 180], "xyz", degrees=True), 12) + 0.0
     array([0., 0., 0., 1.])
     """
+    if degrees is not False:
+        _flag("euler_to_quat", "degrees", degrees)
     return _core.euler_to_quat(radians_in(angles, degrees), seq, passive, out)
 
 
@@ -318,6 +325,8 @@ def quat_to_euler(
     >>> np.round(eigrot.quat_to_euler(q, "XYZ", degrees=True), 10)
     array([ 30., -40.,  50.])
     """
+    if degrees is not False:
+        _flag("quat_to_euler", "degrees", degrees)
     _check_gimbal("quat_to_euler", gimbal)
     res = _core.quat_to_euler(q, seq, passive, GIMBAL_ATOL, out)
     if res[1] or degrees:
@@ -357,6 +366,8 @@ def opk_to_matrix(
     >>> round(float(M[2, 0]), 12)   # m31 = sin(phi)
     0.5
     """
+    if degrees is not False:
+        _flag("opk_to_matrix", "degrees", degrees)
     return _core.opk_to_matrix(radians_in(opk, degrees), out)
 
 
@@ -404,6 +415,8 @@ def matrix_to_opk(
     >>> np.round(eigrot.matrix_to_opk(M, degrees=True), 10)
     array([ 120.,  -10., -150.])
     """
+    if degrees is not False:
+        _flag("matrix_to_opk", "degrees", degrees)
     _check_gimbal("matrix_to_opk", gimbal)
     res = _core.matrix_to_opk(M, check, GIMBAL_ATOL, out)
     if res[1] or degrees:
@@ -436,6 +449,8 @@ def opk_to_quat(
     >>> np.round(eigrot.opk_to_quat([0, 0, 60], degrees=True), 7)   # M_z(60) = R_z(-60)
     array([ 0.8660254,  0.       ,  0.       , -0.5      ])
     """
+    if degrees is not False:
+        _flag("opk_to_quat", "degrees", degrees)
     return _core.opk_to_quat(radians_in(opk, degrees), out)
 
 
@@ -471,6 +486,8 @@ def quat_to_opk(
     >>> np.round(eigrot.quat_to_opk(q, degrees=True), 10)
     array([ 5., 10., 15.])
     """
+    if degrees is not False:
+        _flag("quat_to_opk", "degrees", degrees)
     _check_gimbal("quat_to_opk", gimbal)
     res = _core.quat_to_opk(q, GIMBAL_ATOL, out)
     if res[1] or degrees:

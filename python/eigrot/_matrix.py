@@ -10,6 +10,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from . import _core
+from ._util import flag as _flag
 from ._util import radians_in
 
 if TYPE_CHECKING:
@@ -63,6 +64,8 @@ def elementary_matrix(axis: str, angle: ArrayLike, *, passive: bool = False,
            [ 0.,  0.,  1.],
            [ 0., -1.,  0.]])
     """
+    if degrees is not False:
+        _flag("elementary_matrix", "degrees", degrees)
     return _core.elementary_matrix(axis, radians_in(angle, degrees), passive, out)
 
 

@@ -7,7 +7,24 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
 
-__all__ = ["radians_in"]
+__all__ = ["flag", "radians_in"]
+
+
+def flag(fn: str, name: str, value: object) -> None:
+    """Accept a boolean keyword's value: True, False, a numpy bool, 0 or 1.
+
+    Anything else is a ``TypeError`` naming the function and the argument:
+    ``degrees=None`` would otherwise read as False, and ``"no"`` as True. (The
+    flags the extension takes, ``check`` and ``passive``, are checked there
+    the same way.)
+    """
+    if value is True or value is False:
+        return
+    import numpy as np
+
+    if isinstance(value, np.bool_) or (type(value) is int and value in (0, 1)):
+        return
+    raise TypeError(f"{fn}: argument '{name}' must be True or False, got {value!r}")
 
 
 def radians_in(angle: ArrayLike, degrees: bool) -> ArrayLike:
