@@ -50,6 +50,10 @@ template <class T> KERNEL void k_me(const T* m, T* o, index_t n, bool check) {
   BatchStatus g;
   batch::matrix_to_euler(m, o, n, kZYX, false, check, T(1e-6), g);
 }
+template <class T> KERNEL void k_qe(const T* q, T* o, index_t n) {
+  BatchStatus g;
+  batch::quat_to_euler(q, o, n, kZYX, false, T(1e-6), g);
+}
 template <class T> KERNEL void k_qm(const T* q, T* o, index_t n) { batch::quat_to_matrix(q, o, n); }
 template <class T> KERNEL void k_qi(const T* q, T* o, index_t n) { batch::quat_inverse(q, o, n); }
 template <class T> KERNEL void k_qv(const T* q, T* o, index_t n) { batch::quat_to_rotvec(q, o, n); }
@@ -106,6 +110,7 @@ void run(index_t n, const char* only) {
   rep("mr", [&] { k_mr(m.data(), o, n); });
   rep("me", [&] { k_me(m.data(), o, n, true); });
   rep("menc", [&] { k_me(m.data(), o, n, false); });
+  rep("qe", [&] { k_qe(q.data(), o, n); });
   rep("qm", [&] { k_qm(q.data(), o, n); });
   rep("qi", [&] { k_qi(q.data(), o, n); });
   rep("qv", [&] { k_qv(q.data(), o, n); });

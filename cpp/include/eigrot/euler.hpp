@@ -941,8 +941,11 @@ BatchStatus matrix_to_euler(const T* m, T* out, index_t n, EulerSequence seq, bo
 }
 
 /// Zero quaternions get NaN and are counted in the returned status. Each
-/// block's quaternions (rescaled, load_quat_scaled) become matrices by
-/// eigrot::quat_to_matrix, then go through euler_detail::extract_block.
+/// block's matrices are computed in one vectorised pass of
+/// quat_to_matrix_entries (the arithmetic of eigrot::quat_to_matrix); the
+/// quaternions that need rescaling (|q|^2 outside [sq_low, sq_high]: 1e300,
+/// 1e-300, zero, inf, NaN) are redone from load_quat_scaled. Then
+/// euler_detail::extract_block, on the entries relabelled by the plan.
 template <class T>
 BatchStatus quat_to_euler(const T* q, T* out, index_t n, EulerSequence seq, bool passive, T atol,
                           BatchStatus& gimbal) noexcept {
@@ -951,17 +954,39 @@ BatchStatus quat_to_euler(const T* q, T* out, index_t n, EulerSequence seq, bool
   const eigrot::detail::EulerPlan pl = eigrot::detail::euler_plan(seq, passive);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
-    T mats[9 * B];
-    bool nonzero[B];
+    T qw[B], qx[B], qy[B], qz[B];
     for (index_t j = 0; j < cnt; ++j) {
-      // 1e300 and 1e-300 quaternions are rescaled (the rotation is unchanged)
-      const Quat<T> a = detail::load_quat_scaled(q + 4 * (i0 + j));
-      nonzero[j] = quat_squared_norm(a) != T(0);
-      store_mat(nonzero[j] ? eigrot::quat_to_matrix(a) : Mat3<T>::Identity().eval(), mats + 9 * j);
+      const T* p = q + 4 * (i0 + j);
+      qw[j] = p[0], qx[j] = p[1], qy[j] = p[2], qz[j] = p[3];
     }
+    if (cnt < B) {  // the last block: pad it
+      for (index_t j = cnt; j < B; ++j) qw[j] = T(1), qx[j] = qy[j] = qz[j] = T(0);
+    }
+    T e[9][B], slow[B];
+    for (index_t j = 0; j < B; ++j) {
+      T ej[9];
+      const T n2 = eigrot::detail::quat_to_matrix_entries(qw[j], qx[j], qy[j], qz[j], ej);
+      slow[j] = ((n2 >= detail::sq_low<T>) & (n2 <= detail::sq_high<T>)) ? T(0) : T(1);
+      for (int k = 0; k < 9; ++k) e[k][j] = ej[k];
+    }
+    bool nonzero[B];
+    for (index_t j = 0; j < B; ++j) nonzero[j] = true;
+    if (eigrot::detail::any_flag(slow)) {
+      for (index_t j = 0; j < cnt; ++j) {
+        if (slow[j] == T(0)) continue;
+        // 1e300 and 1e-300 quaternions are rescaled (the rotation is unchanged)
+        const Quat<T> a = detail::load_quat_scaled(q + 4 * (i0 + j));
+        nonzero[j] = quat_squared_norm(a) != T(0);
+        const Mat3<T> mj = nonzero[j] ? eigrot::quat_to_matrix(a) : Mat3<T>::Identity().eval();
+        for (int k = 0; k < 9; ++k) e[k][j] = mj(k / 3, k % 3);
+      }
+    }
+    T mats[9 * B];  // row-major, for extract_block's element-by-element paths
+    for (index_t j = 0; j < cnt; ++j)
+      for (int k = 0; k < 9; ++k) mats[9 * j + k] = e[k][j];
     T a[9][B];
-    bool ignored[B];
-    euler_detail::load_block(mats, cnt, false, pl, a, ignored);
+    for (int k = 0; k < 9; ++k)
+      for (index_t j = 0; j < B; ++j) a[k][j] = e[pl.idx[k]][j];
     T ang[3][B], dist[B];
     euler_detail::extract_block<true>(pl, seq, passive, a, mats, cnt, nonzero, ang, dist);
     euler_detail::store_block(ang, dist, nonzero, i0, cnt, atol, out, st, gimbal);
