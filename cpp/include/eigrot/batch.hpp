@@ -673,6 +673,18 @@ BatchStatus quat_to_matrix_each(const T* q, T* out, index_t n) noexcept {
 }
 
 /// Blocked (see the file comment); per element exactly eigrot::quat_to_matrix.
+/// The cnt <= kBlock dense quaternions at q as four arrays, the rest of the
+/// block padded with the identity.
+template <class T>
+inline void load_quat_block(const T* q, index_t cnt, T (&w)[kBlock], T (&x)[kBlock],
+                            T (&y)[kBlock], T (&z)[kBlock]) noexcept {
+  for (index_t j = 0; j < cnt; ++j) {
+    const T* a = q + 4 * j;
+    w[j] = a[0], x[j] = a[1], y[j] = a[2], z[j] = a[3];
+  }
+  for (index_t j = cnt; j < kBlock; ++j) w[j] = T(1), x[j] = y[j] = z[j] = T(0);
+}
+
 /// Elements whose |q|^2 is zero, NaN or outside [sq_low, sq_high] (they need
 /// the rescaling of load_quat_scaled, or are reported) are redone by
 /// quat_to_matrix_each in the fix-up pass.
@@ -684,13 +696,7 @@ BatchStatus quat_to_matrix_blocked(const T* q, T* out, index_t n) noexcept {
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T qw[B], qx[B], qy[B], qz[B];
-    for (index_t j = 0; j < cnt; ++j) {
-      const T* a = q + 4 * (i0 + j);
-      qw[j] = a[0], qx[j] = a[1], qy[j] = a[2], qz[j] = a[3];
-    }
-    if (cnt < B) {  // the last block: pad it
-      for (index_t j = cnt; j < B; ++j) qw[j] = T(1), qx[j] = qy[j] = qz[j] = T(0);
-    }
+    load_quat_block(q + 4 * i0, cnt, qw, qx, qy, qz);
     T o[9][B], slow[B];
     for (index_t j = 0; j < B; ++j) {
       T e[9];  // the arithmetic of eigrot::quat_to_matrix

@@ -955,13 +955,7 @@ BatchStatus quat_to_euler(const T* q, T* out, index_t n, EulerSequence seq, bool
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T qw[B], qx[B], qy[B], qz[B];
-    for (index_t j = 0; j < cnt; ++j) {
-      const T* p = q + 4 * (i0 + j);
-      qw[j] = p[0], qx[j] = p[1], qy[j] = p[2], qz[j] = p[3];
-    }
-    if (cnt < B) {  // the last block: pad it
-      for (index_t j = cnt; j < B; ++j) qw[j] = T(1), qx[j] = qy[j] = qz[j] = T(0);
-    }
+    detail::load_quat_block(q + 4 * i0, cnt, qw, qx, qy, qz);
     T e[9][B], slow[B];
     for (index_t j = 0; j < B; ++j) {
       T ej[9];
