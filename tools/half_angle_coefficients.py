@@ -9,10 +9,11 @@ division,
 with x0 = (pi/2)^2 (cos(sqrt(x0 - d)) vanishes at d = 0; H_m and G_m are the
 Taylor coefficients at d = 0 of cos(sqrt(x0 - d)) / d and of
 sin(sqrt(x0 - d)) / (2 sqrt(x0 - d)), all positive). This script
-prints the constants (double, and float for the float version, which has
-lower degrees) and evaluates the header's arithmetic (same operations, same
-order, in the same precision; numpy does not fuse them) against mpmath on
-random and special n2. Development tool, not run by CI (it needs `pip install mpmath`);
+prints the constants (double; the float version, of lower degree, takes the
+first double coefficients rounded to float, which the script checks) and
+evaluates the header's arithmetic (same operations, same order, in the same
+precision; numpy does not fuse them) against mpmath on random and special n2.
+Development tool, not run by CI (it needs `pip install mpmath`);
 tests/cpp/test_half_angle.cpp checks the header itself against long double.
 """
 
@@ -111,9 +112,24 @@ def report(dt):
     print(f"max relative error: c {ec / eps:.3f} eps, f {ef / eps:.3f} eps (eps = {eps:.3g})")
 
 
+def float_from_double():
+    """Whether the float constants equal the double ones rounded to float.
+
+    The header derives them that way (Constants<float>); this checks that no
+    double rounding makes them differ from the exact values rounded to float.
+    """
+    d, f = constants(np.float64), constants(np.float32)
+    same = all(np.float32(d[k][i]) == f[k][i] for k in ("kC", "kH", "kF", "kG")
+               for i in range(len(f[k])))
+    hi = np.float32(d["kX0Hi"])
+    lo = np.float32((d["kX0Hi"] - np.float64(hi)) + d["kX0Lo"])
+    return same and hi == f["kX0Hi"] and lo == f["kX0Lo"]
+
+
 def main():
     report(np.float64)
     report(np.float32)
+    print("float constants = the double ones rounded to float:", float_from_double())
 
 
 if __name__ == "__main__":

@@ -204,14 +204,14 @@ class Batch {
 // ------------------------------------------------------------------------
 // Helpers shared by all bindings (defined in module.cpp).
 
-/// np.asarray(obj) with a clear error for ragged input; TypeError for
-/// complex, object, string and other non-real dtypes.
 /// The value of a boolean keyword (check, passive): True, False, a numpy
-/// bool, 0 or 1; anything else is a TypeError naming the function and the argument
-/// (pybind11's bool would take None as False: check=None must not switch the
-/// rotation test off).
+/// bool, 0 or 1; anything else is a TypeError naming the function and the
+/// argument (pybind11's bool would take None as False: check=None must not
+/// switch the rotation test off).
 bool flag_arg(py::handle value, const char* fn, const char* arg);
 
+/// np.asarray(obj) with a clear error for ragged input; TypeError for
+/// complex, object, string and other non-real dtypes.
 py::array to_array(py::handle obj, const char* fn, const char* arg, Precision& prec);
 /// Copy/convert to a C-contiguous, aligned, native-endian array of dtype `dt`
 /// (no copy when it already is one).

@@ -672,7 +672,6 @@ BatchStatus quat_to_matrix_each(const T* q, T* out, index_t n) noexcept {
   });
 }
 
-/// Blocked (see the file comment); per element exactly eigrot::quat_to_matrix.
 /// The cnt <= kBlock dense quaternions at q as four arrays, the rest of the
 /// block padded with the identity.
 template <class T>
@@ -685,6 +684,7 @@ inline void load_quat_block(const T* q, index_t cnt, T (&w)[kBlock], T (&x)[kBlo
   for (index_t j = cnt; j < kBlock; ++j) w[j] = T(1), x[j] = y[j] = z[j] = T(0);
 }
 
+/// Blocked (see the file comment); per element exactly eigrot::quat_to_matrix.
 /// Elements whose |q|^2 is zero, NaN or outside [sq_low, sq_high] (they need
 /// the rescaling of load_quat_scaled, or are reported) are redone by
 /// quat_to_matrix_each in the fix-up pass.
@@ -773,9 +773,10 @@ BatchStatus matrix_to_quat(const T* m, T* out, index_t n, bool check = true) noe
 // Axis-angle and rotation vectors
 
 namespace detail {
-/// axis_angle_blocked's elements that half_angle_of leaves to sincos
-/// (slow[j] != 0): c[j], s[j] = cos, sin(t[j] / 2). Few of them: one by one;
-/// more than a quarter of the block: a block sincos, taken where slow.
+/// The elements that the half-angle polynomials leave to sincos (slow[j] !=
+/// 0; the angles of axis_angle_blocked, the norms of rotvec_blocked):
+/// c[j], s[j] = cos, sin(t[j] / 2), the others untouched. Few of them: one by
+/// one; more than a quarter of the block: a block sincos, taken where slow.
 template <class T, std::size_t B>
 EIGROT_COLD void half_angle_redo(const T (&t)[B], const T (&slow)[B], index_t cnt, T (&c)[B],
                                  T (&s)[B]) noexcept {
@@ -860,46 +861,20 @@ inline BatchStatus axis_angle_blocked(const T* axis, index_t axis_step, const T*
 }
 
 /// rotvec_blocked's elements outside half_angle's range (slow[j] != 0):
-/// q[.][j] = detail::rotvec_quat's sqrt + sincos path. Few of them: one by
-/// one; more than a quarter of the block: the path vectorised over the whole
-/// block (safe_norm's common case, block sincos), taken where slow.
+/// q[.][j] = detail::rotvec_quat's sqrt + sincos path (safe_norm, then
+/// half_angle_redo's sincos of theta / 2).
 template <class T, std::size_t B>
 EIGROT_COLD void rotvec_redo(const T (&v)[3][B], const T (&slow)[B], index_t cnt,
                              T (&q)[4][B]) noexcept {
-  index_t many = 0;
-  for (index_t j = 0; j < cnt; ++j) many += slow[j] != T(0);
-  if (4 * many <= static_cast<index_t>(B)) {
-    for (index_t j = 0; j < cnt; ++j) {
-      if (slow[j] == T(0)) continue;
-      const Vec3<T> rj(v[0][j], v[1][j], v[2][j]);
-      const T theta = eigrot::detail::safe_norm(rj);
-      T s, c;
-      eigrot::detail::sincos(T(0.5) * theta, s, c);
-      const Quat<T> qj = eigrot::detail::rotvec_quat_cs(rj, theta, c, s);
-      q[0][j] = qj.w(), q[1][j] = qj.x(), q[2][j] = qj.y(), q[3][j] = qj.z();
-    }
-    return;
-  }
-  T theta[B], h[B], s[B], c[B], odd[B];
-  for (std::size_t j = 0; j < B; ++j) {
-    const T n2 = eigrot::detail::squared_norm3(v[0][j], v[1][j], v[2][j]);
-    odd[j] = ((n2 >= eigrot::detail::safe_norm_lo<T>) & (n2 <= eigrot::detail::safe_norm_hi<T>))
-                 ? T(0)
-                 : T(1);
-    theta[j] = std::sqrt(n2);
-  }
+  T theta[B] = {}, c[B] = {}, s[B] = {};
   for (index_t j = 0; j < cnt; ++j)
-    if (odd[j] != T(0)) theta[j] = eigrot::detail::safe_norm(Vec3<T>(v[0][j], v[1][j], v[2][j]));
-  for (std::size_t j = 0; j < B; ++j) h[j] = T(0.5) * theta[j];
-  eigrot::detail::sincos(h, s, c);
-  for (std::size_t j = 0; j < B; ++j) {
-    const T fj = theta[j] > T(0) ? s[j] / theta[j] : T(0.5);
-    const bool use = slow[j] != T(0);
-    q[0][j] = use ? c[j] : q[0][j];
-    for (int k = 0; k < 3; ++k) {
-      const T x = fj * v[k][j];
-      q[1 + k][j] = use ? x : q[1 + k][j];
-    }
+    if (slow[j] != T(0)) theta[j] = eigrot::detail::safe_norm(Vec3<T>(v[0][j], v[1][j], v[2][j]));
+  half_angle_redo(theta, slow, cnt, c, s);
+  for (index_t j = 0; j < cnt; ++j) {
+    if (slow[j] == T(0)) continue;
+    const Quat<T> qj =
+        eigrot::detail::rotvec_quat_cs(Vec3<T>(v[0][j], v[1][j], v[2][j]), theta[j], c[j], s[j]);
+    q[0][j] = qj.w(), q[1][j] = qj.x(), q[2][j] = qj.y(), q[3][j] = qj.z();
   }
 }
 
@@ -907,9 +882,8 @@ EIGROT_COLD void rotvec_redo(const T (&v)[3][B], const T (&slow)[B], index_t cnt
 /// norms and one vectorised half_angle pass (eigrot/half_angle.hpp:
 /// no sqrt, no division), giving the quaternion (c, f r) of every element,
 /// which `finish(q, o)` turns into the K outputs. The elements half_angle
-/// does not cover (|r| > 4, inf, NaN) are redone by the sqrt +
-/// sincos path: one by one when they are few, else for the whole block at
-/// once (vectorised) and taken where needed - the same arithmetic either way.
+/// does not cover (|r| > 4, inf, NaN, a half turn) are redone by the sqrt +
+/// sincos path (rotvec_redo).
 /// Per element exactly detail::rotvec_quat (rotvec_to_quat / _matrix).
 template <std::size_t K, class T, class F>
 inline void rotvec_blocked(const T* r, T* out, index_t n, F&& finish) noexcept {
@@ -1003,11 +977,7 @@ inline BatchStatus quat_axis_angle_blocked(const T* q, index_t n, G&& zero, F&& 
     const index_t cnt = std::min(B, n - i0);
     T qw[B], qx[B], qy[B], qz[B];
     prefetch_ahead<4>(q + 4 * i0);
-    for (index_t j = 0; j < cnt; ++j) {
-      const T* p = q + 4 * (i0 + j);
-      qw[j] = p[0], qx[j] = p[1], qy[j] = p[2], qz[j] = p[3];
-    }
-    for (index_t j = cnt; j < B; ++j) qw[j] = T(1), qx[j] = qy[j] = qz[j] = T(0);
+    load_quat_block(q + 4 * i0, cnt, qw, qx, qy, qz);
     T vx[B], vy[B], vz[B], nv[B], w[B], slow[B];
     for (index_t j = 0; j < B; ++j) {
       const T n2 = (qw[j] * qw[j] + qx[j] * qx[j]) + (qy[j] * qy[j] + qz[j] * qz[j]);

@@ -42,7 +42,9 @@
 // they agree bit for bit (see the file comment of batch.hpp).
 #pragma once
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 namespace eigrot::detail {
@@ -59,7 +61,8 @@ inline constexpr double kMaxN2 = 16.0;
 template <class T>
 inline constexpr T kHalfTurnGap = T(64) * std::numeric_limits<T>::epsilon() * T(2.4674011);
 
-/// The constants for T (tools/half_angle_coefficients.py prints them):
+/// The constants for T (tools/half_angle_coefficients.py prints the double
+/// ones; float's are derived from them below):
 /// x0 = (pi/2)^2 in two parts (kX0Hi + kX0Lo); the split (x below it: the
 /// series in x; at and above: in d = x0 - x, where kX0Hi - x is exact);
 /// the coefficients, lowest degree first, of c = sum kC[k] (-x)^k
@@ -70,7 +73,7 @@ struct Constants;
 template <>
 struct Constants<double> {
   // degree 9: first omitted terms below 4e-18 relative
-  static constexpr int kDegree = 9;
+  static constexpr std::size_t kDegree = 9;
   static constexpr double kX0Hi = 2.4674011002723395;
   static constexpr double kX0Lo = 1.5663238771849278e-16;
   static constexpr double kSplit = kX0Hi / 2;
@@ -115,37 +118,29 @@ struct Constants<double> {
                                     1.3170861868015904e-15,
                                     3.875216982766743e-18};
 };
+/// The first N of double coefficients, rounded to float (at compile time).
+template <std::size_t N, std::size_t M>
+constexpr std::array<float, N> rounded(const double (&a)[M]) noexcept {
+  static_assert(N <= M, "fewer coefficients than asked for");
+  std::array<float, N> r{};
+  for (std::size_t k = 0; k < N; ++k) r[k] = static_cast<float>(a[k]);
+  return r;
+}
 template <>
 struct Constants<float> {
-  // degree 5: first omitted terms below 2e-8 relative (0.14 float eps)
-  static constexpr int kDegree = 5;
-  static constexpr float kX0Hi = 2.4674010276794434f;
-  static constexpr float kX0Lo = 7.259289702687965e-08f;
+  // degree 5: first omitted terms below 2e-8 relative (0.14 float eps); the
+  // same series, so the first six double coefficients rounded to float
+  // (which tools/half_angle_coefficients.py finds equal to the exact values
+  // rounded to float), and x0 split again for float
+  using D = Constants<double>;
+  static constexpr std::size_t kDegree = 5;
+  static constexpr float kX0Hi = static_cast<float>(D::kX0Hi);
+  static constexpr float kX0Lo = static_cast<float>((D::kX0Hi - double(kX0Hi)) + D::kX0Lo);
   static constexpr float kSplit = kX0Hi / 2;
-  static constexpr float kC[6] = {1.0f,
-                                  0.5f,
-                                  0.0416666679084301f,
-                                  0.0013888889225199819f,
-                                  2.4801587642286904e-05f,
-                                  2.755731998149713e-07f};
-  static constexpr float kH[6] = {0.31830987334251404f,
-                                  0.03225153312087059f,
-                                  0.0011602715821936727f,
-                                  2.1586580260191113e-05f,
-                                  2.4609343540760165e-07f,
-                                  1.897508594694841e-09f};
-  static constexpr float kF[6] = {0.5f,
-                                  0.0833333358168602f,
-                                  0.004166666883975267f,
-                                  9.920635056914762e-05f,
-                                  1.3778659422314377e-06f,
-                                  1.2526053971839701e-08f};
-  static constexpr float kG[6] = {0.31830987334251404f,
-                                  0.06450306624174118f,
-                                  0.003480814630165696f,
-                                  8.634632104076445e-05f,
-                                  1.2304672054597177e-06f,
-                                  1.1385052012258257e-08f};
+  static constexpr std::array<float, kDegree + 1> kC = rounded<kDegree + 1>(D::kC);
+  static constexpr std::array<float, kDegree + 1> kH = rounded<kDegree + 1>(D::kH);
+  static constexpr std::array<float, kDegree + 1> kF = rounded<kDegree + 1>(D::kF);
+  static constexpr std::array<float, kDegree + 1> kG = rounded<kDegree + 1>(D::kG);
 };
 
 }  // namespace half_angle_impl
@@ -165,11 +160,11 @@ inline T half_angle(T n2, T& c, T& f) noexcept {
   const T d = (K::kX0Hi - x) + K::kX0Lo;
   const T z = lo ? -x : d;
   T t = lo ? K::kC[K::kDegree] : K::kH[K::kDegree];
-  for (int k = K::kDegree - 1; k >= 0; --k) t = t * z + (lo ? K::kC[k] : K::kH[k]);
+  for (std::size_t k = K::kDegree; k-- > 0;) t = t * z + (lo ? K::kC[k] : K::kH[k]);
   const T dt = d * t;
   c = lo ? t : dt;
   T p = lo ? K::kF[K::kDegree] : K::kG[K::kDegree];
-  for (int k = K::kDegree - 1; k >= 0; --k) p = p * z + (lo ? K::kF[k] : K::kG[k]);
+  for (std::size_t k = K::kDegree; k-- > 0;) p = p * z + (lo ? K::kF[k] : K::kG[k]);
   f = p;
   const bool half_turn = std::abs(x - K::kX0Hi) < half_angle_impl::kHalfTurnGap<T>;
   return ((n2 <= T(half_angle_impl::kMaxN2)) & !half_turn) ? T(0) : T(1);
