@@ -243,6 +243,46 @@ class StreamingScope {
 };
 
 namespace detail {
+/// d[K j + k] = o[k][j] for j < cnt: a block held as K arrays, stored as
+/// dense AoS. For nine components (matrices) by transposes of SSE2
+/// registers, 4x4 for float and 2x2 for double: GCC vectorises the plain
+/// loop by gathering each element's nine values one at a time (a load and
+/// a shuffle each), which made the store of a float matrix block cost more
+/// than its arithmetic.
+template <std::size_t K, std::size_t Bs, class T>
+inline void store_aos(T* d, index_t cnt, const T (&o)[K][Bs]) noexcept {
+  index_t j = 0;
+#if EIGROT_HAVE_SSE2
+  if constexpr (K == 9 && std::is_same_v<T, float>) {
+    for (; j + 4 <= cnt; j += 4) {
+      float* e = d + 9 * j;
+      for (std::size_t k = 0; k < 8; k += 4) {
+        __m128 r0 = _mm_loadu_ps(&o[k][j]), r1 = _mm_loadu_ps(&o[k + 1][j]);
+        __m128 r2 = _mm_loadu_ps(&o[k + 2][j]), r3 = _mm_loadu_ps(&o[k + 3][j]);
+        _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+        _mm_storeu_ps(e + k, r0), _mm_storeu_ps(e + 9 + k, r1);
+        _mm_storeu_ps(e + 18 + k, r2), _mm_storeu_ps(e + 27 + k, r3);
+      }
+      e[8] = o[8][j], e[17] = o[8][j + 1], e[26] = o[8][j + 2], e[35] = o[8][j + 3];
+    }
+  } else if constexpr (K == 9 && std::is_same_v<T, double>) {
+    for (; j + 2 <= cnt; j += 2) {
+      double* e = d + 9 * j;
+      for (std::size_t k = 0; k < 8; k += 2) {
+        const __m128d a = _mm_loadu_pd(&o[k][j]), b = _mm_loadu_pd(&o[k + 1][j]);
+        _mm_storeu_pd(e + k, _mm_unpacklo_pd(a, b));
+        _mm_storeu_pd(e + 9 + k, _mm_unpackhi_pd(a, b));
+      }
+      e[8] = o[8][j], e[17] = o[8][j + 1];
+    }
+  }
+#endif
+  for (; j < cnt; ++j) {
+    T* e = d + static_cast<index_t>(K) * j;
+    for (std::size_t k = 0; k < K; ++k) e[k] = o[k][j];
+  }
+}
+
 /// Where the blocked kernels write their results: out, dense, K scalars per
 /// element, one block after the other (each write continuing where the
 /// previous one ended, as the kernels do). Large outputs are written with
@@ -322,12 +362,7 @@ class BlockWriter {
   /// Write a block held as K arrays (o[k][j] is component k of element j).
   template <std::size_t K, std::size_t Bs>
   void write(index_t i0, index_t cnt, const T (&o)[K][Bs]) noexcept {
-    write<K, Bs>(i0, cnt, [&](T* d) {
-      for (index_t j = 0; j < cnt; ++j) {
-        T* e = d + static_cast<index_t>(K) * j;
-        for (std::size_t k = 0; k < K; ++k) e[k] = o[k][j];
-      }
-    });
+    write<K, Bs>(i0, cnt, [&](T* d) { store_aos(d, cnt, o); });
   }
 
  private:
