@@ -1,9 +1,10 @@
 #!/bin/bash
 # kernels_ab.sh REV [NAMES] [SIZES]: the kernels of benchmarks/kernels.cpp
 # with the headers of git revision REV (A) and of the working tree (B), each
-# run three times, alternately; the minimum of each, and B/A. NAMES and SIZES
-# as for kernels.cpp; EIGROT_GENERIC=1 times the portable path instead of
-# AVX2; EIGROT_OUT_OFFSET as for kernels.cpp. Needs g++ and Eigen (the system's
+# run three times (EIGROT_AB_ROUNDS to change), alternately; the minimum of
+# each, and B/A. NAMES and SIZES as for kernels.cpp; EIGROT_GENERIC=1 times
+# the portable path instead of AVX2; EIGROT_OUT_OFFSET as for kernels.cpp.
+# Needs g++ and Eigen (the system's
 # or the cmeel-eigen package's, found as in the README).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -19,16 +20,17 @@ if [ -n "${EIGROT_GENERIC:-}" ]; then flags+=(-DEIGROT_GENERIC); fi
 g++ "${flags[@]}" -I"$work/A/cpp/include" "$here/kernels.cpp" -o "$work/kA" &
 g++ "${flags[@]}" -I"$root/cpp/include" "$here/kernels.cpp" -o "$work/kB"
 wait
-for i in 1 2 3; do
+rounds=${EIGROT_AB_ROUNDS:-3}
+for i in $(seq 1 "$rounds"); do
   "$work/kA" "${2:-}" "${3:-3}" > "$work/a$i"
   "$work/kB" "${2:-}" "${3:-3}" > "$work/b$i"
 done
-python - "$work" <<'PY'
+python - "$work" "$rounds" <<'PY'
 import sys
 w = sys.argv[1]
 def load(p):
     d = {}
-    for i in (1, 2, 3):
+    for i in range(1, int(sys.argv[2]) + 1):
         for line in open(f"{w}/{p}{i}"):
             f = line.split()
             k = " ".join(f[:3])

@@ -244,11 +244,15 @@ class StreamingScope {
 
 namespace detail {
 /// d[K j + k] = o[k][j] for j < cnt: a block held as K arrays, stored as
-/// dense AoS. For nine components (matrices) by transposes of SSE2
-/// registers, 4x4 for float and 2x2 for double: GCC vectorises the plain
-/// loop by gathering each element's nine values one at a time (a load and
-/// a shuffle each), which made the store of a float matrix block cost more
-/// than its arithmetic.
+/// dense AoS. GCC vectorises the plain loop by gathering each element's
+/// values one at a time (a load and a shuffle each), which made the store
+/// of a float matrix block cost more than its arithmetic; so, in SSE2
+/// registers, float matrices by 4x4 transposes and double matrices and
+/// quaternions by 2x2 ones (benchmarks/README.md item 21: with AVX2, in
+/// cache, quat_to_matrix ~4.5 -> 3.2 ns float64, 3.3 -> 2.5 float32; the
+/// portable SSE2 build's float64 matrix stores are 4-20 % slower than its
+/// plain loop, its other cases faster). Float quaternions keep the plain
+/// loop, which GCC vectorises well for four components.
 template <std::size_t K, std::size_t Bs, class T>
 inline void store_aos(T* d, index_t cnt, const T (&o)[K][Bs]) noexcept {
   index_t j = 0;
@@ -265,15 +269,26 @@ inline void store_aos(T* d, index_t cnt, const T (&o)[K][Bs]) noexcept {
       }
       e[8] = o[8][j], e[17] = o[8][j + 1], e[26] = o[8][j + 2], e[35] = o[8][j + 3];
     }
-  } else if constexpr (K == 9 && std::is_same_v<T, double>) {
+  } else if constexpr (K == 4 && std::is_same_v<T, double>) {
     for (; j + 2 <= cnt; j += 2) {
-      double* e = d + 9 * j;
-      for (std::size_t k = 0; k < 8; k += 2) {
+      double* e = d + 4 * j;
+      for (std::size_t k = 0; k < 4; k += 2) {
         const __m128d a = _mm_loadu_pd(&o[k][j]), b = _mm_loadu_pd(&o[k + 1][j]);
         _mm_storeu_pd(e + k, _mm_unpacklo_pd(a, b));
-        _mm_storeu_pd(e + 9 + k, _mm_unpackhi_pd(a, b));
+        _mm_storeu_pd(e + 4 + k, _mm_unpackhi_pd(a, b));
       }
-      e[8] = o[8][j], e[17] = o[8][j + 1];
+    }
+  } else if constexpr (K == 9 && std::is_same_v<T, double>) {
+    // Two elements are 18 doubles, nine pairs (16-byte aligned when d is):
+    // (j.0, j.1) .. (j.6, j.7), (j.8, j+1.0), (j+1.1, j+1.2) .. (j+1.7, j+1.8).
+    for (; j + 2 <= cnt; j += 2) {
+      double* e = d + 9 * j;
+      __m128d a[9];
+      for (std::size_t k = 0; k < 9; ++k) a[k] = _mm_loadu_pd(&o[k][j]);
+      for (std::size_t k = 0; k < 8; k += 2) _mm_storeu_pd(e + k, _mm_unpacklo_pd(a[k], a[k + 1]));
+      _mm_storeu_pd(e + 8, _mm_shuffle_pd(a[8], a[0], 2));
+      for (std::size_t k = 1; k < 9; k += 2)
+        _mm_storeu_pd(e + 9 + k, _mm_unpackhi_pd(a[k], a[k + 1]));
     }
   }
 #endif
