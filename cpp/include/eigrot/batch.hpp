@@ -278,6 +278,16 @@ inline void store_aos(T* d, index_t cnt, const T (&o)[K][Bs]) noexcept {
         _mm_storeu_pd(e + 4 + k, _mm_unpackhi_pd(a, b));
       }
     }
+  } else if constexpr (K == 3 && std::is_same_v<T, double>) {
+    // Two elements are three pairs: (j.0, j.1), (j.2, j+1.0), (j+1.1, j+1.2).
+    for (; j + 2 <= cnt; j += 2) {
+      double* e = d + 3 * j;
+      const __m128d a0 = _mm_loadu_pd(&o[0][j]), a1 = _mm_loadu_pd(&o[1][j]);
+      const __m128d a2 = _mm_loadu_pd(&o[2][j]);
+      _mm_storeu_pd(e, _mm_unpacklo_pd(a0, a1));
+      _mm_storeu_pd(e + 2, _mm_shuffle_pd(a2, a0, 2));
+      _mm_storeu_pd(e + 4, _mm_unpackhi_pd(a1, a2));
+    }
   } else if constexpr (K == 9 && std::is_same_v<T, double>) {
     // Two elements are 18 doubles, nine pairs (16-byte aligned when d is):
     // (j.0, j.1) .. (j.6, j.7), (j.8, j+1.0), (j+1.1, j+1.2) .. (j+1.7, j+1.8).
@@ -296,6 +306,38 @@ inline void store_aos(T* d, index_t cnt, const T (&o)[K][Bs]) noexcept {
     T* e = d + static_cast<index_t>(K) * j;
     for (std::size_t k = 0; k < K; ++k) e[k] = o[k][j];
   }
+}
+
+/// a[row[c]][j] = entry c of the j-th row-major matrix at m, j < cnt (row: a
+/// permutation of 0..8). For double the inverse of store_aos's 2x2
+/// transposes, two matrices (nine 16-byte pairs, aligned when m is) at a
+/// time: with AVX2 matrix_to_quat 0.89x, matrix_to_rotvec 0.87-0.95x,
+/// matrix_to_euler unchanged. For float the plain loop (store_aos's float
+/// transposes do not invert as simply; and rotation vectors, double, were
+/// 3-6 % slower with such transposes than with the plain loop).
+template <class T, std::size_t Bs>
+inline void load_matrices_soa(const T* m, index_t cnt, T (&a)[9][Bs], const int (&row)[9]) noexcept {
+  index_t j = 0;
+#if EIGROT_HAVE_SSE2
+  if constexpr (std::is_same_v<T, double>) {
+    for (; j + 2 <= cnt; j += 2) {
+      // p: (j.0, j.1) .. (j.6, j.7), (j.8, j+1.0), (j+1.1, j+1.2) .. (j+1.7, j+1.8)
+      __m128d p[9];
+      const double* e = m + 9 * j;
+      for (std::size_t k = 0; k < 9; ++k) p[k] = _mm_loadu_pd(e + 2 * k);
+      // r[c] = (entry c of matrix j, of matrix j + 1)
+      __m128d r[9];
+      for (std::size_t c = 0; c < 8; c += 2) {
+        r[c] = _mm_shuffle_pd(p[c / 2], p[4 + c / 2], 2);
+        r[c + 1] = _mm_shuffle_pd(p[c / 2], p[5 + c / 2], 1);
+      }
+      r[8] = _mm_shuffle_pd(p[4], p[8], 2);
+      for (std::size_t c = 0; c < 9; ++c) _mm_storeu_pd(&a[row[c]][j], r[c]);
+    }
+  }
+#endif
+  for (; j < cnt; ++j)
+    for (int c = 0; c < 9; ++c) a[row[c]][j] = m[9 * j + c];
 }
 
 /// Where the blocked kernels write their results: out, dense, K scalars per
@@ -485,8 +527,14 @@ template <class T, class Index>
 inline void load_checked_block(const T* m, index_t cnt, bool check, T (&a)[9][kBlock],
                                bool (&accept)[kBlock], Index idx) noexcept {
   prefetch_ahead<9>(m);
-  for (index_t j = 0; j < cnt; ++j)
-    for (int k = 0; k < 9; ++k) a[k][j] = m[9 * j + idx(k)];
+  if constexpr (std::is_same_v<T, double>) {
+    int row[9];  // entry c of M goes to row row[c]
+    for (int k = 0; k < 9; ++k) row[idx(k)] = k;
+    load_matrices_soa(m, cnt, a, row);
+  } else {
+    for (index_t j = 0; j < cnt; ++j)
+      for (int k = 0; k < 9; ++k) a[k][j] = m[9 * j + idx(k)];
+  }
   if (cnt < kBlock) {  // the last block: pad it
     for (index_t j = cnt; j < kBlock; ++j)
       for (index_t k = 0; k < 9; ++k) a[k][j] = (k % 4 == 0) ? T(1) : T(0);
