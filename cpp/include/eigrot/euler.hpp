@@ -901,9 +901,7 @@ inline void store_block(const T (&ang)[3][detail::kBlock], const T (&dist)[detai
     any_lock |= dist[j] <= atol;
   }
   if (all_used && !any_lock) {  // the common case, without a branch per element
-    T* o = out + 3 * i0;
-    for (index_t j = 0; j < cnt; ++j)
-      for (int k = 0; k < 3; ++k) o[3 * j + k] = ang[k][j];
+    detail::store_aos(out + 3 * i0, cnt, ang);
     return;
   }
   for (index_t j = 0; j < cnt; ++j) {
