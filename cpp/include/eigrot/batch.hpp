@@ -614,18 +614,20 @@ BatchStatus quat_inverse_each(const T* q, T* out, index_t n) noexcept {
 template <class T>
 BatchStatus quat_inverse(const T* q, T* out, index_t n) noexcept {
   BatchStatus st;
-  constexpr index_t B = detail::kBlock;
+  // float: 32 elements (four vectors of eight) per block, 0.87-0.93x of 16
+  constexpr std::size_t Bs = std::is_same_v<T, float> ? 32 : std::size_t(detail::kBlock);
+  constexpr index_t B = static_cast<index_t>(Bs);
   detail::BlockWriter<T> wr(out, 4 * n);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
-    T a[4][B];
-    detail::prefetch_ahead<4>(q + 4 * i0);
+    T a[4][Bs];
+    detail::prefetch_ahead<4 * B / detail::kBlock>(q + 4 * i0);
     for (index_t j = 0; j < cnt; ++j)
       for (index_t k = 0; k < 4; ++k) a[k][j] = q[4 * (i0 + j) + k];
     if (cnt < B) {  // the last block: pad it
       for (index_t j = cnt; j < B; ++j) a[0][j] = T(1), a[1][j] = a[2][j] = a[3][j] = T(0);
     }
-    T o[4][B], slow[B];
+    T o[4][Bs], slow[Bs];
     for (index_t j = 0; j < B; ++j) {
       const T w = a[0][j], x = a[1][j], y = a[2][j], z = a[3][j];
       const T n2 = detail::eigen_squared_norm(w, x, y, z);  // quat_squared_norm's order
