@@ -4,8 +4,8 @@
 # run three times (EIGROT_AB_ROUNDS to change), alternately; the minimum of
 # each, and B/A. NAMES and SIZES as for kernels.cpp; EIGROT_GENERIC=1 times
 # the portable path instead of AVX2; EIGROT_OUT_OFFSET as for kernels.cpp.
-# Needs g++ and Eigen (the system's
-# or the cmeel-eigen package's, found as in the README).
+# Needs g++ and Eigen (the system's or the cmeel-eigen package's, found as in
+# the README).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/.." && pwd)

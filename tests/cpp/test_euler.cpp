@@ -784,6 +784,30 @@ TEST_CASE_TEMPLATE("batch::matrix_to_euler, check = false: any finite matrix, ti
   }
 }
 
+TEST_CASE_TEMPLATE("batch::matrix_to_euler: blocks of every length, odd ones too, give the "
+                   "angles of one-element calls (the block load's relabelling and its tail)",
+                   T, EIGROT_SCALARS) {
+  Rng rng = make_rng(211);
+  constexpr index_t N = 2 * eigrot::batch::detail::kBlock;
+  const std::vector<T> m = rotations<T>(rng, N);
+  for (const Form& f : all_forms()) {
+    CAPTURE(f.name);
+    std::vector<T> one(3 * N);
+    for (index_t i = 0; i < N; ++i) {
+      BatchStatus g;
+      kb::matrix_to_euler(m.data() + 9 * i, one.data() + 3 * i, 1, f.seq, false, true,
+                          eigrot::gimbal_atol<T>, g);
+    }
+    for (index_t n = eigrot::batch::detail::kBlock / 2; n <= N; ++n) {
+      CAPTURE(n);
+      std::vector<T> out(static_cast<std::size_t>(3 * n), T(-7));
+      BatchStatus g;
+      kb::matrix_to_euler(m.data(), out.data(), n, f.seq, false, true, eigrot::gimbal_atol<T>, g);
+      CHECK(std::memcmp(out.data(), one.data(), out.size() * sizeof(T)) == 0);
+    }
+  }
+}
+
 TEST_CASE_TEMPLATE("batch::matrix_to_euler: a short batch (element by element) and the same "
                    "matrices in a whole block give the same angles and statuses",
                    T, EIGROT_SCALARS) {

@@ -247,11 +247,11 @@ namespace detail {
 /// dense AoS. GCC vectorises the plain loop by gathering each element's
 /// values one at a time (a load and a shuffle each), which made the store
 /// of a float matrix block cost more than its arithmetic; so, in SSE2
-/// registers, float matrices by 4x4 transposes and double matrices and
-/// quaternions by 2x2 ones (benchmarks/README.md item 21: with AVX2, in
-/// cache, quat_to_matrix ~4.5 -> 3.2 ns float64, 3.3 -> 2.5 float32; the
-/// portable SSE2 build's float64 matrix stores are 4-20 % slower than its
-/// plain loop, its other cases faster). Float quaternions keep the plain
+/// registers, float matrices by 4x4 transposes and double matrices,
+/// quaternions and 3-vectors by 2x2 ones (benchmarks/README.md item 21: with
+/// AVX2, in cache, quat_to_matrix ~4.5 -> 3.1-3.4 ns float64, 3.3 -> 2.5
+/// float32; the portable SSE2 build's float64 matrix stores are 4-21 %
+/// slower than its plain loop, its other cases faster). Float quaternions keep the plain
 /// loop, which GCC vectorises well for four components.
 template <std::size_t K, std::size_t Bs, class T>
 inline void store_aos(T* d, index_t cnt, const T (&o)[K][Bs]) noexcept {
@@ -308,18 +308,21 @@ inline void store_aos(T* d, index_t cnt, const T (&o)[K][Bs]) noexcept {
   }
 }
 
-/// a[row[c]][j] = entry c of the j-th row-major matrix at m, j < cnt (row: a
-/// permutation of 0..8). For double the inverse of store_aos's 2x2
-/// transposes, two matrices (nine 16-byte pairs, aligned when m is) at a
-/// time: with AVX2 matrix_to_quat 0.89x, matrix_to_rotvec 0.87-0.95x,
+/// a[k][j] = entry idx(k) of the j-th row-major matrix at m, j < cnt (idx: a
+/// permutation of 0..8, the identity or euler_plan's relabelling). For
+/// double the inverse of store_aos's 2x2 transposes, two matrices (nine
+/// 16-byte pairs, aligned when m is) at a time, each entry stored to its
+/// row: with AVX2 matrix_to_quat 0.89-0.96x, matrix_to_rotvec 0.87-0.95x,
 /// matrix_to_euler unchanged. For float the plain loop (store_aos's float
-/// transposes do not invert as simply; and rotation vectors, double, were
-/// 3-6 % slower with such transposes than with the plain loop).
-template <class T, std::size_t Bs>
-inline void load_matrices_soa(const T* m, index_t cnt, T (&a)[9][Bs], const int (&row)[9]) noexcept {
-  index_t j = 0;
+/// transposes do not invert as simply; with a row table instead of idx GCC
+/// did not vectorise it).
+template <class T, std::size_t Bs, class Index>
+inline void load_matrices_soa(const T* m, index_t cnt, T (&a)[9][Bs], Index idx) noexcept {
 #if EIGROT_HAVE_SSE2
   if constexpr (std::is_same_v<T, double>) {
+    int row[9];  // entry c goes to row row[c]
+    for (int k = 0; k < 9; ++k) row[idx(k)] = k;
+    index_t j = 0;
     for (; j + 2 <= cnt; j += 2) {
       // p: (j.0, j.1) .. (j.6, j.7), (j.8, j+1.0), (j+1.1, j+1.2) .. (j+1.7, j+1.8)
       __m128d p[9];
@@ -334,10 +337,13 @@ inline void load_matrices_soa(const T* m, index_t cnt, T (&a)[9][Bs], const int 
       r[8] = _mm_shuffle_pd(p[4], p[8], 2);
       for (std::size_t c = 0; c < 9; ++c) _mm_storeu_pd(&a[row[c]][j], r[c]);
     }
+    for (; j < cnt; ++j)
+      for (int k = 0; k < 9; ++k) a[k][j] = m[9 * j + idx(k)];
+    return;
   }
 #endif
-  for (; j < cnt; ++j)
-    for (int c = 0; c < 9; ++c) a[row[c]][j] = m[9 * j + c];
+  for (index_t j = 0; j < cnt; ++j)
+    for (int k = 0; k < 9; ++k) a[k][j] = m[9 * j + idx(k)];
 }
 
 /// Where the blocked kernels write their results: out, dense, K scalars per
@@ -527,14 +533,7 @@ template <class T, class Index>
 inline void load_checked_block(const T* m, index_t cnt, bool check, T (&a)[9][kBlock],
                                bool (&accept)[kBlock], Index idx) noexcept {
   prefetch_ahead<9>(m);
-  if constexpr (std::is_same_v<T, double>) {
-    int row[9];  // entry c of M goes to row row[c]
-    for (int k = 0; k < 9; ++k) row[idx(k)] = k;
-    load_matrices_soa(m, cnt, a, row);
-  } else {
-    for (index_t j = 0; j < cnt; ++j)
-      for (int k = 0; k < 9; ++k) a[k][j] = m[9 * j + idx(k)];
-  }
+  load_matrices_soa(m, cnt, a, idx);
   if (cnt < kBlock) {  // the last block: pad it
     for (index_t j = cnt; j < kBlock; ++j)
       for (index_t k = 0; k < 9; ++k) a[k][j] = (k % 4 == 0) ? T(1) : T(0);
