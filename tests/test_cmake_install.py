@@ -68,9 +68,12 @@ def prefix(tools, tmp_path_factory) -> Path:
 
 
 def test_installed_files(prefix):
-    headers = sorted(p.name for p in (REPO / "cpp" / "include" / "eigrot").glob("*.hpp"))
+    src = REPO / "cpp" / "include" / "eigrot"
+    # every header of the tree (eigrot/*.hpp, batch/, detail/), as relative paths
+    headers = sorted(p.relative_to(src).as_posix() for p in src.rglob("*.hpp"))
+    assert "detail/sincos.hpp" in headers
     inc = prefix / "include" / "eigrot"
-    assert sorted(p.name for p in inc.glob("*.hpp")) == headers
+    assert sorted(p.relative_to(inc).as_posix() for p in inc.rglob("*.hpp")) == headers
     for h in headers:
         assert (inc / h).read_bytes() == (REPO / "cpp" / "include" / "eigrot" / h).read_bytes()
     cmakedir = prefix / "share" / "cmake" / "eigrot"

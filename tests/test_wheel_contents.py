@@ -17,7 +17,9 @@ from pathlib import Path
 import pytest
 from cmake_tools import REPO, build_example, parse_example_output, require_toolchain, run
 
-HEADERS = sorted(p.name for p in (REPO / "cpp" / "include" / "eigrot").glob("*.hpp"))
+_SRC = REPO / "cpp" / "include" / "eigrot"
+# every header of the tree (eigrot/*.hpp, batch/, detail/), as relative paths
+HEADERS = sorted(p.relative_to(_SRC).as_posix() for p in _SRC.rglob("*.hpp"))
 
 
 def _version_hpp() -> str:
@@ -77,8 +79,9 @@ def test_python_package(names):
 
 
 def test_headers_are_the_sources(wheel, names):
-    assert "eigrot.hpp" in HEADERS and "batch.hpp" in HEADERS
-    got = sorted(n.rsplit("/", 1)[1] for n in names if n.startswith("eigrot/include/eigrot/"))
+    assert "eigrot.hpp" in HEADERS and "batch.hpp" in HEADERS and "detail/sincos.hpp" in HEADERS
+    prefix = "eigrot/include/eigrot/"
+    got = sorted(n[len(prefix) :] for n in names if n.startswith(prefix) and not n.endswith("/"))
     assert got == HEADERS
     with zipfile.ZipFile(wheel) as z:
         for h in HEADERS:

@@ -1,4 +1,4 @@
-"""Derive the constants of cpp/include/eigrot/half_angle.hpp and check them.
+"""Derive the constants of cpp/include/eigrot/detail/half_angle.hpp and check them.
 
 For n2 = theta^2 and x = n2 / 4 the header computes, without sqrt or a
 division,

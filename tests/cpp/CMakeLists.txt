@@ -10,12 +10,15 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set(_eigrot_test_warnings ${EIGROT_WARNINGS})
 endif()
 
-# Every header compiles on its own (includes what it uses), under the warnings.
-file(GLOB _eigrot_headers RELATIVE "${PROJECT_SOURCE_DIR}/cpp/include"
+# Every header compiles on its own (includes what it uses), under the warnings:
+# the single-rotation API (eigrot/*.hpp), the batch layer (eigrot/batch/) and
+# the numerical building blocks (eigrot/detail/).
+file(GLOB_RECURSE _eigrot_headers RELATIVE "${PROJECT_SOURCE_DIR}/cpp/include"
      CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/cpp/include/eigrot/*.hpp")
 set(_eigrot_selfcontained_sources "")
 foreach(h IN LISTS _eigrot_headers)
-  get_filename_component(_name "${h}" NAME_WE)
+  string(REGEX REPLACE "\\.hpp$" "" _name "${h}")
+  string(REPLACE "/" "_" _name "${_name}")  # eigrot/batch/euler.hpp -> eigrot_batch_euler
   set(_src "${CMAKE_CURRENT_BINARY_DIR}/selfcontained/${_name}.cpp")
   file(CONFIGURE OUTPUT "${_src}" CONTENT "#include <${h}>\n#include <${h}>  // include guard\n")
   list(APPEND _eigrot_selfcontained_sources "${_src}")
@@ -28,10 +31,23 @@ add_library(eigrot_test_main OBJECT test_main.cpp)
 target_link_libraries(eigrot_test_main PUBLIC eigrot::eigrot doctest::doctest)
 target_compile_options(eigrot_test_main PRIVATE ${_eigrot_test_warnings})
 
-# One executable per header.
-foreach(t IN ITEMS quaternion axis_angle matrix batch euler sincos atan2 half_angle)
-  add_executable(test_${t} test_${t}.cpp)
-  target_link_libraries(test_${t} PRIVATE eigrot_test_main eigrot::eigrot doctest::doctest)
-  target_compile_options(test_${t} PRIVATE ${_eigrot_test_warnings})
-  doctest_discover_tests(test_${t} TEST_PREFIX "${t}: ")
+# One executable per header: tests/cpp mirrors cpp/include/eigrot, test file
+# <dir>/test_<name>.cpp for the header eigrot/<dir>/<name>.hpp; the tests are
+# named after the header ("batch/euler: ...").
+foreach(t IN ITEMS
+    quaternion axis_angle matrix batch euler
+    detail/sincos detail/atan2 detail/half_angle)
+  get_filename_component(_dir "${t}" DIRECTORY)
+  get_filename_component(_name "${t}" NAME)
+  if(_dir)
+    set(_file "${_dir}/test_${_name}.cpp")
+  else()
+    set(_file "test_${_name}.cpp")
+  endif()
+  string(REPLACE "/" "_" _exe "test_${t}")
+  add_executable(${_exe} ${_file})
+  target_include_directories(${_exe} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")  # helpers.hpp
+  target_link_libraries(${_exe} PRIVATE eigrot_test_main eigrot::eigrot doctest::doctest)
+  target_compile_options(${_exe} PRIVATE ${_eigrot_test_warnings})
+  doctest_discover_tests(${_exe} TEST_PREFIX "${t}: ")
 endforeach()

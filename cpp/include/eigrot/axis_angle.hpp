@@ -10,10 +10,10 @@
 #include <cmath>
 #include <limits>
 
-#include "atan2.hpp"
-#include "half_angle.hpp"
+#include "detail/atan2.hpp"
+#include "detail/half_angle.hpp"
+#include "detail/sincos.hpp"
 #include "quaternion.hpp"
-#include "sincos.hpp"
 
 namespace eigrot {
 
@@ -104,7 +104,7 @@ inline Quat<T> rotvec_quat(const Vec3<T>& r) noexcept {
 ///   M = I + sin(theta) [u]_x + (1 - cos(theta)) [u]_x^2.
 /// It is evaluated in half angles, sin(theta) = 2 s c and 1 - cos(theta) = 2 s^2
 /// with (c, s) = (cos, sin)(theta/2), which is exactly quat_to_matrix of the
-/// quaternion (c, s u): c and s from theta^2 (eigrot/half_angle.hpp, for
+/// quaternion (c, s u): c and s from theta^2 (eigrot/detail/half_angle.hpp, for
 /// |theta| <= 4; else one sincos), no cancellation in
 /// 1 - cos for small theta, and every entry within a few 1e-16 of the exact
 /// value.
@@ -129,7 +129,7 @@ inline Quat<T> axis_angle_to_quat(const Vec3<T>& axis, T angle) noexcept {
 namespace detail {
 // quat_to_axis_angle in the steps before and after its atan2, shared with the
 // batch kernels, which do the atan2 of a whole block at once
-// (eigrot/atan2.hpp, the same atan2 as here, so the same results).
+// (eigrot/detail/atan2.hpp, the same atan2 as here, so the same results).
 
 /// The canonical q's vector part v, its norm nv = |v| and its scalar part
 /// w >= 0 (so theta in [0, pi]). |v| is sqrt((x^2 + y^2) + z^2), summed in
@@ -174,7 +174,7 @@ inline Vec3<T> rotvec_of(const Vec3<T>& axis, T angle) noexcept {
 
 /// Axis and angle of a quaternion (any q != 0): theta = 2 atan2(|v|, |s|) in
 /// [0, pi], accurate at every angle (no acos of a value near 1). The atan2 is
-/// eigrot/atan2.hpp's (within 2 ulp), the one the batch kernels use.
+/// eigrot/detail/atan2.hpp's (within 2 ulp), the one the batch kernels use.
 template <class T>
 inline void quat_to_axis_angle(const Quat<T>& q_in, Vec3<T>& axis, T& angle) noexcept {
   Vec3<T> v;
@@ -210,7 +210,7 @@ inline Vec3<T> matrix_to_rotvec(const Mat3<T>& m) noexcept {
 /// Quaternion of a rotation vector r = theta u: s = cos(theta/2),
 /// v = (sin(theta/2)/theta) r; at theta = 0 the factor is its limit 1/2.
 /// Canonical sign. (Computed from |r|^2 without a square root for
-/// theta <= 4: eigrot/half_angle.hpp.)
+/// theta <= 4: eigrot/detail/half_angle.hpp.)
 template <class T>
 inline Quat<T> rotvec_to_quat(const Vec3<T>& r) noexcept {
   return quat_canonical(detail::rotvec_quat(r));

@@ -30,11 +30,11 @@
 // (quat_to_matrix_entries, shepperd, xyz_entries, ...), with no
 // reassociation and no FMA contraction, so results are bit for bit those of
 // the single-rotation functions. The trigonometric conversions compute a
-// block's sines and cosines in one vectorised pass: of eigrot/half_angle.hpp
+// block's sines and cosines in one vectorised pass: of eigrot/detail/half_angle.hpp
 // (the half angles from theta^2, no argument reduction) for axis-angle and
-// rotation vectors here, of eigrot/sincos.hpp for Euler angles and
+// rotation vectors here, of eigrot/detail/sincos.hpp for Euler angles and
 // omega-phi-kappa in euler.hpp and for what half_angle does not cover; the
-// extractions their arctangents with eigrot/atan2.hpp. quat_multiply,
+// extractions their arctangents with eigrot/detail/atan2.hpp. quat_multiply,
 // quat_conjugate, quat_norm and
 // quat_normalize stay element by element: Eigen's per-element SIMD code is
 // faster there than transposing the blocks.
@@ -60,10 +60,10 @@
 #include <type_traits>
 
 #include "axis_angle.hpp"
-#include "block_util.hpp"
+#include "detail/block_util.hpp"
+#include "detail/sincos.hpp"
 #include "matrix.hpp"
 #include "quaternion.hpp"
-#include "sincos.hpp"
 #include "types.hpp"
 
 #include <cmath>
@@ -91,11 +91,6 @@ inline constexpr T sq_high = std::is_same_v<T, float> ? T(0x1p60f) : T(0x1p500);
 /// the squared norm `n2` of v is outside [sq_low, sq_high] and v is finite
 /// and non-zero; 0 otherwise. Scaling by a power of two is exact, and leaves
 /// a quaternion's rotation and an axis' direction unchanged.
-#if defined(__GNUC__)
-#define EIGROT_COLD __attribute__((cold, noinline))
-#else
-#define EIGROT_COLD
-#endif
 
 /// The rare part of scale_exponent, out of line so that the common path of
 /// every kernel stays a compare and a branch (inlined, it cost the memory-bound
@@ -988,7 +983,7 @@ EIGROT_COLD void rotvec_redo(const T (&v)[3][B], const T (&slow)[B], index_t cnt
 }
 
 /// Blocked rotation-vector conversions: a block's vectors, their squared
-/// norms and one vectorised half_angle pass (eigrot/half_angle.hpp:
+/// norms and one vectorised half_angle pass (eigrot/detail/half_angle.hpp:
 /// no sqrt, no division), giving the quaternion (c, f r) of every element,
 /// which `finish(q, o)` turns into the K outputs. The elements half_angle
 /// does not cover (|r| > 4, inf, NaN, a half turn) are redone by the sqrt +
@@ -1062,7 +1057,7 @@ namespace detail {
 /// Blocked quat_to_axis_angle (see the file comment): a block's quaternions
 /// in structure-of-arrays locals, one vectorised pass that does
 /// eigrot::quat_to_axis_angle's steps before its atan2 (quat_axis_parts) for
-/// the common case, one vectorised atan2 of the block (eigrot/atan2.hpp),
+/// the common case, one vectorised atan2 of the block (eigrot/detail/atan2.hpp),
 /// one vectorised pass of quat_axis_finish; then f(i, axis, angle) per
 /// element. The common case is the one where those steps need no branch:
 /// |q|^2 well inside [sq_low, sq_high] (load_quat_scaled does not rescale; a

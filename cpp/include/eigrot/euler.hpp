@@ -36,11 +36,11 @@
 #include <type_traits>
 #include <utility>
 
-#include "atan2.hpp"
 #include "batch.hpp"
+#include "detail/atan2.hpp"
+#include "detail/sincos.hpp"
 #include "matrix.hpp"
 #include "quaternion.hpp"
-#include "sincos.hpp"
 #include "types.hpp"
 
 namespace eigrot {
@@ -483,7 +483,7 @@ inline Vec3<T> extract_euler_one(const Mat3<T>& m_in, const EulerSequence& seq, 
 /// Euler angles of M and the distance of the middle angle from its singular
 /// value (radians; NaN for NaN input, NaN distance too), by the method of
 /// extract_euler_scalar, branch-free: the arguments of the three atan2 by
-/// euler_args, then the atan2 of eigrot/atan2.hpp (within 2 ulp; the middle
+/// euler_args, then the atan2 of eigrot/detail/atan2.hpp (within 2 ulp; the middle
 /// angle and its distance share one reduction), then euler_finish. The batch
 /// kernels run the same steps on blocks (the loops vectorise), so their
 /// results are these bit for bit. Matrices euler_args does not cover
@@ -535,7 +535,7 @@ inline Mat3<T> euler_to_matrix_cs(const T* c, const T* s, const EulerSequence& s
 ///
 /// Intrinsic: R_a1(t1) R_a2(t2) R_a3(t3); extrinsic: R_a3(t3) R_a2(t2) R_a1(t1);
 /// passive: the transpose. Equals scipy's Rotation.from_euler(seq, angles).as_matrix().
-/// One sincos per angle (eigrot/sincos.hpp, the one the batch kernels use),
+/// One sincos per angle (eigrot/detail/sincos.hpp, the one the batch kernels use),
 /// then the closed-form product (see file comment).
 template <class T>
 inline Mat3<T> euler_to_matrix(const Vec3<T>& angles, const EulerSequence& seq,
@@ -698,7 +698,7 @@ inline Vec3<T> quat_to_opk(const Quat<T>& q, bool* gimbal_lock = nullptr,
 // angle is within `atol` of its singular value (NaN elements are not counted).
 // Both directions are blocked (batch.hpp's file comment): angles to matrices
 // and quaternions around one vectorised sincos per block, matrices and
-// quaternions to angles around the block atan2 of eigrot/atan2.hpp
+// quaternions to angles around the block atan2 of eigrot/detail/atan2.hpp
 // (euler_detail::extract_block), with the rotation test of the matrices done
 // a block at a time too, on the relabelled entries (detail::load_checked_block).
 

@@ -1,9 +1,9 @@
-// Tests of eigrot/atan2.hpp: the block atan2 against long double atan2l on
+// Tests of eigrot/detail/atan2.hpp: the block atan2 against long double atan2l on
 // millions of (y, x) pairs from all four quadrants, over many binades of y / x
 // and of the arguments themselves, and on special values (signed zeros, the
 // octant boundaries, subnormals, the range limit, inf, NaN); the block and the
 // single-value versions bit for bit equal; the std::atan2 fall-back.
-#include "eigrot/atan2.hpp"
+#include "eigrot/detail/atan2.hpp"
 
 #include <cmath>
 #include <cstddef>

@@ -1,8 +1,8 @@
-// Tests of eigrot/sincos.hpp: the block sincos against long double sinl /
+// Tests of eigrot/detail/sincos.hpp: the block sincos against long double sinl /
 // cosl on millions of values over the polynomial path's range and on special
 // values, the block and single-value versions bit for bit equal, and the
 // std::sin / std::cos fall-back for what the polynomial path does not cover.
-#include "eigrot/sincos.hpp"
+#include "eigrot/detail/sincos.hpp"
 
 #include <cmath>
 #include <cstddef>

@@ -1,4 +1,4 @@
-// eigrot/half_angle.hpp - cos(theta/2) and sin(theta/2)/theta from theta^2,
+// eigrot/detail/half_angle.hpp - cos(theta/2) and sin(theta/2)/theta from theta^2,
 // the two numbers a rotation vector r (theta = |r|) needs for its quaternion
 // (cos(theta/2), (sin(theta/2)/theta) r), without a square root, a division
 // or an argument reduction: branch-free, so a loop over it vectorises.

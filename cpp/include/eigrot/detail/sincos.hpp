@@ -1,4 +1,4 @@
-// eigrot/sincos.hpp - sin and cos together, branch-free, for blocks of
+// eigrot/detail/sincos.hpp - sin and cos together, branch-free, for blocks of
 // values that the compiler vectorises (SSE2 is enough), and for one value.
 //
 // Method (the classic one of Cephes' sin.c, S. L. Moshier, Cephes Math

@@ -1,10 +1,20 @@
-// eigrot/block_util.hpp - small helpers of the blocked (vectorised) kernels.
+// eigrot/detail/block_util.hpp - small helpers of the blocked (vectorised) code:
+// any_flag, and EIGROT_COLD for the out-of-line rare paths (fix-ups, fall-backs).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
+
+/// Marks a function as rarely called and never inlined: the fix-up and
+/// fall-back paths of the blocked code, so that the common path stays a
+/// compare and a branch.
+#if defined(__GNUC__)
+#define EIGROT_COLD __attribute__((cold, noinline))
+#else
+#define EIGROT_COLD
+#endif
 
 namespace eigrot::detail {
 

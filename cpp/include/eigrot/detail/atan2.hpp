@@ -1,6 +1,6 @@
-// eigrot/atan2.hpp - atan2, branch-free, for blocks of values that the
+// eigrot/detail/atan2.hpp - atan2, branch-free, for blocks of values that the
 // compiler vectorises (SSE2 is enough), and for one value; the companion of
-// eigrot/sincos.hpp, built the same way.
+// eigrot/detail/sincos.hpp, built the same way.
 //
 // Method (the reduction of Cephes' atan.c, S. L. Moshier, Cephes Math
 // Library 2.8, 2000, applied to the pair (y, x), so that one division gives the reduced t):

@@ -1,4 +1,4 @@
-// Tests of eigrot/half_angle.hpp: cos(theta/2) and sin(theta/2)/theta from
+// Tests of eigrot/detail/half_angle.hpp: cos(theta/2) and sin(theta/2)/theta from
 // n2 = theta^2 against long double cosl / sinl of sqrtl(n2) over the whole
 // range and near its edges (theta = 0, the split between the two
 // polynomial pieces, theta = pi, the range limit), the exact values at 0, the
@@ -7,7 +7,7 @@
 // range, and the batch kernels equal to the single functions bit for bit
 // whatever mix of the two paths a block holds; the same for the axis-angle
 // conversions, which use it for the angle.
-#include "eigrot/half_angle.hpp"
+#include "eigrot/detail/half_angle.hpp"
 
 #include <doctest/doctest.h>
 
