@@ -34,7 +34,7 @@
 #include <utility>
 #include <vector>
 
-#include "eigrot/batch.hpp"
+#include "eigrot/batch/block.hpp"  // Streaming, BlockWriter
 #include "eigrot/types.hpp"
 #include "simd.hpp"
 

@@ -1,6 +1,6 @@
 // bind_axis_angle.cpp - axis-angle and rotation-vector conversions.
 #include "batching.hpp"
-#include "eigrot/batch.hpp"
+#include "eigrot/batch/axis_angle.hpp"
 
 namespace eigrot_py {
 

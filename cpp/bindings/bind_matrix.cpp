@@ -2,7 +2,7 @@
 #include <string>
 
 #include "batching.hpp"
-#include "eigrot/batch.hpp"
+#include "eigrot/batch/matrix.hpp"
 
 namespace eigrot_py {
 

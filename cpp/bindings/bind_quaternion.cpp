@@ -1,6 +1,6 @@
 // bind_quaternion.cpp - quaternion algebra, quaternion <-> matrix, layouts.
 #include "batching.hpp"
-#include "eigrot/batch.hpp"
+#include "eigrot/batch/quaternion.hpp"
 
 namespace eigrot_py {
 

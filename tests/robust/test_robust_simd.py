@@ -143,7 +143,7 @@ def test_avx2_is_the_default_where_available():
 
 
 # ---------------------------------------------------------------------------
-# Large outputs are written with streaming stores (batch.hpp's BlockWriter: at
+# Large outputs are written with streaming stores (batch/block.hpp's BlockWriter: at
 # least 8 MiB): out= arrays, and fresh outputs once the bindings have
 # populated their pages (batching.hpp's fresh_output_streaming; Linux >= 5.14,
 # else plain stores). Only whole 64-byte lines are streamed; the first and

@@ -1,0 +1,326 @@
+// eigrot/batch/block.hpp - the memory side of the blocked batch kernels:
+// blocks of kBlock elements loaded as structure of arrays, stored back as
+// arrays of structures, large outputs written with streaming stores, the
+// input of later blocks prefetched.
+//
+// Most kernels work on blocks of kBlock elements: load the block into
+// structure-of-arrays locals (the AoS layouts, 4 in and 9 out per element,
+// defeat loop vectorisation otherwise), run branch-free loops over it that
+// the compiler vectorises, store it back (store_aos, through a BlockWriter),
+// and only then deal with the rare bad elements in a scalar fix-up pass over
+// the block, from the loaded copy (the output may be the input); see
+// eigrot/batch.hpp for the conventions and eigrot/batch/elements.hpp for the
+// per-element checks. Streaming stores and the SSE2 transposes use SSE2
+// (part of every x86-64); elsewhere the plain loops are used.
+// Needs only eigrot/types.hpp: the bindings' batching.hpp includes it alone.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+
+#if defined(__SSE2__) || defined(_M_X64)
+#include <emmintrin.h>
+#define EIGROT_HAVE_SSE2 1
+#else
+#define EIGROT_HAVE_SSE2 0
+#endif
+
+#include "../types.hpp"
+
+// Marks the batch layer (tests/cpp/test_layering.cpp: no single-rotation header
+// may pull it in).
+#define EIGROT_BATCH_LAYER 1
+
+namespace eigrot::batch {
+
+namespace detail {
+/// Set the k values at p to NaN (the outputs of a bad element).
+template <class T>
+inline void store_nan(T* p, int k) noexcept {
+  for (int i = 0; i < k; ++i) p[i] = nan_v<T>;
+}
+
+/// Elements per block of the blocked kernels (see the file comment).
+inline constexpr index_t kBlock = 16;
+/// The rotation-vector kernels' blocks (rotvec_blocked): twice as long, 20 %
+/// faster there (more independent work per loop); slower in the others.
+inline constexpr index_t kRotvecBlock = 2 * kBlock;
+
+}  // namespace detail
+
+/// Whether the blocked kernels may write large outputs with streaming stores
+/// (see BlockWriter), per thread: `automatic` (the default: outputs of at
+/// least BlockWriter::kStreamBytes) or `off`. Streaming pays for an output
+/// whose pages exist (memory written before); into pages that are new, which
+/// the OS zeroes on first touch (so they are in the cache when the kernel
+/// writes them), it costs more than it saves. The Python bindings populate
+/// the outputs they allocate first and turn streaming off where they cannot
+/// (cpp/bindings/batching.hpp's fresh_output_streaming).
+enum class Streaming { automatic, off };
+inline Streaming& streaming() noexcept {
+  thread_local Streaming policy = Streaming::automatic;
+  return policy;
+}
+/// Set streaming() for the lifetime of the object (restoring it after).
+class StreamingScope {
+ public:
+  explicit StreamingScope(Streaming p) noexcept : saved_(streaming()) { streaming() = p; }
+  StreamingScope(const StreamingScope&) = delete;
+  StreamingScope& operator=(const StreamingScope&) = delete;
+  ~StreamingScope() { streaming() = saved_; }
+
+ private:
+  Streaming saved_;
+};
+
+namespace detail {
+/// d[K j + k] = o[k][j] for j < cnt: a block held as K arrays, stored as
+/// dense AoS. GCC vectorises the plain loop by gathering each element's
+/// values one at a time (a load and a shuffle each), which made the store
+/// of a float matrix block cost more than its arithmetic; so, in SSE2
+/// registers, float matrices by 4x4 transposes and double matrices,
+/// quaternions and 3-vectors by 2x2 ones (benchmarks/README.md item 21: with
+/// AVX2, in cache, quat_to_matrix ~4.5 -> 3.1-3.4 ns float64, 3.3 -> 2.5
+/// float32; the portable SSE2 build's float64 matrix stores are 4-21 %
+/// slower than its plain loop, its other cases faster). Float quaternions keep the plain
+/// loop, which GCC vectorises well for four components.
+template <std::size_t K, std::size_t Bs, class T>
+inline void store_aos(T* d, index_t cnt, const T (&o)[K][Bs]) noexcept {
+  index_t j = 0;
+#if EIGROT_HAVE_SSE2
+  if constexpr (K == 9 && std::is_same_v<T, float>) {
+    for (; j + 4 <= cnt; j += 4) {
+      float* e = d + 9 * j;
+      for (std::size_t k = 0; k < 8; k += 4) {
+        __m128 r0 = _mm_loadu_ps(&o[k][j]), r1 = _mm_loadu_ps(&o[k + 1][j]);
+        __m128 r2 = _mm_loadu_ps(&o[k + 2][j]), r3 = _mm_loadu_ps(&o[k + 3][j]);
+        _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+        _mm_storeu_ps(e + k, r0), _mm_storeu_ps(e + 9 + k, r1);
+        _mm_storeu_ps(e + 18 + k, r2), _mm_storeu_ps(e + 27 + k, r3);
+      }
+      e[8] = o[8][j], e[17] = o[8][j + 1], e[26] = o[8][j + 2], e[35] = o[8][j + 3];
+    }
+  } else if constexpr (K == 4 && std::is_same_v<T, double>) {
+    for (; j + 2 <= cnt; j += 2) {
+      double* e = d + 4 * j;
+      for (std::size_t k = 0; k < 4; k += 2) {
+        const __m128d a = _mm_loadu_pd(&o[k][j]), b = _mm_loadu_pd(&o[k + 1][j]);
+        _mm_storeu_pd(e + k, _mm_unpacklo_pd(a, b));
+        _mm_storeu_pd(e + 4 + k, _mm_unpackhi_pd(a, b));
+      }
+    }
+  } else if constexpr (K == 3 && std::is_same_v<T, double>) {
+    // Two elements are three pairs: (j.0, j.1), (j.2, j+1.0), (j+1.1, j+1.2).
+    for (; j + 2 <= cnt; j += 2) {
+      double* e = d + 3 * j;
+      const __m128d a0 = _mm_loadu_pd(&o[0][j]), a1 = _mm_loadu_pd(&o[1][j]);
+      const __m128d a2 = _mm_loadu_pd(&o[2][j]);
+      _mm_storeu_pd(e, _mm_unpacklo_pd(a0, a1));
+      _mm_storeu_pd(e + 2, _mm_shuffle_pd(a2, a0, 2));
+      _mm_storeu_pd(e + 4, _mm_unpackhi_pd(a1, a2));
+    }
+  } else if constexpr (K == 9 && std::is_same_v<T, double>) {
+    // Two elements are 18 doubles, nine pairs (16-byte aligned when d is):
+    // (j.0, j.1) .. (j.6, j.7), (j.8, j+1.0), (j+1.1, j+1.2) .. (j+1.7, j+1.8).
+    for (; j + 2 <= cnt; j += 2) {
+      double* e = d + 9 * j;
+      __m128d a[9];
+      for (std::size_t k = 0; k < 9; ++k) a[k] = _mm_loadu_pd(&o[k][j]);
+      for (std::size_t k = 0; k < 8; k += 2) _mm_storeu_pd(e + k, _mm_unpacklo_pd(a[k], a[k + 1]));
+      _mm_storeu_pd(e + 8, _mm_shuffle_pd(a[8], a[0], 2));
+      for (std::size_t k = 1; k < 9; k += 2)
+        _mm_storeu_pd(e + 9 + k, _mm_unpackhi_pd(a[k], a[k + 1]));
+    }
+  }
+#endif
+  for (; j < cnt; ++j) {
+    T* e = d + static_cast<index_t>(K) * j;
+    for (std::size_t k = 0; k < K; ++k) e[k] = o[k][j];
+  }
+}
+
+/// a[k][j] = entry idx(k) of the j-th row-major matrix at m, j < cnt (idx: a
+/// permutation of 0..8, the identity or euler_plan's relabelling). For
+/// double the inverse of store_aos's 2x2 transposes, two matrices (nine
+/// 16-byte pairs, aligned when m is) at a time, each entry stored to its
+/// row: with AVX2 matrix_to_quat 0.89-0.96x, matrix_to_rotvec 0.87-0.95x,
+/// matrix_to_euler unchanged. For float the plain loop (store_aos's float
+/// transposes do not invert as simply; with a row table instead of idx GCC
+/// did not vectorise it).
+template <class T, std::size_t Bs, class Index>
+inline void load_matrices_soa(const T* m, index_t cnt, T (&a)[9][Bs], Index idx) noexcept {
+#if EIGROT_HAVE_SSE2
+  if constexpr (std::is_same_v<T, double>) {
+    int row[9];  // entry c goes to row row[c]
+    for (int k = 0; k < 9; ++k) row[idx(k)] = k;
+    index_t j = 0;
+    for (; j + 2 <= cnt; j += 2) {
+      // p: (j.0, j.1) .. (j.6, j.7), (j.8, j+1.0), (j+1.1, j+1.2) .. (j+1.7, j+1.8)
+      __m128d p[9];
+      const double* e = m + 9 * j;
+      for (std::size_t k = 0; k < 9; ++k) p[k] = _mm_loadu_pd(e + 2 * k);
+      // r[c] = (entry c of matrix j, of matrix j + 1)
+      __m128d r[9];
+      for (std::size_t c = 0; c < 8; c += 2) {
+        r[c] = _mm_shuffle_pd(p[c / 2], p[4 + c / 2], 2);
+        r[c + 1] = _mm_shuffle_pd(p[c / 2], p[5 + c / 2], 1);
+      }
+      r[8] = _mm_shuffle_pd(p[4], p[8], 2);
+      for (std::size_t c = 0; c < 9; ++c) _mm_storeu_pd(&a[row[c]][j], r[c]);
+    }
+    for (; j < cnt; ++j)
+      for (int k = 0; k < 9; ++k) a[k][j] = m[9 * j + idx(k)];
+    return;
+  }
+#endif
+  for (index_t j = 0; j < cnt; ++j)
+    for (int k = 0; k < 9; ++k) a[k][j] = m[9 * j + idx(k)];
+}
+
+/// Where the blocked kernels write their results: out, dense, K scalars per
+/// element, one block after the other (each write continuing where the
+/// previous one ended, as the kernels do). Large outputs are written with
+/// non-temporal (streaming) stores: a normal store first reads the cache line
+/// it writes into (read for ownership), so a kernel that writes more than it
+/// reads moves up to twice the bytes of the output; streaming stores write
+/// whole lines without that, as memcpy does, and keep the output from
+/// evicting the input from the caches. They pay only for outputs much larger
+/// than the caches; for smaller ones (which the caller will likely read
+/// again soon) the stores are plain.
+/// Only whole 64-byte lines are streamed: a line streamed in two pieces at
+/// different times (a block's output seldom ends on a line boundary, and
+/// numpy's large arrays start at 16 mod 64) can reach memory as two partial
+/// writes, which cost more than plain stores. So each block is assembled in
+/// a local buffer at the output's offset within a line, the part of its last
+/// line that it does not fill is held back and completed by the next block,
+/// and only the first and the last line of the whole output, which other
+/// data may share, get plain stores (the last one in the destructor, whose
+/// sfence then orders the streamed stores before anything the caller does
+/// next). Streaming uses SSE2, part of every x86-64. A block must be written
+/// after every input it reads was loaded (in place: out = in), as the
+/// kernels do; the held-back bytes are outputs of elements already loaded.
+template <class T>
+class BlockWriter {
+ public:
+  /// Outputs of at least this many bytes are streamed.
+  static constexpr std::size_t kStreamBytes = std::size_t(8) << 20;
+
+  BlockWriter(T* out, index_t n_scalars) noexcept
+      : out_(out),
+        stream_(kCanStream && streaming() == Streaming::automatic &&
+                static_cast<std::size_t>(n_scalars) * sizeof(T) >= kStreamBytes &&
+                reinterpret_cast<std::uintptr_t>(out) % sizeof(T) == 0) {}
+  BlockWriter(const BlockWriter&) = delete;
+  BlockWriter& operator=(const BlockWriter&) = delete;
+  ~BlockWriter() {
+    if (!stream_) return;
+    flush();
+#if EIGROT_HAVE_SSE2
+    _mm_sfence();
+#endif
+  }
+
+  /// Write the cnt elements of the block starting at element i0: fill(dst)
+  /// stores them as dense AoS at dst (K scalars each).
+  template <std::size_t K, std::size_t Bs = std::size_t(kBlock), class F>
+  void write(index_t i0, index_t cnt, F&& fill) noexcept {
+    T* dst = out_ + static_cast<index_t>(K) * i0;
+    if (!stream_) {
+      fill(dst);
+      return;
+    }
+    const auto d = reinterpret_cast<std::uintptr_t>(dst);
+    const std::size_t off = d % 64;  // the block's bytes go to buf[off, end)
+    const std::size_t end =
+        off + static_cast<std::size_t>(K) * static_cast<std::size_t>(cnt) * sizeof(T);
+    auto* const line = reinterpret_cast<unsigned char*>(d - off);
+    if (held_ != 0 && (line_ != line || held_ != off)) flush();  // (not contiguous)
+    alignas(64) unsigned char buf[64 + K * Bs * sizeof(T) + 64];
+    std::memcpy(buf, carry_, 64);  // (fixed size: no call) the held-back start of the line
+    fill(reinterpret_cast<T*>(buf + off));
+    std::size_t from = 0;  // the first byte of buf to stream, a line boundary
+    if (held_ == 0 && off != 0) {
+      // the line holds bytes that are not ours: plain stores of our part
+      const std::size_t first = std::min<std::size_t>(end, 64);
+      std::memcpy(line + off, buf + off, first - off);
+      from = 64;
+    }
+    const std::size_t full = std::max(from, end / 64 * 64);  // the end of the last whole line
+    if (full > from) stream_lines(buf + from, line + from, (full - from) / 64);
+    // the part of the last line this block fills waits for the next one
+    held_ = end > full ? end - full : 0;
+    line_ = line + full;
+    std::memcpy(carry_, buf + full, 64);
+  }
+
+  /// Write a block held as K arrays (o[k][j] is component k of element j).
+  template <std::size_t K, std::size_t Bs>
+  void write(index_t i0, index_t cnt, const T (&o)[K][Bs]) noexcept {
+    write<K, Bs>(i0, cnt, [&](T* d) { store_aos(d, cnt, o); });
+  }
+
+ private:
+#if EIGROT_HAVE_SSE2
+  static constexpr bool kCanStream = true;
+  /// Stream `lines` 64-byte lines from src to dst (both 64-byte aligned).
+  static void stream_lines(const unsigned char* src, unsigned char* dst,
+                           std::size_t lines) noexcept {
+    auto* dv = reinterpret_cast<__m128i*>(dst);
+    const auto* sv = reinterpret_cast<const __m128i*>(src);
+    for (std::size_t c = 0; c < 4 * lines; ++c) _mm_stream_si128(dv + c, _mm_load_si128(sv + c));
+  }
+#else
+  static constexpr bool kCanStream = false;
+  static void stream_lines(const unsigned char*, unsigned char*, std::size_t) noexcept {}
+#endif
+  /// The held-back bytes: plain stores.
+  void flush() noexcept {
+    if (held_ != 0) std::memcpy(line_, carry_, held_);
+    held_ = 0;
+  }
+  T* out_;
+  bool stream_;
+  unsigned char* line_ = nullptr;  // the line the held-back bytes start
+  std::size_t held_ = 0;           // how many bytes are held back
+  alignas(64) unsigned char carry_[64] = {};
+};
+
+/// Ask for the input of the block kPrefetchBlocks ahead of the one at p
+/// (K scalars per element) to be brought into the cache: the hardware
+/// prefetcher alone leaves the blocked matrix kernels waiting for memory
+/// (matrix_to_quat at N = 1e6: 18.5 -> 16 ns per rotation with it; one to
+/// two blocks ahead measured best). A hint only: no fault for addresses
+/// past the end.
+inline constexpr index_t kPrefetchBlocks = 2;
+template <index_t K, class T>
+inline void prefetch_ahead(const T* p) noexcept {
+#if defined(__GNUC__)
+  constexpr std::size_t bytes = std::size_t(K) * kBlock * sizeof(T);
+  // (integer arithmetic: the address may lie past the end of the array)
+  const std::uintptr_t b = reinterpret_cast<std::uintptr_t>(p) + bytes * kPrefetchBlocks;
+  for (std::size_t off = 0; off < bytes; off += 64)
+    __builtin_prefetch(reinterpret_cast<const void*>(b + off));
+#else
+  static_cast<void>(p);
+#endif
+}
+
+/// The cnt <= kBlock dense quaternions at q as four arrays, the rest of the
+/// block padded with the identity; asks for the block kPrefetchBlocks ahead.
+template <class T>
+inline void load_quat_block(const T* q, index_t cnt, T (&w)[kBlock], T (&x)[kBlock],
+                            T (&y)[kBlock], T (&z)[kBlock]) noexcept {
+  prefetch_ahead<4>(q);
+  for (index_t j = 0; j < cnt; ++j) {
+    const T* a = q + 4 * j;
+    w[j] = a[0], x[j] = a[1], y[j] = a[2], z[j] = a[3];
+  }
+  for (index_t j = cnt; j < kBlock; ++j) w[j] = T(1), x[j] = y[j] = z[j] = T(0);
+}
+
+}  // namespace detail
+
+}  // namespace eigrot::batch
