@@ -71,7 +71,7 @@ def test_installed_files(prefix):
     src = REPO / "cpp" / "include" / "eigrot"
     # every header of the tree (eigrot/*.hpp, batch/, detail/), as relative paths
     headers = sorted(p.relative_to(src).as_posix() for p in src.rglob("*.hpp"))
-    assert "detail/sincos.hpp" in headers
+    assert "batch/euler.hpp" in headers and "detail/sincos.hpp" in headers
     inc = prefix / "include" / "eigrot"
     assert sorted(p.relative_to(inc).as_posix() for p in inc.rglob("*.hpp")) == headers
     for h in headers:

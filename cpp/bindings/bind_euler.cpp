@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "batching.hpp"
+#include "eigrot/batch/euler.hpp"
 #include "eigrot/euler.hpp"
 
 namespace eigrot_py {

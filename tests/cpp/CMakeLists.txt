@@ -13,6 +13,13 @@ endif()
 # Every header compiles on its own (includes what it uses), under the warnings:
 # the single-rotation API (eigrot/*.hpp), the batch layer (eigrot/batch/) and
 # the numerical building blocks (eigrot/detail/).
+# The same translation units check the layering (design.md "Layout"): every
+# header of eigrot/batch/ defines EIGROT_BATCH_LAYER, every single-rotation
+# header (eigrot/<concept>.hpp, not the vocabulary types.hpp / version.hpp)
+# EIGROT_SINGLE_LAYER; a single-rotation header must not pull in the batch
+# layer, a header of eigrot/detail/ neither the batch layer nor the
+# single-rotation API (only types.hpp). A violation is a compile error.
+# (The umbrellas eigrot.hpp and batch.hpp include everything.)
 file(GLOB_RECURSE _eigrot_headers RELATIVE "${PROJECT_SOURCE_DIR}/cpp/include"
      CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/cpp/include/eigrot/*.hpp")
 set(_eigrot_selfcontained_sources "")
@@ -20,7 +27,13 @@ foreach(h IN LISTS _eigrot_headers)
   string(REGEX REPLACE "\\.hpp$" "" _name "${h}")
   string(REPLACE "/" "_" _name "${_name}")  # eigrot/batch/euler.hpp -> eigrot_batch_euler
   set(_src "${CMAKE_CURRENT_BINARY_DIR}/selfcontained/${_name}.cpp")
-  file(CONFIGURE OUTPUT "${_src}" CONTENT "#include <${h}>\n#include <${h}>  // include guard\n")
+  set(_check "")
+  if(h MATCHES "^eigrot/detail/")
+    set(_check "#if defined(EIGROT_BATCH_LAYER) || defined(EIGROT_SINGLE_LAYER)\n#error \"<${h}> (numerical building blocks) includes a batch or single-rotation header\"\n#endif\n")
+  elseif(h MATCHES "^eigrot/[a-z_0-9]+\\.hpp$" AND NOT h MATCHES "^eigrot/(batch|eigrot)\\.hpp$")
+    set(_check "#ifdef EIGROT_BATCH_LAYER\n#error \"<${h}> (single-rotation API) includes a batch header\"\n#endif\n")
+  endif()
+  file(CONFIGURE OUTPUT "${_src}" CONTENT "#include <${h}>\n#include <${h}>  // include guard\n${_check}")
   list(APPEND _eigrot_selfcontained_sources "${_src}")
 endforeach()
 add_library(eigrot_selfcontained OBJECT ${_eigrot_selfcontained_sources})

@@ -6,6 +6,7 @@
 // elementary matrices and quaternions written from the definitions
 // (helpers.hpp), never against the kernels themselves. Float and double.
 #include "eigrot/euler.hpp"
+#include "eigrot/batch/euler.hpp"
 
 #include <doctest/doctest.h>
 

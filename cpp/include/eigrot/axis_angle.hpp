@@ -15,6 +15,10 @@
 #include "detail/sincos.hpp"
 #include "quaternion.hpp"
 
+// Marks the single-rotation API (tests/cpp/CMakeLists.txt: no header of
+// eigrot/detail/ may pull it in).
+#define EIGROT_SINGLE_LAYER 1
+
 namespace eigrot {
 
 namespace detail {

@@ -12,7 +12,7 @@
 //
 // The layer sits on the single-rotation API (eigrot/<concept>.hpp), which
 // sits on the numerical building blocks (eigrot/detail/); no single-rotation
-// header includes a batch header (tests/cpp/test_layering.cpp).
+// header includes a batch header (checked by tests/cpp/CMakeLists.txt).
 //
 // Each kernel processes n rotations stored back to back in C order:
 // quaternions as 4 scalars [w, x, y, z], matrices as 9 scalars (row-major),
@@ -51,6 +51,7 @@
 #include "batch/axis_angle.hpp"
 #include "batch/block.hpp"
 #include "batch/elements.hpp"
+#include "batch/euler.hpp"
 #include "batch/matrix.hpp"
 #include "batch/quaternion.hpp"
 #include "types.hpp"

@@ -7,6 +7,10 @@
 
 #include "types.hpp"
 
+// Marks the single-rotation API (tests/cpp/CMakeLists.txt: no header of
+// eigrot/detail/ may pull it in).
+#define EIGROT_SINGLE_LAYER 1
+
 namespace eigrot {
 
 /// Coordinate axis of an elementary rotation.

@@ -10,6 +10,10 @@
 
 #include "types.hpp"
 
+// Marks the single-rotation API (tests/cpp/CMakeLists.txt: no header of
+// eigrot/detail/ may pull it in).
+#define EIGROT_SINGLE_LAYER 1
+
 namespace eigrot {
 
 /// Hamilton product p q (Eigen's quaternion product; `(p q) r (p q)^-1`

@@ -1,5 +1,7 @@
-// eigrot/types.hpp - the fixed-size Eigen types eigrot works with, and the
-// status that batch kernels report.
+// eigrot/types.hpp - the vocabulary of every layer: the fixed-size Eigen types
+// eigrot works with, an Euler axis sequence, and the status that batch
+// kernels report. The numerical building blocks (eigrot/detail/), the
+// single-rotation API and the batch layer all use it; it includes only Eigen.
 #pragma once
 
 #include <Eigen/Core>
@@ -23,6 +25,22 @@ using Vec3 = Eigen::Matrix<T, 3, 1>;
 /// (scalar first); use `load_quat` / `store_quat` to move between the two.
 template <class T>
 using Quat = Eigen::Quaternion<T>;
+
+/// An Euler axis sequence (eigrot/euler.hpp: parse_sequence, the conversions): the axes (0 = x, 1 = y, 2 = z) of the first,
+/// second and third rotation as written, and whether the rotations are
+/// intrinsic (about the moving axes, upper-case string) or extrinsic (about
+/// the fixed axes, lower-case string). Invariant: i != j and j != k.
+struct EulerSequence {
+  int i = 0;
+  int j = 1;
+  int k = 2;
+  bool intrinsic = true;
+
+  /// Proper Euler sequence (first axis repeated: "xyx", "ZXZ", ...); middle
+  /// angle in [0, pi], singular at 0 and pi. Otherwise Tait-Bryan (all
+  /// three axes different), middle angle in [-pi/2, pi/2], singular at +-pi/2.
+  constexpr bool proper() const noexcept { return i == k; }
+};
 
 /// Index type of batch kernels.
 using index_t = std::ptrdiff_t;

@@ -25,7 +25,7 @@
 #include "elements.hpp"
 #include "quaternion.hpp"
 
-// Marks the batch layer (tests/cpp/test_layering.cpp: no single-rotation header
+// Marks the batch layer (tests/cpp/CMakeLists.txt: no single-rotation header
 // may pull it in).
 #define EIGROT_BATCH_LAYER 1
 

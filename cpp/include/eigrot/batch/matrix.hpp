@@ -6,7 +6,7 @@
 #include "../matrix.hpp"
 #include "../types.hpp"
 
-// Marks the batch layer (tests/cpp/test_layering.cpp: no single-rotation header
+// Marks the batch layer (tests/cpp/CMakeLists.txt: no single-rotation header
 // may pull it in).
 #define EIGROT_BATCH_LAYER 1
 

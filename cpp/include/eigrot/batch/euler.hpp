@@ -1,0 +1,357 @@
+// eigrot/batch/euler.hpp - batch kernels of eigrot/euler.hpp: Euler angles
+// in all 12 sequences x intrinsic / extrinsic and omega-phi-kappa, to and
+// from matrices and quaternions, and the gimbal-lock test.
+//
+// Conventions of eigrot/batch.hpp: n elements back to back in C order,
+// angles as 3 scalars, matrices 9 (row-major), quaternions 4 [w, x, y, z];
+// outputs dense; in-place safe; never throw or allocate.
+// Conversions to angles also count, in `gimbal`, the elements whose middle
+// angle is within `atol` of its singular value (NaN elements are not counted).
+// Both directions are blocked (eigrot/batch/block.hpp): angles to matrices
+// and quaternions around one vectorised sincos per block, matrices and
+// quaternions to angles around the block atan2 of eigrot/detail/atan2.hpp
+// (euler_detail::extract_block), with the rotation test of the matrices done
+// a block at a time too, on the relabelled entries (detail::load_checked_block).
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+
+#include "../detail/atan2.hpp"
+#include "../detail/block_util.hpp"
+#include "../detail/euler_extract.hpp"
+#include "../detail/euler_relabel.hpp"
+#include "../detail/sincos.hpp"
+#include "../euler.hpp"
+#include "../matrix.hpp"
+#include "../quaternion.hpp"
+#include "../types.hpp"
+#include "block.hpp"
+#include "elements.hpp"
+// Marks the batch layer (tests/cpp/CMakeLists.txt: no single-rotation header
+// may pull it in).
+#define EIGROT_BATCH_LAYER 1
+
+namespace eigrot::batch {
+
+namespace euler_detail {
+/// Blocked Euler conversions (see batch.hpp's file comment): load a block of
+/// kBlock elements' angles (times `scale`: 1, or 0.5 for the half angles of
+/// a quaternion) as three arrays, one vectorised sincos over the block's
+/// 3 kBlock angles, then f(cnt, c, s) with c[k * kBlock + j] = cos of angle
+/// k of element j (s: sin), which computes and stores the block. The block's
+/// angles are all loaded before f stores anything (in-place safety).
+template <class T, class F>
+inline void for_each_sincos_block(const T* angles, index_t n, T scale, F&& f) noexcept {
+  constexpr index_t B = detail::kBlock;
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    T a[3 * B], s[3 * B], c[3 * B];
+    const T* in = angles + 3 * i0;
+    detail::prefetch_ahead<3>(in);
+    for (index_t j = 0; j < cnt; ++j)
+      for (index_t k = 0; k < 3; ++k) a[k * B + j] = scale * in[3 * j + k];
+    if (cnt < B) {  // the last block: pad it
+      for (index_t j = cnt; j < B; ++j)
+        for (index_t k = 0; k < 3; ++k) a[k * B + j] = T(0);
+    }
+    eigrot::detail::sincos(a, s, c);
+    f(i0, cnt, c, s);
+  }
+}
+}  // namespace euler_detail
+
+/// Per element exactly eigrot::euler_to_matrix (the same closed form and
+/// sincos), a block at a time: the entries of the relabelled matrix A in one
+/// vectorised loop, then stored through the relabelling's index table.
+template <class T>
+void euler_to_matrix(const T* angles, T* out, index_t n, EulerSequence seq,
+                     bool passive) noexcept {
+  constexpr index_t B = detail::kBlock;
+  const eigrot::detail::AngleForm f = eigrot::detail::angle_form(seq);
+  const T sg = T(f.r.s);
+  // A(row, col) is M(p[row], p[col]) (passive: M(p[col], p[row])).
+  int dst[9];
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col)
+      dst[3 * row + col] = passive ? 3 * f.r.p[col] + f.r.p[row] : 3 * f.r.p[row] + f.r.p[col];
+  detail::BlockWriter<T> wr(out, 9 * n);
+  euler_detail::for_each_sincos_block(angles, n, T(1), [&](index_t i0, index_t cnt, const T* c,
+                                                           const T* s) {
+    const T *c1 = c + f.k1 * B, *s1 = s + f.k1 * B, *c2 = c + B, *s2 = s + B;
+    const T *c3 = c + f.k3 * B, *s3 = s + f.k3 * B;
+    T a[9][B];
+    if (f.r.proper) {
+      for (index_t j = 0; j < B; ++j) {
+        T e[9];
+        eigrot::detail::xyx_entries(c1[j], sg * s1[j], c2[j], sg * s2[j], c3[j], sg * s3[j], e);
+        for (int k = 0; k < 9; ++k) a[k][j] = e[k];
+      }
+    } else {
+      for (index_t j = 0; j < B; ++j) {
+        T e[9];
+        eigrot::detail::xyz_entries(c1[j], sg * s1[j], c2[j], sg * s2[j], c3[j], sg * s3[j], e);
+        for (int k = 0; k < 9; ++k) a[k][j] = e[k];
+      }
+    }
+    const T* src[9];
+    for (int k = 0; k < 9; ++k) src[dst[k]] = a[k];
+    wr.template write<9>(i0, cnt, [&](T* o) {
+      for (index_t j = 0; j < cnt; ++j)
+        for (int k = 0; k < 9; ++k) o[9 * j + k] = src[k][j];
+    });
+  });
+}
+
+/// Per element exactly eigrot::euler_to_quat, a block at a time.
+template <class T>
+void euler_to_quat(const T* angles, T* out, index_t n, EulerSequence seq, bool passive) noexcept {
+  constexpr index_t B = detail::kBlock;
+  const eigrot::detail::AngleForm f = eigrot::detail::angle_form(seq);
+  const T sg = T(f.r.s);
+  const T sv = passive ? -sg : sg;  // passive: the conjugate
+  detail::BlockWriter<T> wr(out, 4 * n);
+  euler_detail::for_each_sincos_block(angles, n, T(0.5), [&](index_t i0, index_t cnt, const T* c,
+                                                             const T* s) {
+    const T *c1 = c + f.k1 * B, *s1 = s + f.k1 * B, *c2 = c + B, *s2 = s + B;
+    const T *c3 = c + f.k3 * B, *s3 = s + f.k3 * B;
+    T o[4][B], v[3][B];
+    const bool proper = f.r.proper;
+    for (index_t j = 0; j < B; ++j) {
+      T w, u[3];
+      eigrot::detail::euler_quat_parts(proper, c1[j], sg * s1[j], c2[j], sg * s2[j], c3[j],
+                                       sg * s3[j], w, u);
+      o[0][j] = w;
+      for (int k = 0; k < 3; ++k) v[k][j] = sv * u[k];
+    }
+    for (int k = 0; k < 3; ++k)
+      for (index_t j = 0; j < B; ++j) o[1 + f.r.p[k]][j] = v[k][j];
+    detail::canonical_block(o[0], o[1], o[2], o[3]);
+    wr.write(i0, cnt, o);
+  });
+}
+
+namespace euler_detail {
+/// extract_euler for a block of cnt <= kBlock matrices: A[k][j] is entry k of
+/// the relabelled matrix A of element j (the plan's index table applied, as
+/// detail::load_checked_block does with it; the rest of the block padded)
+/// and m the row-major matrices themselves. One vectorised pass of
+/// euler_args, the block atan2 (middle angle and distance as pairs, then the
+/// direct and the other outer angles), one pass of euler_finish; then
+/// extract_euler_fallback for the elements euler_args flagged, unless use[j]
+/// is false (their outputs are not used). Angles go to ang[k][j], the
+/// distance to dist[j]; without Angles only the distance is computed. The
+/// same steps as eigrot::detail::extract_euler, so the same results bit for
+/// bit.
+template <bool Proper, bool ZeroFirst, bool Angles, class T>
+inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequence& seq,
+                          bool passive, const T (&A)[9][detail::kBlock], const T* m,
+                          index_t cnt, const bool* use, T (&ang)[3][detail::kBlock],
+                          T (&dist)[detail::kBlock]) noexcept {
+  constexpr index_t B = detail::kBlock;
+  const T sg = T(pl.s);
+  T my[B], mx[B], dy[B], dx[B], oy[B], ox[B], slow[B];
+  for (index_t j = 0; j < B; ++j)
+    slow[j] = eigrot::detail::euler_args<Proper, ZeroFirst>(
+        A[0][j], A[1][j], A[2][j], A[3][j], A[4][j], A[5][j], A[6][j], A[7][j], A[8][j], sg,
+        my[j], mx[j], dy[j], dx[j], oy[j], ox[j]);
+  T mid[B];
+  eigrot::detail::atan2_pair<!Proper>(my, mx, mid, dist);
+  if constexpr (Angles) {
+    T direct[B], other[B];
+    eigrot::detail::atan2(dy, dx, direct);
+    eigrot::detail::atan2(oy, ox, other);
+    for (index_t j = 0; j < B; ++j)
+      eigrot::detail::euler_finish(sg, other[j], mid[j], direct[j], ang[0][j], ang[1][j],
+                                   ang[2][j]);
+  }
+  if (eigrot::detail::any_flag(slow)) {
+    for (index_t j = 0; j < cnt; ++j)
+      if (slow[j] != T(0) && use[j]) {
+        const Vec3<T> v =
+            eigrot::detail::extract_euler_fallback(load_mat(m + 9 * j), seq, passive, dist[j]);
+        for (int k = 0; k < 3; ++k) ang[k][j] = v[k];
+      }
+  }
+}
+
+template <bool Angles, class T>
+inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequence& seq,
+                          bool passive, const T (&A)[9][detail::kBlock], const T* m,
+                          index_t cnt, const bool* use, T (&ang)[3][detail::kBlock],
+                          T (&dist)[detail::kBlock]) noexcept {
+  if (cnt < detail::kBlock / 2) {
+    // A short batch (or tail): the single-rotation function (the same results)
+    // costs less than a whole padded block.
+    for (index_t j = 0; j < cnt; ++j)
+      if (use[j]) {
+        const Vec3<T> v = eigrot::detail::extract_euler(load_mat(m + 9 * j), seq, passive, dist[j]);
+        for (int k = 0; k < 3; ++k) ang[k][j] = v[k];
+      }
+    return;
+  }
+  if (!pl.proper) {
+    if (pl.zero_first)
+      extract_block<false, true, Angles>(pl, seq, passive, A, m, cnt, use, ang, dist);
+    else
+      extract_block<false, false, Angles>(pl, seq, passive, A, m, cnt, use, ang, dist);
+  } else {
+    if (pl.zero_first)
+      extract_block<true, true, Angles>(pl, seq, passive, A, m, cnt, use, ang, dist);
+    else
+      extract_block<true, false, Angles>(pl, seq, passive, A, m, cnt, use, ang, dist);
+  }
+}
+
+/// What extract_block needs of a block of cnt <= kBlock row-major matrices
+/// at m: the relabelled entries (the plan's index table pl.idx) by
+/// detail::load_checked_block and accept[j] = !check ||
+/// acceptable_rotation(M_j); for a short block, which extract_block does
+/// element by element, only accept, element by element too.
+template <class T>
+inline void load_block(const T* m, index_t cnt, bool check, const eigrot::detail::EulerPlan& pl,
+                       T (&a)[9][detail::kBlock], bool (&accept)[detail::kBlock]) noexcept {
+  if (cnt < detail::kBlock / 2) {
+    for (index_t j = 0; j < cnt; ++j) accept[j] = !check || acceptable_rotation(load_mat(m + 9 * j));
+    return;
+  }
+  detail::load_checked_block(m, cnt, check, a, accept, [&pl](int k) { return pl.idx[k]; });
+}
+
+/// Store a block's angles: elements with use[j] false get NaN and are
+/// counted in st, the others are stored and, within atol of gimbal lock,
+/// counted in gimbal.
+template <class T>
+inline void store_block(const T (&ang)[3][detail::kBlock], const T (&dist)[detail::kBlock],
+                        const bool* use, index_t i0, index_t cnt, T atol, T* out,
+                        BatchStatus& st, BatchStatus& gimbal) noexcept {
+  bool all_used = true, any_lock = false;
+  for (index_t j = 0; j < cnt; ++j) {
+    all_used &= use[j];
+    any_lock |= dist[j] <= atol;
+  }
+  if (all_used && !any_lock) {  // the common case, without a branch per element
+    detail::store_aos(out + 3 * i0, cnt, ang);
+    return;
+  }
+  for (index_t j = 0; j < cnt; ++j) {
+    const index_t i = i0 + j;
+    if (!use[j]) {
+      st.flag(i);
+      detail::store_nan(out + 3 * i, 3);
+      continue;
+    }
+    for (int k = 0; k < 3; ++k) out[3 * i + k] = ang[k][j];
+    if (dist[j] <= atol) gimbal.flag(i);
+  }
+}
+}  // namespace euler_detail
+
+/// `check`: count (and set to NaN) matrices that are clearly no rotation
+/// (eigrot::acceptable_rotation, by detail::load_checked_block); returned.
+/// Gimbal-lock elements: `gimbal`. Blocked (euler_detail::extract_block).
+template <class T>
+BatchStatus matrix_to_euler(const T* m, T* out, index_t n, EulerSequence seq, bool passive,
+                            bool check, T atol, BatchStatus& gimbal) noexcept {
+  BatchStatus st;
+  constexpr index_t B = detail::kBlock;
+  const eigrot::detail::EulerPlan pl = eigrot::detail::euler_plan(seq, passive);
+  bool accept[B];
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    T a[9][B];
+    euler_detail::load_block(m + 9 * i0, cnt, check, pl, a, accept);
+    T ang[3][B], dist[B];
+    euler_detail::extract_block<true>(pl, seq, passive, a, m + 9 * i0, cnt, accept, ang, dist);
+    euler_detail::store_block(ang, dist, accept, i0, cnt, atol, out, st, gimbal);
+  }
+  return st;
+}
+
+/// Zero quaternions get NaN and are counted in the returned status. Each
+/// block's matrices are computed in one vectorised pass of
+/// quat_to_matrix_entries (the arithmetic of eigrot::quat_to_matrix); the
+/// quaternions that need rescaling (|q|^2 outside [sq_low, sq_high]: 1e300,
+/// 1e-300, zero, inf, NaN) are redone from load_quat_scaled. Then
+/// euler_detail::extract_block, on the entries relabelled by the plan.
+template <class T>
+BatchStatus quat_to_euler(const T* q, T* out, index_t n, EulerSequence seq, bool passive, T atol,
+                          BatchStatus& gimbal) noexcept {
+  BatchStatus st;
+  constexpr index_t B = detail::kBlock;
+  const eigrot::detail::EulerPlan pl = eigrot::detail::euler_plan(seq, passive);
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    T qw[B], qx[B], qy[B], qz[B];
+    detail::load_quat_block(q + 4 * i0, cnt, qw, qx, qy, qz);
+    T e[9][B], slow[B];
+    for (index_t j = 0; j < B; ++j) {
+      T ej[9];
+      const T n2 = eigrot::detail::quat_to_matrix_entries(qw[j], qx[j], qy[j], qz[j], ej);
+      slow[j] = ((n2 >= detail::sq_low<T>) & (n2 <= detail::sq_high<T>)) ? T(0) : T(1);
+      for (int k = 0; k < 9; ++k) e[k][j] = ej[k];
+    }
+    bool nonzero[B];
+    for (index_t j = 0; j < B; ++j) nonzero[j] = true;
+    if (eigrot::detail::any_flag(slow)) {
+      for (index_t j = 0; j < cnt; ++j) {
+        if (slow[j] == T(0)) continue;
+        // 1e300 and 1e-300 quaternions are rescaled (the rotation is unchanged)
+        const Quat<T> a = detail::load_quat_scaled(q + 4 * (i0 + j));
+        nonzero[j] = quat_squared_norm(a) != T(0);
+        const Mat3<T> mj = nonzero[j] ? eigrot::quat_to_matrix(a) : Mat3<T>::Identity().eval();
+        for (int k = 0; k < 9; ++k) e[k][j] = mj(k / 3, k % 3);
+      }
+    }
+    T mats[9 * B];  // row-major, for extract_block's element-by-element paths
+    for (index_t j = 0; j < cnt; ++j)
+      for (int k = 0; k < 9; ++k) mats[9 * j + k] = e[k][j];
+    T a[9][B];
+    for (int k = 0; k < 9; ++k)
+      for (index_t j = 0; j < B; ++j) a[k][j] = e[pl.idx[k]][j];
+    T ang[3][B], dist[B];
+    euler_detail::extract_block<true>(pl, seq, passive, a, mats, cnt, nonzero, ang, dist);
+    euler_detail::store_block(ang, dist, nonzero, i0, cnt, atol, out, st, gimbal);
+  }
+  return st;
+}
+
+/// Blocked like matrix_to_euler, the distance only.
+template <class T>
+void is_gimbal_lock(const T* m, bool* out, index_t n, EulerSequence seq, bool passive,
+                    T atol) noexcept {
+  constexpr index_t B = detail::kBlock;
+  const eigrot::detail::EulerPlan pl = eigrot::detail::euler_plan(seq, passive);
+  bool use[B];
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    T a[9][B];
+    euler_detail::load_block(m + 9 * i0, cnt, false, pl, a, use);  // (use: all true)
+    T ang[3][B], dist[B];
+    euler_detail::extract_block<false>(pl, seq, passive, a, m + 9 * i0, cnt, use, ang, dist);
+    for (index_t j = 0; j < cnt; ++j) out[i0 + j] = dist[j] <= atol;
+  }
+}
+
+template <class T>
+void opk_to_matrix(const T* opk, T* out, index_t n) noexcept {
+  euler_to_matrix(opk, out, n, opk_sequence, true);
+}
+
+template <class T>
+void opk_to_quat(const T* opk, T* out, index_t n) noexcept {
+  euler_to_quat(opk, out, n, opk_sequence, true);
+}
+
+template <class T>
+BatchStatus matrix_to_opk(const T* m, T* out, index_t n, bool check, T atol,
+                          BatchStatus& gimbal) noexcept {
+  return matrix_to_euler(m, out, n, opk_sequence, true, check, atol, gimbal);
+}
+
+template <class T>
+BatchStatus quat_to_opk(const T* q, T* out, index_t n, T atol, BatchStatus& gimbal) noexcept {
+  return quat_to_euler(q, out, n, opk_sequence, true, atol, gimbal);
+}
+
+}  // namespace eigrot::batch

@@ -1,0 +1,320 @@
+// eigrot/detail/euler_extract.hpp - Euler angles of a matrix, by the
+// relabelling of eigrot/detail/euler_relabel.hpp: the reference form
+// (extract_euler_scalar: std::hypot, std::atan2, branches) and the
+// branch-free form that the single-rotation functions and the batch kernels
+// share (euler_args, the atan2 of eigrot/detail/atan2.hpp, euler_finish),
+// with its fall-back for non-finite, huge or tiny entries. The method and
+// its treatment of gimbal lock: extract_euler_scalar's comment.
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <type_traits>
+#include <utility>
+
+#include "../types.hpp"
+#include "atan2.hpp"
+#include "block_util.hpp"
+#include "euler_relabel.hpp"
+
+namespace eigrot::detail {
+/// A 2-vector r (cos t, sin t) with r >= 0, written (x, y).
+template <class T>
+struct Dir {
+  T x, y;
+};
+/// t.
+template <class T>
+inline T angle_of(Dir<T> u) noexcept {
+  return std::atan2(u.y, u.x);
+}
+/// angle(u) - angle(v), in (-pi, pi], as one atan2 of the rotated vector
+/// (no sum of two atan2 results, so no wrap-around and no rounding of 2 pi).
+template <class T>
+inline T angle_diff(Dir<T> u, Dir<T> v) noexcept {
+  return std::atan2(v.x * u.y - v.y * u.x, v.x * u.x + v.y * u.y);
+}
+/// angle(u) + angle(v), in (-pi, pi].
+template <class T>
+inline T angle_sum(Dir<T> u, Dir<T> v) noexcept {
+  return std::atan2(u.x * v.y + u.y * v.x, u.x * v.x - u.y * v.y);
+}
+
+/// Canonical outer angle: (-pi, pi], and +0 rather than -0.
+template <class T>
+inline T canonical_outer(T t) noexcept {
+  t += T(0);
+  return t <= -pi_v<T> ? pi_v<T> : t;
+}
+
+/// Euler angles of M and the distance of the middle angle from its singular
+/// value (radians; NaN for NaN input): the reference form of the extraction,
+/// element by element with std::hypot and std::atan2. extract_euler (below)
+/// runs the same formulas branch-free and vectorisable, and falls back to
+/// this one for the matrices it does not cover (NaN, inf, huge or tiny entries).
+///
+/// Method (for the relabelled A = R_x(a) R_y(b) R_z(c) or R_x(a) R_y(b) R_x(c)):
+///  * middle angle by atan2 of its sine and cosine, both taken from entries
+///    (b = atan2(A02, |cos b|) or atan2(|sin b|, A00)): accurate everywhere,
+///    nothing to clamp, never NaN;
+///  * the "direct" outer angle (the sequence's third, which is set to 0 at
+///    lock) from the two entries proportional to (cos, sin) of it: they have
+///    the factor cos b (sin b for proper), so near lock their relative error,
+///    and the error of this angle, grows like 1 / d;
+///  * the other outer angle from the sum (or difference) of the outer angles,
+///    which the 2x2 block of A determines with the factor 1 +- sin b
+///    (1 +- cos b), >= 1 for the sign chosen, minus the direct angle. Its
+///    error then cancels the direct angle's in the sum, and the triple
+///    reproduces M to rounding at any distance from the singularity. Unlike
+///    scipy, which zeroes the third angle for all |d| < 1e-7 and then
+///    reproduces M only to ~d, nothing is given up inside a tolerance band.
+///  * Only when the two entries of the direct angle are at rounding level
+///    (norm <= 4 eps: the split between the outer angles is undetermined to
+///    working precision, e.g. exactly at lock) is the sequence's third angle
+///    set to 0 and the determined sum or difference carried by the first.
+///    4 eps covers the rounding noise of those entries in matrices built at
+///    exact lock (measured up to 2.7 eps for quat_to_matrix of a locked
+///    quaternion), so locked input gives a 0 third angle deterministically;
+///    zeroing costs at most 2 * 4 eps (~1.8e-15 in float64) in those two
+///    entries of the reproduced matrix.
+/// This is the matrix counterpart of the half-angle quaternion method of
+/// E. Bernardes and S. Viollet, "Quaternion to Euler angles conversion: a
+/// direct, general and computationally efficient method", PLOS ONE 17(11),
+/// e0276302, 2022 (sum and difference of the outer angles from the well
+/// conditioned pairs of components).
+template <class T>
+inline Vec3<T> extract_euler_scalar(const Mat3<T>& m_in, const EulerSequence& seq, bool passive,
+                             T& distance) noexcept {
+  // The formulas below read 7 of the 9 entries; a NaN in the other two must
+  // still give NaN out (and a NaN distance, which no band contains).
+  if (m_in.hasNaN()) {
+    distance = nan_v<T>;
+    return Vec3<T>::Constant(nan_v<T>);
+  }
+  const Mat3<T> m = passive ? Mat3<T>(m_in.transpose()) : m_in;
+  const IntrinsicForm f = intrinsic_form(seq);
+  const Relabel r = relabel(f.a[0], f.a[1], f.a[2]);
+  const auto A = [&](int row, int col) { return m(r.p[row], r.p[col]); };
+  // Extrinsic: the sequence's third angle is the intrinsic form's first.
+  const bool zero_first = f.reversed;
+  const T tiny = T(4) * std::numeric_limits<T>::epsilon();
+  T x1, x2, x3;  // angles of A (the relabelled, intrinsic form)
+  if (!r.proper) {
+    // A = R_x(x1) R_y(x2) R_z(x3):
+    const T sb = A(0, 2);                                   // sin x2
+    const Dir<T> v{A(0, 0), -A(0, 1)};                      // cos x2 (cos x3, sin x3)
+    const Dir<T> p{A(2, 2), -A(1, 2)};                      // cos x2 (cos x1, sin x1)
+    const Dir<T> u{A(1, 1) - A(2, 0), A(1, 0) + A(2, 1)};  // (1 + sin x2) dir(x1 + x3)
+    const Dir<T> w{A(1, 1) + A(2, 0), A(1, 0) - A(2, 1)};  // (1 - sin x2) dir(x3 - x1)
+    const Dir<T> d = zero_first ? p : v;
+    const T h = std::hypot(d.x, d.y);  // |cos x2|
+    x2 = std::atan2(sb, h);
+    distance = std::atan2(h, std::abs(sb));  // pi/2 - |x2|, without cancellation
+    const bool up = sb >= T(0);              // near +pi/2 the sum, near -pi/2 the difference
+    if (!zero_first) {
+      if (h <= tiny) {
+        x3 = T(0);
+        x1 = up ? angle_of(u) : -angle_of(w);
+      } else {
+        x3 = angle_of(v);
+        x1 = up ? angle_diff(u, v) : angle_diff(v, w);
+      }
+    } else {
+      if (h <= tiny) {
+        x1 = T(0);
+        x3 = up ? angle_of(u) : angle_of(w);
+      } else {
+        x1 = angle_of(p);
+        x3 = up ? angle_diff(u, p) : angle_sum(p, w);
+      }
+    }
+  } else {
+    // A = R_x(x1) R_y(x2) R_x(x3), x2 taken with the sign s of the
+    // relabelling so that the sequence's middle angle s x2 is in [0, pi]
+    // ((x1 + pi, -x2, x3 + pi) is the same rotation).
+    const T sg = T(r.s);
+    const T cb = A(0, 0);                                   // cos x2
+    const Dir<T> v{sg * A(0, 2), sg * A(0, 1)};             // |sin x2| (cos x3, sin x3)
+    const Dir<T> p{-(sg * A(2, 0)), sg * A(1, 0)};          // |sin x2| (cos x1, sin x1)
+    const Dir<T> u{A(1, 1) + A(2, 2), A(2, 1) - A(1, 2)};  // (1 + cos x2) dir(x1 + x3)
+    const Dir<T> w{A(1, 1) - A(2, 2), A(2, 1) + A(1, 2)};  // (1 - cos x2) dir(x1 - x3)
+    const Dir<T> d = zero_first ? p : v;
+    const T h = std::hypot(d.x, d.y);  // |sin x2|
+    x2 = std::atan2(sg * h, cb);
+    distance = std::atan2(h, std::abs(cb));  // min(|x2|, pi - |x2|)
+    const bool up = cb >= T(0);              // near 0 the sum, near pi the difference
+    if (!zero_first) {
+      if (h <= tiny) {
+        x3 = T(0);
+        x1 = up ? angle_of(u) : angle_of(w);
+      } else {
+        x3 = angle_of(v);
+        x1 = up ? angle_diff(u, v) : angle_sum(w, v);
+      }
+    } else {
+      if (h <= tiny) {
+        x1 = T(0);
+        x3 = up ? angle_of(u) : -angle_of(w);
+      } else {
+        x1 = angle_of(p);
+        x3 = up ? angle_diff(u, p) : angle_diff(p, w);
+      }
+    }
+  }
+  const T s = T(r.s);
+  Vec3<T> out(canonical_outer(s * x1), s * x2 + T(0), canonical_outer(s * x3));
+  if (f.reversed) std::swap(out[0], out[2]);
+  return out;
+}
+
+/// Entries up to this size (2^500 double, 2^60 float) cannot overflow the
+/// products of extract_euler (at most 2^1003, 2^123), and a squared norm h^2
+/// of at least euler_h2_low (2^-968, 2^-100) has lost nothing to underflow;
+/// other matrices go to extract_euler_fallback.
+template <class T>
+inline constexpr T euler_entry_max = std::is_same_v<T, float> ? T(0x1p60f) : T(0x1p500);
+template <class T>
+inline constexpr T euler_h2_low = std::is_same_v<T, float> ? T(0x1p-100f) : T(0x1p-968);
+
+/// The arguments of the three atan2 evaluations of the extraction, from the
+/// relabelled entries a00 ... a22 of A: (my, mx) of the middle angle (its
+/// distance from the singular value comes with it, see atan2_pair), (dy, dx)
+/// of the "direct" outer angle, (oy, ox) of the other one. The formulas of
+/// extract_euler_scalar, with selects for its branches: the pair (0, 1)
+/// (angle 0) for the direct angle and the entries of the sum or difference
+/// for the other where the direct pair is at rounding level, and
+/// h = sqrt(dx^2 + dy^2) for hypot. Returns 1 for matrices this does not
+/// cover (an entry NaN or inf, or the sum of the entries' magnitudes above
+/// euler_entry_max; h^2 below euler_h2_low but not 0, where underflow costs
+/// accuracy), which go to extract_euler_fallback instead, else 0.
+/// Branch-free: a loop over it vectorises.
+template <bool Proper, bool ZeroFirst, class T>
+inline T euler_args(T a00, T a01, T a02, T a10, T a11, T a12, T a20, T a21, T a22, T sg, T& my,
+                    T& mx, T& dy, T& dx, T& oy, T& ox) noexcept {
+  const T tiny = T(4) * std::numeric_limits<T>::epsilon();
+  T px, py, ux, uy, wx, wy, e_up;
+  if constexpr (!Proper) {
+    // A = R_x(x1) R_y(x2) R_z(x3); p = cos x2 (cos, sin) of the direct angle
+    // (x3 = atan2(-A01, A00), or x1 = atan2(-A12, A22) when ZeroFirst)
+    px = ZeroFirst ? a22 : a00;
+    py = ZeroFirst ? -a12 : -a01;
+    ux = a11 - a20, uy = a10 + a21;  // (1 + sin x2) dir(x1 + x3)
+    wx = a11 + a20, wy = a10 - a21;  // (1 - sin x2) dir(x3 - x1)
+    e_up = a02 + T(0);               // sign bit set iff sin x2 < 0 (-0 counts as up)
+  } else {
+    // A = R_x(x1) R_y(x2) R_x(x3), x2 with the sign sg (see extract_euler_scalar)
+    px = ZeroFirst ? -(sg * a20) : sg * a02;
+    py = ZeroFirst ? sg * a10 : sg * a01;
+    ux = a11 + a22, uy = a21 - a12;  // (1 + cos x2) dir(x1 + x3)
+    wx = a11 - a22, wy = a21 + a12;  // (1 - cos x2) dir(x1 - x3)
+    e_up = a00 + T(0);               // sign bit set iff cos x2 < 0
+  }
+  const T h2 = px * px + py * py;
+  const T h = std::sqrt(h2);  // |cos x2| (Tait-Bryan), |sin x2| (proper)
+  if constexpr (!Proper) {
+    my = a02, mx = h;  // x2 = atan2(sin x2, |cos x2|); distance atan2(|cos|, |sin|)
+  } else {
+    my = sg * h, mx = a00;  // x2 = atan2(sg |sin x2|, cos x2); distance atan2(|sin|, |cos|)
+  }
+  // The other angle, unlocked: the sum or difference, whichever has the
+  // factor >= 1 (up or not), minus the direct angle, as one atan2.
+  T uyn, uxn, dyn, dxn;  // up: from u; down: from w
+  if constexpr (!Proper && !ZeroFirst) {
+    uyn = px * uy - py * ux, uxn = px * ux + py * uy;  // angle_diff(u, p)
+    dyn = wx * py - wy * px, dxn = wx * px + wy * py;  // angle_diff(p, w)
+  } else if constexpr (!Proper) {
+    uyn = px * uy - py * ux, uxn = px * ux + py * uy;  // angle_diff(u, p)
+    dyn = px * wy + py * wx, dxn = px * wx - py * wy;  // angle_sum(p, w)
+  } else if constexpr (!ZeroFirst) {
+    uyn = px * uy - py * ux, uxn = px * ux + py * uy;  // angle_diff(u, p)
+    dyn = wx * py + wy * px, dxn = wx * px - wy * py;  // angle_sum(w, p)
+  } else {
+    uyn = px * uy - py * ux, uxn = px * ux + py * uy;  // angle_diff(u, p)
+    dyn = wx * py - wy * px, dxn = wx * px + wy * py;  // angle_diff(p, w)
+  }
+  // Locked (h <= tiny): the direct angle is 0 and the other the sum or
+  // difference alone (up: angle(u); down: +-angle(w)).
+  const bool neg_w = (!Proper && !ZeroFirst) || (Proper && ZeroFirst);
+  const T lyd = neg_w ? -wy : wy;
+  const T e_lock = tiny - h;  // sign bit set iff h > tiny (unlocked); NaN: slow anyway
+  dy = select_neg(e_lock, py, T(0));
+  dx = select_neg(e_lock, px, T(1));
+  oy = select_neg(e_lock, select_neg(e_up, dyn, uyn), select_neg(e_up, lyd, uy));
+  ox = select_neg(e_lock, select_neg(e_up, dxn, uxn), select_neg(e_up, wx, ux));
+  // (NaN and inf entries, and a sum that overflows, compare false.)
+  const T sum_abs = ((std::abs(a00) + std::abs(a01)) + (std::abs(a02) + std::abs(a10))) +
+                    ((std::abs(a11) + std::abs(a12)) + (std::abs(a20) + std::abs(a21))) +
+                    std::abs(a22);
+  const bool finite = sum_abs <= euler_entry_max<T>;
+  const bool underflow = (h2 < euler_h2_low<T>) & ((px != T(0)) | (py != T(0)));
+  return (!finite | underflow) ? T(1) : T(0);
+}
+
+/// The angles in the sequence's order and canonical ranges from the three
+/// atan2 results (s = det P of the relabelling): the other angle first, the
+/// direct one third (extract_euler_scalar's final step, with its swap for
+/// extrinsic sequences folded in).
+template <class T>
+inline void euler_finish(T s, T other, T mid, T direct, T& o0, T& o1, T& o2) noexcept {
+  o0 = canonical_outer(s * other);
+  o1 = s * mid + T(0);
+  o2 = canonical_outer(s * direct);
+}
+
+/// The elements euler_args does not cover: extract_euler_scalar, on M
+/// rescaled by a power of two (exact; the angles of a rotation's multiple
+/// are its own) when its entries are finite but some exceeds euler_entry_max,
+/// where the products of the formulas would overflow (NaN out otherwise).
+template <class T>
+EIGROT_COLD Vec3<T> extract_euler_fallback(const Mat3<T>& m, const EulerSequence& seq,
+                                           bool passive, T& distance) noexcept {
+  if (!m.hasNaN()) {
+    const T big = m.cwiseAbs().maxCoeff();
+    if (big > euler_entry_max<T> && big <= std::numeric_limits<T>::max()) {
+      Mat3<T> a = m;
+      const int e = std::ilogb(big);
+      for (Eigen::Index k = 0; k < 9; ++k) a(k) = std::scalbn(a(k), -e);
+      return extract_euler_scalar(a, seq, passive, distance);
+    }
+  }
+  return extract_euler_scalar(m, seq, passive, distance);
+}
+
+template <bool Proper, bool ZeroFirst, class T>
+inline Vec3<T> extract_euler_one(const Mat3<T>& m_in, const EulerSequence& seq, bool passive,
+                                 const EulerPlan& pl, T& distance) noexcept {
+  T a[9];
+  for (int k = 0; k < 9; ++k) a[k] = m_in(pl.idx[k] / 3, pl.idx[k] % 3);
+  T my, mx, dy, dx, oy, ox;
+  if (euler_args<Proper, ZeroFirst>(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8],
+                                    T(pl.s), my, mx, dy, dx, oy, ox) != T(0))
+    return extract_euler_fallback(m_in, seq, passive, distance);
+  T mid;
+  atan2_pair<!Proper>(my, mx, mid, distance);
+  const T direct = eigrot::detail::atan2(dy, dx), other = eigrot::detail::atan2(oy, ox);
+  Vec3<T> out;
+  euler_finish(T(pl.s), other, mid, direct, out[0], out[1], out[2]);
+  return out;
+}
+
+/// Euler angles of M and the distance of the middle angle from its singular
+/// value (radians; NaN for NaN input, NaN distance too), by the method of
+/// extract_euler_scalar, branch-free: the arguments of the three atan2 by
+/// euler_args, then the atan2 of eigrot/detail/atan2.hpp (within 2 ulp; the middle
+/// angle and its distance share one reduction), then euler_finish. The batch
+/// kernels run the same steps on blocks (the loops vectorise), so their
+/// results are these bit for bit. Matrices euler_args does not cover
+/// (non-finite, huge or tiny entries) go to extract_euler_fallback.
+template <class T>
+inline Vec3<T> extract_euler(const Mat3<T>& m, const EulerSequence& seq, bool passive,
+                             T& distance) noexcept {
+  const EulerPlan pl = euler_plan(seq, passive);
+  if (!pl.proper) {
+    return pl.zero_first ? extract_euler_one<false, true>(m, seq, passive, pl, distance)
+                         : extract_euler_one<false, false>(m, seq, passive, pl, distance);
+  }
+  return pl.zero_first ? extract_euler_one<true, true>(m, seq, passive, pl, distance)
+                       : extract_euler_one<true, false>(m, seq, passive, pl, distance);
+}
+
+}  // namespace eigrot::detail
