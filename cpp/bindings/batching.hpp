@@ -210,8 +210,16 @@ class Batch {
 /// switch the rotation test off).
 bool flag_arg(py::handle value, const char* fn, const char* arg);
 
+/// Thrown by to_array for a lazy (dask) array argument; registered as
+/// eigrot._core.LazyArrayInput (a TypeError), which the Python functions catch
+/// to build a lazy result (python/eigrot/_lazy.py).
+class LazyArrayInput : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// np.asarray(obj) with a clear error for ragged input; TypeError for
-/// complex, object, string and other non-real dtypes.
+/// complex, object, string and other non-real dtypes; LazyArrayInput for dask arrays.
 py::array to_array(py::handle obj, const char* fn, const char* arg, Precision& prec);
 /// Copy/convert to a C-contiguous, aligned, native-endian array of dtype `dt`
 /// (no copy when it already is one).

@@ -84,6 +84,14 @@ py::array to_array(py::handle obj, const char* fn, const char* arg, Precision& p
     if (py::isinstance<py::str>(obj) || py::isinstance<py::bytes>(obj))
       throw py::type_error(std::string(fn) + ": argument '" + arg +
                            "' must be an array of real numbers, got a string");
+    // A lazy (dask) array: np.asarray would compute it here, whole, on this
+    // machine. Raise LazyArrayInput instead; the Python function catches it
+    // and builds the lazy result chunk by chunk (python/eigrot/_lazy.py).
+    // Only this slow path pays for the test (kernel-ready ndarrays never get here).
+    if (!PyFloat_Check(obj.ptr()) && !PyLong_Check(obj.ptr()) &&
+        PyObject_HasAttrString(obj.ptr(), "__dask_graph__"))
+      throw LazyArrayInput(std::string(fn) + ": argument '" + arg +
+                           "' is a dask array; this call cannot take lazy arrays");
     PyObject* r = api().PyArray_FromAny_(obj.ptr(), nullptr, 0, 0, 0, nullptr);
     if (!r) {
       py::error_already_set e;
@@ -277,6 +285,8 @@ PYBIND11_MODULE(_core, m, pybind11::mod_gil_not_used()) {
   eigrot_py::bind_axis_angle(m);
   eigrot_py::bind_matrix(m);
   eigrot_py::bind_euler(m);
+  // Raised for dask arrays (see to_array); a TypeError for callers that do not catch it.
+  pybind11::register_exception<eigrot_py::LazyArrayInput>(m, "LazyArrayInput", PyExc_TypeError);
 
   // SIMD level of the kernels (simd.hpp): the best the CPU has, unless
   // EIGROT_SIMD=generic. Private: for the tests and the benchmark.

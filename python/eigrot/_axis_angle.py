@@ -13,6 +13,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from . import _core
+from ._lazy import core_signature, defer
 from ._util import flag as _flag
 from ._util import radians_in as _deg
 
@@ -32,6 +33,7 @@ __all__ = [
 ]
 
 
+@core_signature("(3),()->(3,3)")
 def axis_angle_to_matrix(axis: ArrayLike, angle: ArrayLike, *, degrees: bool = False,
                          out: NDArray[np.floating] | None = None) -> NDArray[np.floating]:
     """Rotation matrix of a rotation by ``angle`` about ``axis``.
@@ -65,11 +67,15 @@ def axis_angle_to_matrix(axis: ArrayLike, angle: ArrayLike, *, degrees: bool = F
            [ 1.,  0.,  0.],
            [ 0.,  0.,  1.]])
     """
-    if degrees is not False:
-        _flag("axis_angle_to_matrix", "degrees", degrees)
-    return _core.axis_angle_to_matrix(axis, _deg(angle, degrees), out)
+    try:
+        if degrees is not False:
+            _flag("axis_angle_to_matrix", "degrees", degrees)
+        return _core.axis_angle_to_matrix(axis, _deg(angle, degrees), out)
+    except _core.LazyArrayInput:
+        return defer(axis_angle_to_matrix, locals())
 
 
+@core_signature("(3),()->(4)")
 def axis_angle_to_quat(axis: ArrayLike, angle: ArrayLike, *, degrees: bool = False,
                        out: NDArray[np.floating] | None = None) -> NDArray[np.floating]:
     """Quaternion ``[cos(t/2), sin(t/2) u]`` of a rotation by ``angle`` about ``axis``.
@@ -82,11 +88,15 @@ def axis_angle_to_quat(axis: ArrayLike, angle: ArrayLike, *, degrees: bool = Fal
     >>> eigrot.axis_angle_to_quat([1.0, 0, 0], np.pi)
     array([6.123234e-17, 1.000000e+00, 0.000000e+00, 0.000000e+00])
     """
-    if degrees is not False:
-        _flag("axis_angle_to_quat", "degrees", degrees)
-    return _core.axis_angle_to_quat(axis, _deg(angle, degrees), out)
+    try:
+        if degrees is not False:
+            _flag("axis_angle_to_quat", "degrees", degrees)
+        return _core.axis_angle_to_quat(axis, _deg(angle, degrees), out)
+    except _core.LazyArrayInput:
+        return defer(axis_angle_to_quat, locals())
 
 
+@core_signature("(3,3)->(3),()")
 def matrix_to_axis_angle(M: ArrayLike, *, degrees: bool = False, check: bool = True
                          ) -> tuple[NDArray[np.floating], NDArray[np.floating]]:
     """Axis and angle of rotation matrices.
@@ -117,16 +127,20 @@ def matrix_to_axis_angle(M: ArrayLike, *, degrees: bool = False, check: bool = T
     >>> axis, float(angle) == np.pi
     (array([0., 1., 0.]), True)
     """
-    if degrees is not False:
-        _flag("matrix_to_axis_angle", "degrees", degrees)
-    axis, angle = _core.matrix_to_axis_angle(M, check)
-    if degrees:
-        import numpy as np
+    try:
+        if degrees is not False:
+            _flag("matrix_to_axis_angle", "degrees", degrees)
+        axis, angle = _core.matrix_to_axis_angle(M, check)
+        if degrees:
+            import numpy as np
 
-        angle = np.rad2deg(angle)
-    return axis, angle
+            angle = np.rad2deg(angle)
+        return axis, angle
+    except _core.LazyArrayInput:
+        return defer(matrix_to_axis_angle, locals())
 
 
+@core_signature("(4)->(3),()")
 def quat_to_axis_angle(q: ArrayLike, *, degrees: bool = False
                        ) -> tuple[NDArray[np.floating], NDArray[np.floating]]:
     """Axis and angle of quaternions (any non-zero ``q``; ``q`` and ``-q`` agree).
@@ -140,16 +154,20 @@ def quat_to_axis_angle(q: ArrayLike, *, degrees: bool = False
     >>> axis, round(float(angle), 12)
     (array([0., 0., 1.]), 3.14159265359)
     """
-    if degrees is not False:
-        _flag("quat_to_axis_angle", "degrees", degrees)
-    axis, angle = _core.quat_to_axis_angle(q)
-    if degrees:
-        import numpy as np
+    try:
+        if degrees is not False:
+            _flag("quat_to_axis_angle", "degrees", degrees)
+        axis, angle = _core.quat_to_axis_angle(q)
+        if degrees:
+            import numpy as np
 
-        angle = np.rad2deg(angle)
-    return axis, angle
+            angle = np.rad2deg(angle)
+        return axis, angle
+    except _core.LazyArrayInput:
+        return defer(quat_to_axis_angle, locals())
 
 
+@core_signature("(3)->(3,3)")
 def rotvec_to_matrix(rotvec: ArrayLike, *, degrees: bool = False,
                      out: NDArray[np.floating] | None = None) -> NDArray[np.floating]:
     """Rotation matrix of rotation vectors ``theta * u`` (identity for 0).
@@ -162,11 +180,15 @@ def rotvec_to_matrix(rotvec: ArrayLike, *, degrees: bool = False,
            [ 0.,  0., -1.],
            [ 0.,  1.,  0.]])
     """
-    if degrees is not False:
-        _flag("rotvec_to_matrix", "degrees", degrees)
-    return _core.rotvec_to_matrix(_deg(rotvec, degrees), out)
+    try:
+        if degrees is not False:
+            _flag("rotvec_to_matrix", "degrees", degrees)
+        return _core.rotvec_to_matrix(_deg(rotvec, degrees), out)
+    except _core.LazyArrayInput:
+        return defer(rotvec_to_matrix, locals())
 
 
+@core_signature("(3)->(4)")
 def rotvec_to_quat(rotvec: ArrayLike, *, degrees: bool = False,
                    out: NDArray[np.floating] | None = None) -> NDArray[np.floating]:
     """Quaternion ``[cos(t/2), sin(t/2)/t * r]`` of rotation vectors (canonical sign).
@@ -177,11 +199,15 @@ def rotvec_to_quat(rotvec: ArrayLike, *, degrees: bool = False,
     >>> eigrot.rotvec_to_quat([0.0, 0.0, 0.0])
     array([1., 0., 0., 0.])
     """
-    if degrees is not False:
-        _flag("rotvec_to_quat", "degrees", degrees)
-    return _core.rotvec_to_quat(_deg(rotvec, degrees), out)
+    try:
+        if degrees is not False:
+            _flag("rotvec_to_quat", "degrees", degrees)
+        return _core.rotvec_to_quat(_deg(rotvec, degrees), out)
+    except _core.LazyArrayInput:
+        return defer(rotvec_to_quat, locals())
 
 
+@core_signature("(3,3)->(3)")
 def matrix_to_rotvec(M: ArrayLike, *, degrees: bool = False, check: bool = True,
                      out: NDArray[np.floating] | None = None) -> NDArray[np.floating]:
     """Rotation vectors ``theta * u`` of rotation matrices, ``theta`` in ``[0, pi]``.
@@ -192,16 +218,20 @@ def matrix_to_rotvec(M: ArrayLike, *, degrees: bool = False, check: bool = True,
     >>> eigrot.matrix_to_rotvec(np.eye(3))
     array([0., 0., 0.])
     """
-    if degrees is not False:
-        _flag("matrix_to_rotvec", "degrees", degrees)
-    r = _core.matrix_to_rotvec(M, check, out)
-    if degrees:
-        import numpy as np
+    try:
+        if degrees is not False:
+            _flag("matrix_to_rotvec", "degrees", degrees)
+        r = _core.matrix_to_rotvec(M, check, out)
+        if degrees:
+            import numpy as np
 
-        r = np.rad2deg(r, out=r)
-    return r
+            r = np.rad2deg(r, out=r)
+        return r
+    except _core.LazyArrayInput:
+        return defer(matrix_to_rotvec, locals())
 
 
+@core_signature("(4)->(3)")
 def quat_to_rotvec(q: ArrayLike, *, degrees: bool = False,
                    out: NDArray[np.floating] | None = None) -> NDArray[np.floating]:
     """Rotation vectors of quaternions (any non-zero ``q``), ``theta`` in ``[0, pi]``.
@@ -212,11 +242,14 @@ def quat_to_rotvec(q: ArrayLike, *, degrees: bool = False,
     >>> eigrot.quat_to_rotvec([np.cos(0.5), 0.0, np.sin(0.5), 0.0])
     array([0., 1., 0.])
     """
-    if degrees is not False:
-        _flag("quat_to_rotvec", "degrees", degrees)
-    r = _core.quat_to_rotvec(q, out)
-    if degrees:
-        import numpy as np
+    try:
+        if degrees is not False:
+            _flag("quat_to_rotvec", "degrees", degrees)
+        r = _core.quat_to_rotvec(q, out)
+        if degrees:
+            import numpy as np
 
-        r = np.rad2deg(r, out=r)
-    return r
+            r = np.rad2deg(r, out=r)
+        return r
+    except _core.LazyArrayInput:
+        return defer(quat_to_rotvec, locals())

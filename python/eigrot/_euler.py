@@ -38,6 +38,7 @@ from numpy.typing import ArrayLike
 
 from . import _core
 from ._errors import GimbalLockError, GimbalLockWarning
+from ._lazy import core_signature, defer, gimbal_collector
 from ._util import flag as _flag
 from ._util import radians_in
 
@@ -102,13 +103,18 @@ def _angles_out(fn: str, res: tuple, gimbal: str, degrees: bool, seq: str | None
         )
         if gimbal == "raise":
             raise GimbalLockError(msg)
-        # stacklevel 3: the user's line, which called the public function that called us.
-        warnings.warn(msg, GimbalLockWarning, stacklevel=3)
+        collector = gimbal_collector()
+        if collector is not None:  # a chunk of a lazy call: counted, warned once (_lazy)
+            collector.append(int(count))
+        else:
+            # stacklevel 3: the user's line, which called the public function that called us.
+            warnings.warn(msg, GimbalLockWarning, stacklevel=3)
     if degrees:
         np.rad2deg(angles, out=angles)
     return angles
 
 
+@core_signature("(n)->(3,3)")
 def euler_to_matrix(
     angles: ArrayLike,
     seq: str,
@@ -157,11 +163,15 @@ def euler_to_matrix(
     >>> eigrot.euler_to_matrix(np.zeros((5, 2, 3)), "ZYX").shape
     (5, 2, 3, 3)
     """
-    if degrees is not False:
-        _flag("euler_to_matrix", "degrees", degrees)
-    return _core.euler_to_matrix(radians_in(angles, degrees), seq, passive, out)
+    try:
+        if degrees is not False:
+            _flag("euler_to_matrix", "degrees", degrees)
+        return _core.euler_to_matrix(radians_in(angles, degrees), seq, passive, out)
+    except _core.LazyArrayInput:
+        return defer(euler_to_matrix, locals())
 
 
+@core_signature("(3,3)->(3)")
 def matrix_to_euler(
     M: ArrayLike,
     seq: str,
@@ -226,15 +236,19 @@ def matrix_to_euler(
     >>> np.round(eigrot.matrix_to_euler(M, "ZYX", degrees=True, gimbal="ignore"), 10) + 0.0
     array([30., 90.,  0.])
     """
-    if degrees is not False:
-        _flag("matrix_to_euler", "degrees", degrees)
-    _check_gimbal("matrix_to_euler", gimbal)
-    res = _core.matrix_to_euler(M, seq, passive, check, GIMBAL_ATOL, out)
-    if res[1] or degrees:
-        return _angles_out("matrix_to_euler", res, gimbal, degrees, seq)
-    return res[0]
+    try:
+        if degrees is not False:
+            _flag("matrix_to_euler", "degrees", degrees)
+        _check_gimbal("matrix_to_euler", gimbal)
+        res = _core.matrix_to_euler(M, seq, passive, check, GIMBAL_ATOL, out)
+        if res[1] or degrees:
+            return _angles_out("matrix_to_euler", res, gimbal, degrees, seq)
+        return res[0]
+    except _core.LazyArrayInput:
+        return defer(matrix_to_euler, locals())
 
 
+@core_signature("(n)->(4)")
 def euler_to_quat(
     angles: ArrayLike,
     seq: str,
@@ -274,11 +288,15 @@ def euler_to_quat(
     >>> np.round(eigrot.euler_to_quat([0, 0, 180], "xyz", degrees=True), 12) + 0.0
     array([0., 0., 0., 1.])
     """
-    if degrees is not False:
-        _flag("euler_to_quat", "degrees", degrees)
-    return _core.euler_to_quat(radians_in(angles, degrees), seq, passive, out)
+    try:
+        if degrees is not False:
+            _flag("euler_to_quat", "degrees", degrees)
+        return _core.euler_to_quat(radians_in(angles, degrees), seq, passive, out)
+    except _core.LazyArrayInput:
+        return defer(euler_to_quat, locals())
 
 
+@core_signature("(4)->(3)")
 def quat_to_euler(
     q: ArrayLike,
     seq: str,
@@ -325,15 +343,19 @@ def quat_to_euler(
     >>> np.round(eigrot.quat_to_euler(q, "XYZ", degrees=True), 10)
     array([ 30., -40.,  50.])
     """
-    if degrees is not False:
-        _flag("quat_to_euler", "degrees", degrees)
-    _check_gimbal("quat_to_euler", gimbal)
-    res = _core.quat_to_euler(q, seq, passive, GIMBAL_ATOL, out)
-    if res[1] or degrees:
-        return _angles_out("quat_to_euler", res, gimbal, degrees, seq)
-    return res[0]
+    try:
+        if degrees is not False:
+            _flag("quat_to_euler", "degrees", degrees)
+        _check_gimbal("quat_to_euler", gimbal)
+        res = _core.quat_to_euler(q, seq, passive, GIMBAL_ATOL, out)
+        if res[1] or degrees:
+            return _angles_out("quat_to_euler", res, gimbal, degrees, seq)
+        return res[0]
+    except _core.LazyArrayInput:
+        return defer(quat_to_euler, locals())
 
 
+@core_signature("(3)->(3,3)")
 def opk_to_matrix(
     opk: ArrayLike, *, degrees: bool = False, out: np.ndarray | None = None
 ) -> np.ndarray:
@@ -366,11 +388,15 @@ def opk_to_matrix(
     >>> round(float(M[2, 0]), 12)   # m31 = sin(phi)
     0.5
     """
-    if degrees is not False:
-        _flag("opk_to_matrix", "degrees", degrees)
-    return _core.opk_to_matrix(radians_in(opk, degrees), out)
+    try:
+        if degrees is not False:
+            _flag("opk_to_matrix", "degrees", degrees)
+        return _core.opk_to_matrix(radians_in(opk, degrees), out)
+    except _core.LazyArrayInput:
+        return defer(opk_to_matrix, locals())
 
 
+@core_signature("(3,3)->(3)")
 def matrix_to_opk(
     M: ArrayLike,
     *,
@@ -415,15 +441,19 @@ def matrix_to_opk(
     >>> np.round(eigrot.matrix_to_opk(M, degrees=True), 10)
     array([ 120.,  -10., -150.])
     """
-    if degrees is not False:
-        _flag("matrix_to_opk", "degrees", degrees)
-    _check_gimbal("matrix_to_opk", gimbal)
-    res = _core.matrix_to_opk(M, check, GIMBAL_ATOL, out)
-    if res[1] or degrees:
-        return _angles_out("matrix_to_opk", res, gimbal, degrees, None)
-    return res[0]
+    try:
+        if degrees is not False:
+            _flag("matrix_to_opk", "degrees", degrees)
+        _check_gimbal("matrix_to_opk", gimbal)
+        res = _core.matrix_to_opk(M, check, GIMBAL_ATOL, out)
+        if res[1] or degrees:
+            return _angles_out("matrix_to_opk", res, gimbal, degrees, None)
+        return res[0]
+    except _core.LazyArrayInput:
+        return defer(matrix_to_opk, locals())
 
 
+@core_signature("(3)->(4)")
 def opk_to_quat(
     opk: ArrayLike, *, degrees: bool = False, out: np.ndarray | None = None
 ) -> np.ndarray:
@@ -449,11 +479,15 @@ def opk_to_quat(
     >>> np.round(eigrot.opk_to_quat([0, 0, 60], degrees=True), 7)   # M_z(60) = R_z(-60)
     array([ 0.8660254,  0.       ,  0.       , -0.5      ])
     """
-    if degrees is not False:
-        _flag("opk_to_quat", "degrees", degrees)
-    return _core.opk_to_quat(radians_in(opk, degrees), out)
+    try:
+        if degrees is not False:
+            _flag("opk_to_quat", "degrees", degrees)
+        return _core.opk_to_quat(radians_in(opk, degrees), out)
+    except _core.LazyArrayInput:
+        return defer(opk_to_quat, locals())
 
 
+@core_signature("(4)->(3)")
 def quat_to_opk(
     q: ArrayLike,
     *,
@@ -486,15 +520,19 @@ def quat_to_opk(
     >>> np.round(eigrot.quat_to_opk(q, degrees=True), 10)
     array([ 5., 10., 15.])
     """
-    if degrees is not False:
-        _flag("quat_to_opk", "degrees", degrees)
-    _check_gimbal("quat_to_opk", gimbal)
-    res = _core.quat_to_opk(q, GIMBAL_ATOL, out)
-    if res[1] or degrees:
-        return _angles_out("quat_to_opk", res, gimbal, degrees, None)
-    return res[0]
+    try:
+        if degrees is not False:
+            _flag("quat_to_opk", "degrees", degrees)
+        _check_gimbal("quat_to_opk", gimbal)
+        res = _core.quat_to_opk(q, GIMBAL_ATOL, out)
+        if res[1] or degrees:
+            return _angles_out("quat_to_opk", res, gimbal, degrees, None)
+        return res[0]
+    except _core.LazyArrayInput:
+        return defer(quat_to_opk, locals())
 
 
+@core_signature("(3,3)->()")
 def is_gimbal_lock(
     M: ArrayLike, seq: str, *, passive: bool = False, atol: float = GIMBAL_ATOL
 ) -> np.ndarray:
@@ -528,4 +566,7 @@ def is_gimbal_lock(
     >>> eigrot.is_gimbal_lock(M, "xyz")
     array([ True, False])
     """
-    return _core.is_gimbal_lock(M, seq, passive, float(atol), None)
+    try:
+        return _core.is_gimbal_lock(M, seq, passive, float(atol), None)
+    except _core.LazyArrayInput:
+        return defer(is_gimbal_lock, locals())

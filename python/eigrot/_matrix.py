@@ -10,6 +10,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from . import _core
+from ._lazy import core_signature, defer
 from ._util import flag as _flag
 from ._util import radians_in
 
@@ -27,6 +28,7 @@ __all__ = ["ROTATION_ATOL", "elementary_matrix", "is_rotation_matrix", "orthonor
 ROTATION_ATOL = 1e-6
 
 
+@core_signature("()->(3,3)", args=('angle',))
 def elementary_matrix(axis: str, angle: ArrayLike, *, passive: bool = False,
                       degrees: bool = False, out: NDArray[np.floating] | None = None
                       ) -> NDArray[np.floating]:
@@ -64,11 +66,15 @@ def elementary_matrix(axis: str, angle: ArrayLike, *, passive: bool = False,
            [ 0.,  0.,  1.],
            [ 0., -1.,  0.]])
     """
-    if degrees is not False:
-        _flag("elementary_matrix", "degrees", degrees)
-    return _core.elementary_matrix(axis, radians_in(angle, degrees), passive, out)
+    try:
+        if degrees is not False:
+            _flag("elementary_matrix", "degrees", degrees)
+        return _core.elementary_matrix(axis, radians_in(angle, degrees), passive, out)
+    except _core.LazyArrayInput:
+        return defer(elementary_matrix, locals())
 
 
+@core_signature("(3,3)->()")
 def is_rotation_matrix(M: ArrayLike, *, atol: float = ROTATION_ATOL,
                        out: NDArray[np.bool_] | None = None) -> NDArray[np.bool_]:
     """Which matrices are rotations, to ``atol``.
@@ -92,9 +98,13 @@ def is_rotation_matrix(M: ArrayLike, *, atol: float = ROTATION_ATOL,
     >>> eigrot.is_rotation_matrix(np.stack([np.eye(3), np.diag([1.0, 1.0, -1.0])]))
     array([ True, False])
     """
-    return _core.is_rotation_matrix(M, atol, out)
+    try:
+        return _core.is_rotation_matrix(M, atol, out)
+    except _core.LazyArrayInput:
+        return defer(is_rotation_matrix, locals())
 
 
+@core_signature("(3,3)->(3,3)")
 def orthonormalize(M: ArrayLike, *, out: NDArray[np.floating] | None = None
                    ) -> NDArray[np.floating]:
     """Nearest rotation matrix in the Frobenius norm.
@@ -109,4 +119,7 @@ def orthonormalize(M: ArrayLike, *, out: NDArray[np.floating] | None = None
     >>> bool(eigrot.is_rotation_matrix(R, atol=1e-12))
     True
     """
-    return _core.orthonormalize(M, out)
+    try:
+        return _core.orthonormalize(M, out)
+    except _core.LazyArrayInput:
+        return defer(orthonormalize, locals())

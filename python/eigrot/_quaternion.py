@@ -11,6 +11,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from . import _core
+from ._lazy import core_signature, defer
 
 if TYPE_CHECKING:
     import numpy as np
@@ -31,6 +32,7 @@ __all__ = [
 ]
 
 
+@core_signature("(4),(4)->(4)")
 def quat_multiply(p: ArrayLike, q: ArrayLike, *, out: NDArray[np.floating] | None = None
                   ) -> NDArray[np.floating]:
     """Hamilton product ``p q``.
@@ -57,9 +59,13 @@ def quat_multiply(p: ArrayLike, q: ArrayLike, *, out: NDArray[np.floating] | Non
     >>> eigrot.quat_multiply(i, j)  # ij = k
     array([0., 0., 0., 1.])
     """
-    return _core.quat_multiply(p, q, out)
+    try:
+        return _core.quat_multiply(p, q, out)
+    except _core.LazyArrayInput:
+        return defer(quat_multiply, locals())
 
 
+@core_signature("(4)->(4)")
 def quat_conjugate(q: ArrayLike, *, out: NDArray[np.floating] | None = None
                    ) -> NDArray[np.floating]:
     """Conjugate ``q* = [w, -x, -y, -z]``: the inverse rotation of a unit ``q``.
@@ -70,9 +76,13 @@ def quat_conjugate(q: ArrayLike, *, out: NDArray[np.floating] | None = None
     >>> eigrot.quat_conjugate([1.0, 2.0, 3.0, 4.0])
     array([ 1., -2., -3., -4.])
     """
-    return _core.quat_conjugate(q, out)
+    try:
+        return _core.quat_conjugate(q, out)
+    except _core.LazyArrayInput:
+        return defer(quat_conjugate, locals())
 
 
+@core_signature("(4)->(4)")
 def quat_inverse(q: ArrayLike, *, out: NDArray[np.floating] | None = None
                  ) -> NDArray[np.floating]:
     """Inverse ``q^-1 = q* / |q|^2`` of any non-zero quaternion.
@@ -88,9 +98,13 @@ def quat_inverse(q: ArrayLike, *, out: NDArray[np.floating] | None = None
     >>> eigrot.quat_inverse([0.0, 0.0, 2.0, 0.0])
     array([ 0. , -0. , -0.5, -0. ])
     """
-    return _core.quat_inverse(q, out)
+    try:
+        return _core.quat_inverse(q, out)
+    except _core.LazyArrayInput:
+        return defer(quat_inverse, locals())
 
 
+@core_signature("(4)->()")
 def quat_norm(q: ArrayLike, *, out: NDArray[np.floating] | None = None) -> NDArray[np.floating]:
     """Norm ``|q| = sqrt(w^2 + x^2 + y^2 + z^2)``, shape ``(...)``.
 
@@ -100,9 +114,13 @@ def quat_norm(q: ArrayLike, *, out: NDArray[np.floating] | None = None) -> NDArr
     >>> float(eigrot.quat_norm([1.0, 1.0, 1.0, 1.0]))
     2.0
     """
-    return _core.quat_norm(q, out)
+    try:
+        return _core.quat_norm(q, out)
+    except _core.LazyArrayInput:
+        return defer(quat_norm, locals())
 
 
+@core_signature("(4)->(4)")
 def quat_normalize(q: ArrayLike, *, out: NDArray[np.floating] | None = None
                    ) -> NDArray[np.floating]:
     """Unit quaternion ``q / |q|``. Zero quaternions raise ``ValueError``.
@@ -113,9 +131,13 @@ def quat_normalize(q: ArrayLike, *, out: NDArray[np.floating] | None = None
     >>> eigrot.quat_normalize([0.0, 3.0, 0.0, 4.0])
     array([0. , 0.6, 0. , 0.8])
     """
-    return _core.quat_normalize(q, out)
+    try:
+        return _core.quat_normalize(q, out)
+    except _core.LazyArrayInput:
+        return defer(quat_normalize, locals())
 
 
+@core_signature("(4),(4)->()")
 def quat_dot(p: ArrayLike, q: ArrayLike, *, out: NDArray[np.floating] | None = None
              ) -> NDArray[np.floating]:
     """Four-dimensional dot product ``p . q``, shape ``(...)``.
@@ -129,9 +151,13 @@ def quat_dot(p: ArrayLike, q: ArrayLike, *, out: NDArray[np.floating] | None = N
     >>> float(eigrot.quat_dot([1.0, 0, 0, 0], [0.5, 0.5, 0.5, 0.5]))
     0.5
     """
-    return _core.quat_dot(p, q, out)
+    try:
+        return _core.quat_dot(p, q, out)
+    except _core.LazyArrayInput:
+        return defer(quat_dot, locals())
 
 
+@core_signature("(4),(3)->(3)")
 def quat_rotate(q: ArrayLike, v: ArrayLike, *, out: NDArray[np.floating] | None = None
                 ) -> NDArray[np.floating]:
     """Rotate vectors: ``q v q^-1`` for any non-zero ``q`` (active rotation).
@@ -154,9 +180,13 @@ def quat_rotate(q: ArrayLike, v: ArrayLike, *, out: NDArray[np.floating] | None 
     >>> np.round(eigrot.quat_rotate(q, [1.0, 0.0, 0.0]), 12) + 0.0
     array([0., 1., 0.])
     """
-    return _core.quat_rotate(q, v, out)
+    try:
+        return _core.quat_rotate(q, v, out)
+    except _core.LazyArrayInput:
+        return defer(quat_rotate, locals())
 
 
+@core_signature("(4)->(3,3)")
 def quat_to_matrix(q: ArrayLike, *, out: NDArray[np.floating] | None = None
                    ) -> NDArray[np.floating]:
     """Rotation matrix of a quaternion: ``quat_to_matrix(q) @ v == quat_rotate(q, v)``.
@@ -180,9 +210,13 @@ def quat_to_matrix(q: ArrayLike, *, out: NDArray[np.floating] | None = None
            [ 0., -1.,  0.],
            [ 0.,  0.,  1.]])
     """
-    return _core.quat_to_matrix(q, out)
+    try:
+        return _core.quat_to_matrix(q, out)
+    except _core.LazyArrayInput:
+        return defer(quat_to_matrix, locals())
 
 
+@core_signature("(3,3)->(4)")
 def matrix_to_quat(M: ArrayLike, *, check: bool = True,
                    out: NDArray[np.floating] | None = None) -> NDArray[np.floating]:
     """Unit quaternion of a rotation matrix, in canonical sign.
@@ -207,9 +241,13 @@ def matrix_to_quat(M: ArrayLike, *, check: bool = True,
     >>> eigrot.matrix_to_quat(np.diag([1.0, -1.0, -1.0]))  # 180 deg about x
     array([0., 1., 0., 0.])
     """
-    return _core.matrix_to_quat(M, check, out)
+    try:
+        return _core.matrix_to_quat(M, check, out)
+    except _core.LazyArrayInput:
+        return defer(matrix_to_quat, locals())
 
 
+@core_signature("(4)->(4)")
 def wxyz_to_xyzw(q: ArrayLike, *, out: NDArray[np.floating] | None = None
                  ) -> NDArray[np.floating]:
     """Scalar-first ``[w, x, y, z]`` to scalar-last ``[x, y, z, w]``.
@@ -223,9 +261,13 @@ def wxyz_to_xyzw(q: ArrayLike, *, out: NDArray[np.floating] | None = None
     >>> eigrot.wxyz_to_xyzw([1.0, 2.0, 3.0, 4.0])
     array([2., 3., 4., 1.])
     """
-    return _core.wxyz_to_xyzw(q, out)
+    try:
+        return _core.wxyz_to_xyzw(q, out)
+    except _core.LazyArrayInput:
+        return defer(wxyz_to_xyzw, locals())
 
 
+@core_signature("(4)->(4)")
 def xyzw_to_wxyz(q: ArrayLike, *, out: NDArray[np.floating] | None = None
                  ) -> NDArray[np.floating]:
     """Scalar-last ``[x, y, z, w]`` (scipy, Eigen's ``coeffs()``) to ``[w, x, y, z]``.
@@ -236,4 +278,7 @@ def xyzw_to_wxyz(q: ArrayLike, *, out: NDArray[np.floating] | None = None
     >>> eigrot.xyzw_to_wxyz([2.0, 3.0, 4.0, 1.0])
     array([1., 2., 3., 4.])
     """
-    return _core.xyzw_to_wxyz(q, out)
+    try:
+        return _core.xyzw_to_wxyz(q, out)
+    except _core.LazyArrayInput:
+        return defer(xyzw_to_wxyz, locals())

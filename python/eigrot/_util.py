@@ -45,6 +45,8 @@ def radians_in(angle: ArrayLike, degrees: bool) -> ArrayLike:
 
     if isinstance(angle, (int, float)) and not isinstance(angle, np.generic):
         return math.radians(angle)
+    if hasattr(angle, "__dask_graph__"):
+        return angle  # lazy: the extension defers the call, converted chunk by chunk
     try:
         a = np.asarray(angle)
     except (TypeError, ValueError):

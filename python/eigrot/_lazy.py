@@ -1,0 +1,265 @@
+"""Core signatures of the array functions, and their evaluation on dask arrays.
+
+Every public array function of eigrot is a map over batch axes: it takes
+arrays whose trailing ("core") axes hold one rotation each, e.g. ``(4)`` for
+a quaternion or ``(3, 3)`` for a matrix, and returns arrays of the same kind.
+That is written once per function, as a numpy-style generalised-ufunc
+signature given to :func:`core_signature` (``"(4),(4)->(4)"`` for
+``quat_multiply``). The signature is the one piece of information that the
+lazy evaluation below, the documentation and the type stubs share.
+
+Lazy evaluation. The extension refuses dask arrays where it would otherwise
+convert them with ``np.asarray`` (that would compute them, whole, in one
+process): it raises ``_core.LazyArrayInput``, which each public function
+turns into ``defer(function, locals())``. :func:`defer` builds the result with
+:func:`dask.array.apply_gufunc` from the function itself, applied chunk by
+chunk to numpy blocks: chunks along the batch axes are kept, core axes are
+merged into one chunk, numpy and dask arguments broadcast as in numpy, and the
+dtype rules are those of the eager call (found by calling the function on
+empty inputs, which also reports bad non-array arguments at once). Errors of
+a chunk (a zero quaternion, a matrix that is no rotation, ``gimbal="raise"``)
+surface at compute time with eigrot's message; ``gimbal="warn"`` warns once
+per compute with the total count, from the one task that adds up the
+chunks' counts (on a distributed cluster that task runs on a worker, so the
+warning appears in that worker's log instead). ``out=`` cannot be lazy.
+
+Nothing here imports dask until a dask array arrives.
+"""
+
+from __future__ import annotations
+
+import functools
+import inspect
+import re
+import threading
+from typing import Any, Callable, NamedTuple, TypeVar
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+__all__ = ["CoreSignature", "core_signature", "defer", "signatures"]
+
+
+class CoreSignature(NamedTuple):
+    """The core shapes of a function's array arguments and results."""
+
+    text: str
+    """The signature as written, e.g. ``"(4),(4)->(4)"``."""
+    args: tuple[str, ...]
+    """Names of the array parameters, in the order of ``ins``."""
+    ins: tuple[tuple[int | None, ...], ...]
+    """Core shape of each array argument; None for a size that varies (the
+    angles of ``euler_to_matrix``: as many as the sequence has axes)."""
+    outs: tuple[tuple[int | None, ...], ...]
+
+
+_REGISTRY: dict[str, Callable[..., Any]] = {}
+_GROUP = re.compile(r"\(([^()]*)\)")
+
+
+def _parse(text: str) -> tuple[tuple[tuple[int | None, ...], ...],
+                               tuple[tuple[int | None, ...], ...]]:
+    lhs, sep, rhs = text.replace(" ", "").partition("->")
+    if not sep:
+        raise ValueError(f"core_signature: no '->' in {text!r}")
+
+    def groups(side: str) -> tuple[tuple[int | None, ...], ...]:
+        found = _GROUP.findall(side)
+        if ",".join(f"({g})" for g in found) != side:
+            raise ValueError(f"core_signature: cannot read {side!r} in {text!r}")
+        return tuple(tuple(int(d) if d.isdigit() else None for d in g.split(",") if d)
+                     for g in found)
+
+    return groups(lhs), groups(rhs)
+
+
+def core_signature(text: str, args: tuple[str, ...] | None = None) -> Callable[[F], F]:
+    """Record ``text`` as the core signature of the decorated function.
+
+    ``args`` names the array parameters in the signature's order; by default
+    the function's first positional parameters. The function is returned
+    unchanged (no wrapper: a call costs what it cost before).
+    """
+    ins, outs = _parse(text)
+
+    def deco(fn: F) -> F:
+        names = args
+        if names is None:
+            params = list(inspect.signature(fn).parameters.values())
+            pos = [p.name for p in params if p.kind in (p.POSITIONAL_ONLY,
+                                                        p.POSITIONAL_OR_KEYWORD)]
+            names = tuple(pos[: len(ins)])
+        if len(names) != len(ins):
+            raise ValueError(f"core_signature: {fn.__name__} has {len(ins)} core inputs in "
+                             f"{text!r} but names {names!r}")
+        fn.__eigrot_signature__ = CoreSignature(text, tuple(names), ins, outs)  # type: ignore[attr-defined]
+        _REGISTRY[fn.__name__] = fn
+        return fn
+
+    return deco
+
+
+def signatures() -> dict[str, CoreSignature]:
+    """The core signature of every registered public function, by name."""
+    return {name: fn.__eigrot_signature__ for name, fn in sorted(_REGISTRY.items())}  # type: ignore[attr-defined]
+
+
+# ---------------------------------------------------------------------------
+# Gimbal-lock warnings of lazy calls: collected per chunk, warned once.
+
+_tls = threading.local()
+
+
+def gimbal_collector() -> list[int] | None:
+    """The list into which the current thread's gimbal counts go, if any.
+
+    The Euler extractions call this before warning: inside a lazy chunk it is
+    a list (the count is appended and nothing is warned), else None.
+    """
+    return getattr(_tls, "gimbal", None)
+
+
+def _run_chunk(fn: Callable[..., Any], names: tuple[str, ...], static: dict[str, Any],
+               count_gimbal: bool, *arrays: Any) -> Any:
+    kw = dict(static)
+    kw.update(zip(names, arrays))
+    if not count_gimbal:
+        return fn(**kw)
+    import numpy as np
+
+    _tls.gimbal = counts = []
+    try:
+        res = fn(**kw)
+    finally:
+        _tls.gimbal = None
+    # The chunk's count, at its first element (the rest zeros): summed lazily.
+    n = np.zeros(np.shape(res)[:-1], dtype=np.int64)
+    if n.size:
+        n.flat[0] = sum(counts)
+    return res, n
+
+
+def _warn_total(fn_name: str, what: str, total: Any, size: int) -> Any:
+    import warnings
+
+    from ._errors import GimbalLockWarning
+    from ._euler import GIMBAL_ATOL
+
+    count = int(total)
+    if count:
+        warnings.warn(
+            f"{fn_name}: {count} of {size} rotation{'s' if size != 1 else ''} within "
+            f"{GIMBAL_ATOL:g} rad of gimbal lock for {what} (a lazy call; counted over all "
+            "chunks); only the sum or difference of the first and third angle is well "
+            "determined there (the angles returned still reproduce the rotation; where the "
+            "split is undetermined the third angle is 0)",
+            GimbalLockWarning,
+            stacklevel=2,
+        )
+    return total
+
+
+def _gate(block: Any, _total: Any) -> Any:
+    return block
+
+
+@functools.cache
+def _parameters(fn: Callable[..., Any]) -> tuple[str, ...]:
+    return tuple(inspect.signature(fn).parameters)
+
+
+def _is_lazy(x: Any) -> bool:
+    return hasattr(x, "__dask_graph__") and not isinstance(x, (int, float))
+
+
+def defer(fn: Callable[..., Any], frame_locals: dict[str, Any]) -> Any:
+    """The lazy result of ``fn`` called with the arguments in ``frame_locals``.
+
+    Called by a public function (with its ``locals()``) when the extension met
+    a dask array among its arguments.
+    """
+    import numpy as np
+
+    try:
+        import dask.array as da
+    except ImportError as e:  # pragma: no cover - a dask array came, so dask is there
+        raise ImportError(f"{fn.__name__}: dask arrays need dask: pip install "
+                          "\"eigrot[dask]\"") from e
+
+    sig: CoreSignature = fn.__eigrot_signature__  # type: ignore[attr-defined]
+    name = fn.__name__
+    kwargs = {p: frame_locals[p] for p in _parameters(fn) if p in frame_locals}
+    out = kwargs.pop("out", None)
+    if out is not None:
+        raise ValueError(f"{name}: out= cannot be used with dask arrays (got "
+                         f"{type(out).__name__}); use the returned lazy array, or "
+                         "dask.array.store into an existing array")
+    # Array arguments: dask arrays and anything array-like that is not a Python
+    # scalar. Python floats and ints stay out of the graph (they do not decide
+    # the precision), as do None-valued optional arrays.
+    lazy_names, lazy_vals, lazy_cores, static = [], [], [], {}
+    for arg, core in zip(sig.args, sig.ins):
+        v = kwargs.pop(arg)
+        if v is None or (isinstance(v, (int, float)) and not _is_lazy(v)):
+            static[arg] = v
+            continue
+        if not _is_lazy(v):
+            v = np.asarray(v)
+        lazy_names.append(arg)
+        lazy_vals.append(v)
+        lazy_cores.append(core)
+    static.update(kwargs)
+    count_gimbal = static.get("gimbal") == "warn"
+
+    # Probe: the eager function on empty inputs of the same dtypes and core
+    # shapes gives the output dtypes and core shapes, and reports bad
+    # non-array arguments (a wrong sequence string, ...) now, not at compute time.
+    probe_kw = dict(static)
+    for i, (arg, v, core) in enumerate(zip(lazy_names, lazy_vals, lazy_cores)):
+        tail = tuple(v.shape[v.ndim - len(core):]) if v.ndim >= len(core) else None
+        if tail is None or any(c is not None and c != t for c, t in zip(core, tail)):
+            probe_kw[arg] = np.empty(v.shape, dtype=v.dtype)  # the eager shape error
+        else:
+            lazy_cores[i] = tail
+            probe_kw[arg] = np.empty((0,) + tail, dtype=v.dtype)
+    probe = fn(**probe_kw)
+    results = probe if isinstance(probe, tuple) else (probe,)
+    # Names for apply_gufunc: every core axis its own name (sizes are fixed).
+    in_specs = ",".join(
+        "(" + ",".join(f"i{k}_{j}" for j in range(len(core))) + ")"
+        for k, core in enumerate(lazy_cores))
+    out_cores = [r.shape[1:] for r in results]
+    out_specs = [
+        "(" + ",".join(f"o{k}_{j}" for j in range(len(core))) + ")"
+        for k, core in enumerate(out_cores)]
+    output_sizes = {f"o{k}_{j}": d for k, core in enumerate(out_cores)
+                    for j, d in enumerate(core)}
+    dtypes = [r.dtype for r in results]
+    if count_gimbal:
+        out_specs.append("()")
+        dtypes.append(np.dtype(np.int64))
+    gu_sig = in_specs + "->" + (",".join(out_specs) if len(out_specs) > 1 else out_specs[0])
+    # Core axes one chunk each, batch chunks as they are (rechunked explicitly:
+    # apply_gufunc's allow_rechunk may also split the batch axes).
+    for i, (v, core) in enumerate(zip(lazy_vals, lazy_cores)):
+        if _is_lazy(v) and len(core) and any(len(c) != 1 for c in v.chunks[v.ndim - len(core):]):
+            lazy_vals[i] = v.rechunk(v.chunks[:v.ndim - len(core)] + tuple((d,) for d in core))
+    chunk_fn = functools.partial(_run_chunk, fn, tuple(lazy_names), static, count_gimbal)
+    res = da.apply_gufunc(
+        chunk_fn, gu_sig, *lazy_vals,
+        output_dtypes=dtypes if len(dtypes) > 1 else dtypes[0],
+        output_sizes=output_sizes, vectorize=False,
+    )
+    if count_gimbal:
+        *outs, counts = res
+        seq = static.get("seq")
+        what = f"sequence {seq!r}" if seq is not None else "omega-phi-kappa (phi = +-90 deg)"
+        # One task warns: a delayed, not a blockwise layer (dask would fuse a
+        # blockwise step into every block that depends on it, warning per block).
+        from dask import delayed
+
+        total = da.from_delayed(
+            delayed(_warn_total, pure=True)(name, what, counts.sum(), int(np.prod(counts.shape))),
+            shape=(), dtype=np.int64)
+        outs = [da.map_blocks(_gate, o, total, dtype=o.dtype) if o.ndim else o for o in outs]
+        return tuple(outs) if len(outs) > 1 else outs[0]
+    return res
