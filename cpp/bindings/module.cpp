@@ -16,6 +16,11 @@
 #include "batching.hpp"
 #include "eigrot/version.hpp"
 
+// --- statistics (algebra2): registered below; declared here, not in batching.hpp
+namespace eigrot_py {
+void bind_statistics(py::module_& m);
+}
+
 namespace eigrot_py {
 
 std::string shape_str(const shape_t& s) {
@@ -277,6 +282,8 @@ PYBIND11_MODULE(_core, m, pybind11::mod_gil_not_used()) {
   eigrot_py::bind_axis_angle(m);
   eigrot_py::bind_matrix(m);
   eigrot_py::bind_euler(m);
+  // --- statistics (algebra2)
+  eigrot_py::bind_statistics(m);
 
   // SIMD level of the kernels (simd.hpp): the best the CPU has, unless
   // EIGROT_SIMD=generic. Private: for the tests and the benchmark.
