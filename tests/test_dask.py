@@ -229,3 +229,76 @@ def test_zarr_example_runs_in_bounded_memory(tmp_path):
     assert r.returncode == 0, r.stderr[-2000:]
     assert r.stdout.count("peak RSS") == 2
     assert "M rotations/s" in r.stdout
+
+
+# ---------------------------------------------------------------------------
+# Reductions: tree reductions of additive sums, the numpy result to rounding.
+
+
+def _same_rotation(q1, q2, atol):
+    d = np.abs(np.sum(np.asarray(q1, float) * np.asarray(q2, float), axis=-1))
+    np.testing.assert_allclose(d, 1.0, atol=atol)
+
+
+@pytest.mark.parametrize("axis", [None, 0, 1, (0, 1)])
+def test_quat_mean_as_a_tree_reduction(axis):
+    rng = np.random.default_rng(11)
+    q = rng.normal(size=(30, 6, 4)) * 0.05 + [1.0, 0.2, -0.1, 0.3]
+    w = rng.uniform(0, 2, size=(30, 6))
+    lq = da.from_array(q, chunks=((8, 0, 7, 15), (4, 2), (2, 2)))
+    lazy = eigrot.quat_mean(lq, w, axis=axis)
+    assert isinstance(lazy, da.Array)
+    eager = eigrot.quat_mean(q, w, axis=axis)
+    got = lazy.compute(scheduler="threads")
+    assert got.shape == eager.shape and got.dtype == eager.dtype
+    _same_rotation(got, eager, 1e-14)
+    # the graph sums partial sums: more chunks than one task's worth
+    assert len(lazy.__dask_graph__()) > 8
+
+
+def test_quat_mean_lazy_errors_and_dtypes():
+    q = da.from_array(np.tile([1.0, 0, 0, 0], (6, 1)), chunks=(2, 4))
+    with pytest.raises(ValueError, match="quat_mean: argument 'weights' is all zero"):
+        eigrot.quat_mean(q, np.zeros(6)).compute()
+    with pytest.raises(ValueError, match="quat_mean: argument 'q' must have shape"):
+        eigrot.quat_mean(da.ones((5, 3), chunks=2))
+    with pytest.raises(ValueError, match="quat_mean: out= cannot be used with dask"):
+        eigrot.quat_mean(q, out=np.zeros(4))
+    r = eigrot.quat_mean(q.astype(np.float32))
+    assert r.dtype == np.float32 and r.compute().dtype == np.float32
+
+
+@pytest.mark.parametrize("sens", [False, True])
+def test_align_vectors_as_a_tree_reduction(sens):
+    rng = np.random.default_rng(12)
+    R = eigrot.rotvec_to_matrix([0.3, -1.0, 2.0])
+    b = rng.normal(size=(3, 50, 3))
+    a = b @ R.T + rng.normal(scale=0.01, size=b.shape)
+    w = rng.uniform(0.5, 2, size=(3, 50))
+    la = da.from_array(a, chunks=((2, 1), (20, 0, 30), (3,)))
+    res = eigrot.align_vectors(la, b, da.from_array(w, chunks=(1, 25)),
+                               return_sensitivity=sens)
+    eager = eigrot.align_vectors(a, b, w, return_sensitivity=sens)
+    got = dask.compute(*res, scheduler="threads")
+    _same_rotation(got[0], eager[0], 1e-13)
+    np.testing.assert_allclose(got[1], eager[1], rtol=1e-10)
+    if sens:
+        np.testing.assert_allclose(got[2], eager[2], rtol=1e-9, atol=1e-15)
+
+
+def test_align_vectors_lazy_with_an_infinite_weight():
+    rng = np.random.default_rng(13)
+    a, b = rng.normal(size=(40, 3)), rng.normal(size=(40, 3))
+    w = np.ones(40)
+    w[23] = np.inf
+    q, rssd = eigrot.align_vectors(da.from_array(a, chunks=(10, 3)), b, w)
+    qe, re = eigrot.align_vectors(a, b, w)
+    _same_rotation(q.compute(), qe, 1e-13)
+    np.testing.assert_allclose(rssd.compute(), re, rtol=1e-10)
+
+
+def test_reductions_on_the_cluster(client):
+    rng = np.random.default_rng(14)
+    q = rng.normal(size=(1000, 4))
+    lazy = eigrot.quat_mean(da.from_array(q, chunks=(130, 4)))
+    _same_rotation(lazy.compute(), eigrot.quat_mean(q), 1e-14)

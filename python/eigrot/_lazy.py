@@ -263,3 +263,175 @@ def defer(fn: Callable[..., Any], frame_locals: dict[str, Any]) -> Any:
         outs = [da.map_blocks(_gate, o, total, dtype=o.dtype) if o.ndim else o for o in outs]
         return tuple(outs) if len(outs) > 1 else outs[0]
     return res
+
+
+# ---------------------------------------------------------------------------
+# Reductions: quat_mean and align_vectors as tree reductions of additive sums.
+
+
+def any_lazy(*xs: Any) -> bool:
+    """Whether any argument is a dask array (the reductions test this first)."""
+    return any(_is_lazy(x) for x in xs)
+
+
+def _asdask(x: Any) -> Any:
+    import dask.array as da
+    import numpy as np
+
+    return x if _is_lazy(x) else da.from_array(np.asarray(x), chunks=-1)
+
+
+def _mean_block(axes: tuple[int, ...], nsums: int, q: Any, w: Any = None) -> Any:
+    import numpy as np
+
+    from ._statistics import _quat_mean_sums
+
+    kept = tuple(1 if i in axes else d for i, d in enumerate(q.shape[:-1]))
+    if q.size == 0:  # an empty chunk adds nothing
+        return np.zeros((*kept, nsums), dtype=_mean_block_dtype(q.dtype))
+    s = _quat_mean_sums(q, w, axes)
+    return s.reshape(*kept, nsums)
+
+
+@functools.cache
+def _mean_block_dtype(dt: Any) -> Any:
+    import numpy as np
+
+    from ._statistics import _quat_mean_sums
+
+    return _quat_mean_sums(np.ones((1, 4), dtype=dt)).dtype
+
+
+def quat_mean(q: Any, weights: Any, axis: Any, out: Any) -> Any:
+    """Lazy :func:`eigrot.quat_mean`: per-chunk sums, dask's tree sum, finish."""
+    import dask.array as da
+    import numpy as np
+
+    from ._statistics import QUAT_MEAN_SUMS, _axes, _quat_mean_finish, quat_mean
+
+    if out is not None:
+        raise ValueError("quat_mean: out= cannot be used with dask arrays; use the returned "
+                         "lazy array")
+    q = _asdask(q)
+    # Shapes, dtypes and the axis argument checked now, eagerly, on empty stand-ins.
+    if q.ndim < 1 or q.shape[-1] != 4:
+        quat_mean(np.empty(q.shape, dtype=q.dtype))  # the eager error
+    dt = quat_mean(np.ones((1, 4), dtype=q.dtype)).dtype
+    batch = q.shape[:-1]
+    nb = len(batch)
+    axes = _axes("quat_mean", axis, nb, batch)
+    if any(batch[i] == 0 for i in axes):
+        quat_mean(np.empty(q.shape, dtype=q.dtype), axis=axis)  # the eager error
+    q = q.rechunk(q.chunks[:-1] + ((4,),))
+    ind = tuple(range(nb + 1))
+    args: list[Any] = [q, ind]
+    if weights is not None:
+        w = weights if _is_lazy(weights) else np.asarray(weights)
+        try:
+            w = da.broadcast_to(w, batch)
+        except ValueError:
+            raise ValueError(f"quat_mean: argument 'weights' of shape {w.shape} does not "
+                             f"broadcast to the batch shape {batch} of 'q'") from None
+        args += [w.rechunk(q.chunks[:-1]), ind[:-1]]
+    adjust = {i: 1 for i in axes}
+    adjust[nb] = QUAT_MEAN_SUMS
+    sums = da.blockwise(functools.partial(_mean_block, axes, QUAT_MEAN_SUMS), ind, *args,
+                        adjust_chunks=adjust, dtype=_mean_block_dtype(q.dtype),
+                        concatenate=True)
+    total = sums.sum(axis=axes) if axes else sums
+    return total.map_blocks(_quat_mean_finish, dtype=dt,
+                            chunks=total.chunks[:-1] + ((4,),))
+
+
+def _align_block(nsums: int, a: Any, b: Any, w: Any = None) -> Any:
+    import numpy as np
+
+    from ._statistics import _align_vectors_sums
+
+    shape = a.shape[:-2] + (1, nsums)
+    if a.shape[-2] == 0:
+        return np.zeros(shape, dtype=np.result_type(a.dtype, b.dtype, np.float32))
+    return _align_vectors_sums(a, b, w).reshape(shape)
+
+
+def _align_finish(sens: bool, total: Any) -> Any:
+    import numpy as np
+
+    from ._statistics import _align_vectors_finish
+
+    res = _align_vectors_finish(total, sens)
+    parts = [res[0]] + ([res[2].reshape(*res[2].shape[:-2], 9)] if sens else [])
+    return np.concatenate(parts, axis=-1)
+
+
+def _rssd_block(a: Any, b: Any, q: Any, w: Any = None) -> Any:
+    import numpy as np
+
+    from . import _core
+
+    if a.shape[-2] == 0:
+        return np.zeros(a.shape[:-2] + (1,), dtype=q.dtype)
+    r = _core._align_vectors_rssd(a, b, w, q)
+    return (r * r)[..., None]
+
+
+def align_vectors(a: Any, b: Any, weights: Any, return_sensitivity: bool) -> Any:
+    """Lazy :func:`eigrot.align_vectors`: per-chunk sums over the pairs, dask's
+    tree sum, the finish per set; rssd from a second pass over the vectors."""
+    import dask.array as da
+    import numpy as np
+
+    from ._statistics import ALIGN_SUMS, _pair_arrays, align_vectors
+
+    a, b = _asdask(a), _asdask(b)
+    # Shapes and keywords checked now, on empty stand-ins of the same core shapes.
+    pa = np.empty((0,) * max(a.ndim - 1, 0) + a.shape[-1:], dtype=a.dtype)
+    pb = np.empty((0,) * max(b.ndim - 1, 0) + b.shape[-1:], dtype=b.dtype)
+    _pair_arrays("align_vectors", pa, pb)
+    if a.ndim == 1:
+        a = a[None]
+    if b.ndim == 1:
+        b = b[None]
+    if a.shape[-2] != b.shape[-2]:
+        _pair_arrays("align_vectors", np.empty(a.shape), np.empty(b.shape))  # eager error
+    n = a.shape[-2]
+    one = np.ones((1, n if n else 1, 3))
+    res_dtype = align_vectors(one.astype(a.dtype), one.astype(b.dtype),
+                              return_sensitivity=False)[0].dtype
+    a, b = da.broadcast_arrays(a, b)
+    if weights is not None:
+        w = weights if _is_lazy(weights) else np.asarray(weights)
+        try:
+            w = da.broadcast_to(w, a.shape[:-1])
+        except ValueError:
+            raise ValueError(f"align_vectors: argument 'weights' of shape {w.shape} does not "
+                             f"broadcast to {a.shape[:-1]}") from None
+    else:
+        w = None
+    a = a.rechunk(a.chunks[:-1] + ((3,),))
+    b = b.rechunk(a.chunks)
+    nb = a.ndim - 2
+    ind = tuple(range(nb + 2))
+    args: list[Any] = [a, ind, b, ind]
+    if w is not None:
+        w = w.rechunk(a.chunks[:-1])
+        args += [w, ind[:-1]]
+    sums = da.blockwise(functools.partial(_align_block, ALIGN_SUMS), ind, *args,
+                        adjust_chunks={nb: 1, nb + 1: ALIGN_SUMS}, dtype=np.float64,
+                        concatenate=True)
+    total = sums.sum(axis=nb)  # (..., ALIGN_SUMS): the tree reduction over the pairs
+    width = 4 + (9 if return_sensitivity else 0)
+    packed = total.map_blocks(functools.partial(_align_finish, bool(return_sensitivity)),
+                              dtype=res_dtype, chunks=total.chunks[:-1] + ((width,),))
+    q = packed[..., :4]
+    qi = tuple(range(nb)) + (nb + 2,)
+    rargs: list[Any] = [a, ind, b, ind, q, qi]
+    if w is not None:
+        rargs += [w, ind[:-1]]
+    sq = da.blockwise(_rssd_block, ind[:-1], *rargs, adjust_chunks={nb: 1}, dtype=res_dtype,
+                      concatenate=True)
+    rssd = da.sqrt(sq.sum(axis=nb))
+    if return_sensitivity:
+        sens = packed[..., 4:].reshape(*packed.shape[:-1], 3, 3)
+        return q, rssd, sens
+    return q, rssd

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from . import _core
+from . import _core, _lazy
 from ._util import flag as _flag
 
 if TYPE_CHECKING:
@@ -190,6 +190,8 @@ def quat_mean(q: ArrayLike, weights: ArrayLike | None = None, *, axis: object = 
     >>> eigrot.quat_mean(np.ones((5, 3, 4)), axis=0).shape
     (3, 4)
     """
+    if _lazy.any_lazy(q, weights):  # dask: a tree reduction of the same sums
+        return _lazy.quat_mean(q, weights, axis, out)
     return _quat_mean_finish(_quat_mean_sums(q, weights, axis), out=out)
 
 
@@ -329,6 +331,8 @@ def align_vectors(a: ArrayLike, b: ArrayLike, weights: ArrayLike | None = None, 
     """
     fn = "align_vectors"
     _flag(fn, "return_sensitivity", return_sensitivity)
+    if _lazy.any_lazy(a, b, weights):  # dask: a tree reduction of the same sums
+        return _lazy.align_vectors(a, b, weights, bool(return_sensitivity))
     aa, ba = _pair_arrays(fn, a, b)
     s = _core._align_vectors_sums(aa, ba, weights)
     _check_align_sums(s, bool(return_sensitivity))
