@@ -435,3 +435,80 @@ def align_vectors(a: Any, b: Any, weights: Any, return_sensitivity: bool) -> Any
         sens = packed[..., 4:].reshape(*packed.shape[:-1], 3, 3)
         return q, rssd, sens
     return q, rssd
+
+
+# ---------------------------------------------------------------------------
+# Scans along a batch axis (quat_continuous, unwrap_euler): each chunk continues
+# from the last usable output sample of the chunks before it along that axis.
+
+
+def _usable(x: Any, ncore: int, nonzero: bool) -> Any:
+    """Per element of the batch: finite (and for quaternions non-zero)."""
+    import numpy as np
+
+    core_axes = tuple(range(x.ndim - ncore, x.ndim))
+    ok = np.all(np.isfinite(x), axis=core_axes)
+    if nonzero:
+        ok &= np.any(x != 0, axis=core_axes)
+    return ok
+
+
+def _scan_block(fn: Callable[..., Any], axis: int, kwargs: dict[str, Any], block: Any,
+                prev: Any) -> Any:
+    import numpy as np
+
+    if prev is None or block.shape[axis] == 0:
+        return fn(block, axis=axis, **kwargs)
+    joined = np.concatenate([prev, block], axis=axis)
+    res = fn(joined, axis=axis, **kwargs)
+    return np.take(res, np.arange(1, res.shape[axis]), axis=axis)
+
+
+def _scan_carry(axis: int, ncore: int, nonzero: bool, out: Any, prev: Any) -> Any:
+    """Each series' last usable output sample (keepdims along ``axis``); where a
+    series has none in this chunk, its carry from before (or its last sample)."""
+    import numpy as np
+
+    n = out.shape[axis]
+    if n == 0:
+        return prev
+    ok = _usable(out, ncore, nonzero)
+    last = n - 1 - np.argmax(np.flip(ok, axis=axis), axis=axis)  # last True, per series
+    have = np.any(ok, axis=axis)
+    last = np.where(have, last, n - 1)
+    idx = np.expand_dims(last, axis)
+    idx = idx.reshape(idx.shape + (1,) * ncore)
+    res = np.take_along_axis(out, idx, axis=axis)
+    if prev is not None:
+        keep = np.expand_dims(have, axis).reshape(idx.shape)
+        res = np.where(keep, res, prev)
+    return res
+
+
+def scan(fn: Callable[..., Any], x: Any, axis: int, ncore: int, *, nonzero: bool,
+         **kwargs: Any) -> Any:
+    """Lazy ``fn(x, axis=axis, **kwargs)`` for a scan along batch axis ``axis``
+    (normalised, >= 0): ``fn`` keeps the first sample of a series and continues
+    from it, so chunk k is computed as ``fn([carry_{k-1}, chunk_k])[1:]`` with
+    the carry the last usable (finite; non-zero for quaternions) output sample
+    before it. Chunks along the other axes stay independent; along ``axis``
+    they are computed in order, one chunk in memory at a time."""
+    import dask.array as da
+    import numpy as np
+    from dask.base import tokenize
+    from dask.highlevelgraph import HighLevelGraph
+
+    probe = fn(np.ones((2,) * (x.ndim - ncore) + x.shape[x.ndim - ncore:], dtype=x.dtype),
+               axis=axis, **kwargs)
+    core = x.ndim - ncore
+    x = x.rechunk(x.chunks[:core] + tuple((d,) for d in x.shape[core:]))
+    name = "eigrot-scan-" + tokenize(fn.__name__, x, axis, kwargs)
+    carry = name + "-carry"
+    dsk: dict[Any, Any] = {}
+    for idx in np.ndindex(*x.numblocks):
+        k = idx[axis]
+        prev = (carry, *idx[:axis], k - 1, *idx[axis + 1:]) if k else None
+        dsk[(name, *idx)] = (_scan_block, fn, axis, kwargs, (x.name, *idx), prev)
+        dsk[(carry, *idx)] = (_scan_carry, axis, ncore, nonzero, (name, *idx), prev)
+    graph = HighLevelGraph.from_collections(name, dsk, dependencies=[x])
+    return da.Array(graph, name, chunks=x.chunks, dtype=probe.dtype)
