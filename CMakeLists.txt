@@ -1,5 +1,9 @@
 cmake_minimum_required(VERSION 3.18...3.31)
-project(eigrot VERSION 0.1.0 LANGUAGES CXX
+# The version is set in one place, cpp/include/eigrot/version.hpp (pyproject.toml reads it too).
+file(STRINGS "${CMAKE_CURRENT_LIST_DIR}/cpp/include/eigrot/version.hpp" _eigrot_version_line
+     REGEX "^#define EIGROT_VERSION_STRING \"[0-9.]+\"")
+string(REGEX MATCH "[0-9]+\\.[0-9]+\\.[0-9]+" _eigrot_version "${_eigrot_version_line}")
+project(eigrot VERSION ${_eigrot_version} LANGUAGES CXX
         DESCRIPTION "Header-only 3D rotation kernels on Eigen")
 
 include(GNUInstallDirs)

@@ -118,7 +118,7 @@ def quat_normalize(q: ArrayLike, *, out: NDArray[np.floating] | None = None
 
 def quat_dot(p: ArrayLike, q: ArrayLike, *, out: NDArray[np.floating] | None = None
              ) -> NDArray[np.floating]:
-    """Four-dimensional dot product ``p . q``, shape ``(...)``.
+    """Four-dimensional dot product of ``p`` and ``q``, shape ``(...)``.
 
     For unit quaternions, ``|p . q| = cos(d/2)`` where ``d`` is the angle of
     the rotation that takes one to the other.
@@ -228,7 +228,10 @@ def wxyz_to_xyzw(q: ArrayLike, *, out: NDArray[np.floating] | None = None
 
 def xyzw_to_wxyz(q: ArrayLike, *, out: NDArray[np.floating] | None = None
                  ) -> NDArray[np.floating]:
-    """Scalar-last ``[x, y, z, w]`` (scipy, Eigen's ``coeffs()``) to ``[w, x, y, z]``.
+    """Scalar-last ``[x, y, z, w]`` to scalar-first ``[w, x, y, z]``.
+
+    Scalar last is the order of scipy's ``Rotation.as_quat`` and of Eigen's
+    ``coeffs()``; eigrot's functions take scalar first.
 
     Examples
     --------

@@ -1,4 +1,5 @@
-// eigrot/version.hpp
+// eigrot/version.hpp - the version of eigrot, set here and only here: CMakeLists.txt
+// and pyproject.toml (scikit-build-core's regex provider) read EIGROT_VERSION_STRING.
 #pragma once
 
 #define EIGROT_VERSION_MAJOR 0

@@ -1,0 +1,88 @@
+"""The documentation site cannot rot: its examples run, its reference is complete.
+
+* Every ``>>>`` example on the site's pages (docs/*.rst) runs and prints what
+  the page says (the docstrings' examples are run by tests/test_docs.py).
+* Every public name (``eigrot.__all__`` and the ``__all__`` of each public
+  subpackage) is listed in the API reference, docs/api.rst.
+
+The site itself is built with ``sphinx-build -W`` (warnings are errors) and its
+images are checked in a browser by tools/check_docs_html.py, both in .ci/run.
+"""
+
+from __future__ import annotations
+
+import doctest
+import importlib
+import pathlib
+import re
+
+import eigrot
+import pytest
+
+DOCS = pathlib.Path(__file__).resolve().parents[1] / "docs"
+PAGES = sorted(p for p in DOCS.glob("*.rst"))
+#: public subpackages whose names the reference must list, module-qualified
+SUBPACKAGES = ["eigrot.photogrammetry", "eigrot.io"]
+
+
+def test_site_has_the_pages_the_issue_asks_for():
+    names = {p.stem for p in PAGES}
+    assert {"getting_started", "conventions", "photogrammetry", "scipy", "derivatives",
+            "cpp", "performance", "api", "changelog", "dask"} <= names
+    assert (DOCS / "conf.py").is_file()
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
+def test_page_examples_run(page):
+    text = page.read_text()
+    parser = doctest.DocTestParser()
+    test = parser.get_doctest(text, {}, page.name, str(page), 0)
+    if not test.examples:
+        pytest.skip(f"{page.name} has no examples")
+    runner = doctest.DocTestRunner(
+        optionflags=doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS)
+    runner.run(test)
+    assert runner.summarize(verbose=False).failed == 0
+
+
+def _reference_names() -> set[str]:
+    text = (DOCS / "api.rst").read_text()
+    names, module = set(), "eigrot"
+    for line in text.splitlines():
+        m = re.match(r"\.\. (?:current)?module:: (\S+)", line.strip())
+        if m:
+            module = m.group(1)
+            continue
+        m = re.match(r"^   ([A-Za-z_][\w.]*)$", line)
+        if m and not line.strip().startswith(":"):
+            names.add(f"{module}.{m.group(1)}")
+    return names
+
+
+def test_api_reference_lists_every_public_name():
+    listed = _reference_names()
+    want = {f"eigrot.{n}" for n in eigrot.__all__ if not n.startswith("__")}
+    for sub in SUBPACKAGES:
+        try:
+            mod = importlib.import_module(sub)
+        except ImportError:  # pragma: no cover - a subpackage not in this build
+            continue
+        want |= {f"{sub}.{n}" for n in mod.__all__}
+    missing = sorted(want - listed)
+    assert not missing, f"not in docs/api.rst: {missing}"
+    stale = sorted(n for n in listed - want if not n.startswith(tuple(SUBPACKAGES)))
+    assert not stale, f"docs/api.rst lists names that are not public: {stale}"
+
+
+def test_figures_are_drawn_from_eigrot():
+    """No image is checked in: every figure is a script the plot directive runs."""
+    figures = sorted((DOCS / "figures").glob("*.py"))
+    assert len(figures) >= 5
+    for f in figures:
+        assert "eigrot" in f.read_text() or "json" in f.read_text(), f.name
+    images = [p for p in DOCS.rglob("*") if p.suffix.lower() in (".png", ".jpg", ".svg")
+              and "_build" not in p.parts]
+    assert not images, images
+    used = "\n".join(p.read_text() for p in PAGES)
+    for f in figures:
+        assert f".. plot:: figures/{f.name}" in used, f"{f.name} is on no page"
