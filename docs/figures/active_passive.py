@@ -1,4 +1,5 @@
-"""Active vs passive: R_z(t) turns the vector; M_z(t) = R_z(t)^T turns the axes."""
+"""Active vs passive: R_z(t) turns the vector
+M_z(t) = R_z(t)^T turns the axes."""
 import eigrot
 import matplotlib.pyplot as plt
 import numpy as np

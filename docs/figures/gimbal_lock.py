@@ -1,5 +1,6 @@
 """Gimbal lock: the outer angles' sensitivity explodes near the singular middle
-angle; eigrot's angles still reproduce the matrix, scipy's drift."""
+angle
+eigrot's angles still reproduce the matrix, scipy's drift."""
 import eigrot
 import matplotlib.pyplot as plt
 import numpy as np

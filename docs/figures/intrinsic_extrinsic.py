@@ -16,8 +16,12 @@ for row, seq in enumerate(("XYZ", "xyz")):
         for i in range(3):
             e = np.eye(3)[i] * 0.9
             ax.plot(*np.stack([0 * e, e]).T, color="0.8", lw=0.8)
-        ax.set_xlim(-1, 1); ax.set_ylim(-1, 1); ax.set_zlim(-1, 1)
-        ax.set_xticks([]); ax.set_yticks([]); ax.set_zticks([])
+        ax.set_xlim(-1, 1)
+        ax.set_ylim(-1, 1)
+        ax.set_zlim(-1, 1)
+        ax.set_xticks([])
+        ax.set_yticks([])
+        ax.set_zticks([])
         ax.view_init(elev=22, azim=35)
         step = "start" if k == 0 else f"after {seq[k - 1]} {np.rad2deg(angles[k - 1]):.0f} deg"
         kind = "intrinsic (moving axes)" if row == 0 else "extrinsic (fixed axes)"
