@@ -20,7 +20,8 @@ for n, (axes, title, names) in enumerate((
     for s in g:
         ax.plot([s, s], [-2, 2], [0, 0], color="0.85", lw=0.6)
         ax.plot([-2, 2], [s, s], [0, 0], color="0.85", lw=0.6)
-    ax.text(2.2, 0, 0, "E", color="0.4"); ax.text(0, 2.2, 0, "N", color="0.4")
+    ax.text(2.2, 0, 0, "E", color="0.4")
+    ax.text(0, 2.2, 0, "N", color="0.4")
     # the image footprint: rays through the corners of the image plane
     look = -C_EB[:, 2]
     for sx, sy in ((1, 1), (1, -1), (-1, -1), (-1, 1)):
