@@ -86,3 +86,20 @@ def test_figures_are_drawn_from_eigrot():
     used = "\n".join(p.read_text() for p in PAGES)
     for f in figures:
         assert f".. plot:: figures/{f.name}" in used, f"{f.name} is on no page"
+
+
+def test_ci_builds_the_site_with_the_docs_extra_packages():
+    """.ci/run builds the site from the [test] environment, so [test] must hold
+    every package of [docs]; and the README gives the docs command."""
+    import tomllib
+
+    root = DOCS.parent
+    extras = tomllib.loads((root / "pyproject.toml").read_text())["project"][
+        "optional-dependencies"]
+    name = re.compile(r"^[A-Za-z0-9_.\-\[\]]+?(?=[<>=!~ ]|$)")
+    test = {name.match(r).group(0).lower() for r in extras["test"]}
+    docs = {name.match(r).group(0).lower() for r in extras["docs"]}
+    assert docs <= test, f"[docs] packages missing from [test]: {sorted(docs - test)}"
+    cmd = 'pip install ".[docs]" && sphinx-build -W -b html docs docs/_build/html'
+    assert cmd in (root / "README.md").read_text()
+    assert "sphinx-build -W" in (root / ".ci" / "run").read_text()
