@@ -268,6 +268,10 @@ bool overlaps(const py::array& a, const py::array& b) {
   return a0 < b0 + b.nbytes() && b0 < a0 + a.nbytes();
 }
 
+// photogrammetry (bind_photogrammetry.cpp)
+void bind_photogrammetry(py::module_& m);
+// end photogrammetry
+
 }  // namespace eigrot_py
 
 PYBIND11_MODULE(_core, m, pybind11::mod_gil_not_used()) {
@@ -277,6 +281,8 @@ PYBIND11_MODULE(_core, m, pybind11::mod_gil_not_used()) {
   eigrot_py::bind_axis_angle(m);
   eigrot_py::bind_matrix(m);
   eigrot_py::bind_euler(m);
+  // photogrammetry
+  eigrot_py::bind_photogrammetry(m);
 
   // SIMD level of the kernels (simd.hpp): the best the CPU has, unless
   // EIGROT_SIMD=generic. Private: for the tests and the benchmark.

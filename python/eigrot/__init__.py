@@ -33,3 +33,14 @@ __all__ = sorted(
     [*_q_all, *_aa_all, *_m_all, *_e_all, "GimbalLockError", "GimbalLockWarning", "get_cmake_dir",
      "get_include", "__version__"]
 )
+
+
+# photogrammetry: the subpackage eigrot.photogrammetry is imported on first use
+# (`import eigrot.photogrammetry`, or the attribute), so `import eigrot` stays light.
+def __getattr__(name: str):
+    if name == "photogrammetry":
+        import importlib
+
+        return importlib.import_module("." + name, __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+# end photogrammetry
