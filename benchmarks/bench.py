@@ -432,7 +432,43 @@ def build_ops():
            lambda q: R.from_quat(q, scalar_first=True).inv().as_quat(scalar_first=True), (4,),
            cmp=_same_rotation_q, memory_bound=True, note="scipy: from_quat(q).inv().as_quat()"),
     ]
+    # photogrammetry: the drone-to-camera chain with a convergence per photo
+    ops.append(Op("ypr_to_opk[convergence]",
+                  lambda n, dt, g: (_angles3(n, dt, g), g.uniform(-0.05, 0.05, n).astype(dt)),
+                  _pg_ypr_to_opk, np_ypr_to_opk, sp_ypr_to_opk, (3,), cmp=_opk_close,
+                  note="C_En(gamma) C_nb(ypr) C_bB to omega-phi-kappa; scipy: "
+                       "(from_euler('z', gamma) * S * from_euler('ZYX', ypr) * S)"
+                       ".as_euler('XYZ')"))
+    # end photogrammetry
     return ops
+
+
+# photogrammetry: the chain C_EB = C_En C_nb C_bB (eigrot.photogrammetry)
+_S_NED = np.array([[0.0, 1, 0], [1, 0, 0], [0, 0, -1]])
+
+
+def _pg_ypr_to_opk(ypr, gamma, **k):
+    from eigrot import photogrammetry
+
+    return photogrammetry.ypr_to_opk(ypr, convergence=gamma, gimbal="ignore", **k)
+
+
+def np_ypr_to_opk(ypr, gamma):
+    """omega-phi-kappa of C_EB = R_z(gamma) S C_nb S in numpy (Wolf's M = C_EB^T)."""
+    c_nb = np_euler_zyx_to_matrix(ypr[..., 0], ypr[..., 1], ypr[..., 2])
+    c, s = np.cos(gamma), np.sin(gamma)
+    c_en = np.zeros(np.shape(gamma) + (3, 3), ypr.dtype)  # R_z(gamma) S
+    c_en[..., 0, 0], c_en[..., 0, 1] = -s, c
+    c_en[..., 1, 0], c_en[..., 1, 1] = c, s
+    c_en[..., 2, 2] = -1
+    c_eb = c_en @ c_nb @ _S_NED.astype(ypr.dtype)
+    return np_matrix_to_opk(np.swapaxes(c_eb, -1, -2))
+
+
+def sp_ypr_to_opk(ypr, gamma):
+    S = R.from_matrix(_S_NED)
+    return (R.from_euler("z", gamma) * S * R.from_euler("ZYX", ypr) * S).as_euler("XYZ")
+# end photogrammetry
 
 
 def _unit_axes(n, dt, g):

@@ -106,7 +106,6 @@ def build_array(src, core, batch):
 
 
 def one_call(data: bytes):
-    import eigrot
     from specs import available
 
     src = Source(data)
@@ -142,7 +141,7 @@ def one_call(data: bytes):
             kw[name] = src.pick([True, False])
     snaps = [(a, a.copy()) for a in args if isinstance(a, np.ndarray)
              and a is not kw.get("out")]
-    f = getattr(eigrot, spec.name)
+    f = spec.func  # (photogrammetry rows: a subpackage)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:

@@ -251,16 +251,24 @@ class Spec:
     #: result depends on the rotation only, so scaling input quaternions/axes
     #: by any positive factor leaves it unchanged
     scale_invariant: bool = False
+    #: the module holding the function (photogrammetry: a subpackage)
+    module: str = "eigrot"
+    #: names of the last array arguments, which are keyword-only (convergence=)
+    keyword_args: tuple[str, ...] = ()
 
     @property
     def func(self):
-        return getattr(eigrot, self.name)
+        return getattr(_module(self.module), self.name)
 
     @property
     def two_outputs(self) -> bool:
         return len(self.out) == 2
 
     def call(self, *arrays, **kw):
+        if self.keyword_args:  # photogrammetry: convergence= is keyword-only
+            k = len(arrays) - len(self.keyword_args)
+            kw = {**dict(zip(self.keyword_args, arrays[k:])), **kw}
+            arrays = arrays[:k]
         return self.func(*self.before, *arrays, *self.after, **{**self.kwargs, **kw})
 
     def with_(self, **changes) -> Spec:
@@ -373,11 +381,87 @@ SPECS: list[Spec] = [
          out_bool=True),
 ]
 
+# photogrammetry (eigrot.photogrammetry): the array functions. grid_convergence is
+# Python-only (pyproj does the projection) and tested in tests/test_photogrammetry.py.
+_PG = "eigrot.photogrammetry"
+YPR = Arg("ypr", (3,), "angles")
+CONV = Arg("convergence", (), "angle")
+R_CAM = Arg("R", (3, 3), "matrix")
+_F_CV = np.diag([1.0, -1.0, -1.0])
+_S_NED = np.array([[0.0, 1, 0], [1, 0, 0], [0, 0, -1]])
+
+
+def _rz(t):
+    return euler_to_m(np.stack([np.asarray(t, float), 0 * t, 0 * t], -1), "ZYX")
+
+
+def _check_ypr_to_opk(inputs, res, tol):
+    ypr, g = inputs
+    c_eb = _rz(g) @ _S_NED @ euler_to_m(ypr, "ZYX") @ _S_NED
+    np.testing.assert_allclose(euler_to_m(res, "XYZ"), c_eb, atol=tol)
+
+
+def _check_opk_to_ypr(inputs, res, tol):
+    opk, g = inputs
+    c_nb = _S_NED @ _rz(-np.asarray(g, float)) @ euler_to_m(opk, "XYZ") @ _S_NED
+    np.testing.assert_allclose(euler_to_m(res, "ZYX"), c_nb, atol=tol)
+
+
+_DJI_ROLL = 0.25
+
+
+def _check_dji(inputs, res, tol):
+    a = np.stack(np.broadcast_arrays(*[np.asarray(x, float) for x in inputs],
+                                     np.asarray(_DJI_ROLL)), -1)
+    want = euler_to_m(a, "ZYX") @ euler_to_m(np.array([0.0, np.pi / 2, 0]), "ZYX")
+    np.testing.assert_allclose(euler_to_m(res, "ZYX"), want, atol=tol)
+
+
+def _check_camera_opk(inputs, res, tol):
+    np.testing.assert_allclose(_F_CV @ opk_to_m(res), inputs[0], atol=tol)
+
+
+SPECS += [
+    Spec("ypr_to_opk", (YPR, CONV), ((3,),), module=_PG, kwargs={"gimbal": "ignore"},
+         keyword_args=("convergence",),
+         verify=_check_ypr_to_opk),
+    Spec("opk_to_ypr", (OPK, CONV), ((3,),), module=_PG, kwargs={"gimbal": "ignore"},
+         keyword_args=("convergence",),
+         verify=_check_opk_to_ypr),
+    # (the battery's two-argument tests: roll is a fixed Python float after yaw, pitch)
+    Spec("dji_gimbal_to_ypr", (Arg("yaw", (), "angle"), Arg("pitch", (), "angle")), ((3,),),
+         module=_PG, after=(_DJI_ROLL,), kwargs={"gimbal": "ignore"}, verify=_check_dji),
+    Spec("opk_to_camera_matrix", (OPK,), ((3, 3),), module=_PG,
+         ref=lambda o: _F_CV @ opk_to_m(o)),
+    Spec("camera_matrix_to_opk", (R_CAM,), ((3,),), module=_PG, gimbal=True, has_check=True,
+         refuses="not_rotation", verify=_check_camera_opk, kwargs={"gimbal": "ignore"}),
+    Spec("flip_camera_axes", (R_CAM,), ((3, 3),), module=_PG,
+         ref=lambda R: _F_CV @ np.asarray(R, float)),
+    # (check=False: the battery feeds float16 matrices, beyond the 1e-4 rotation test)
+    Spec("camera_center", (R_CAM, Arg("t", (3,), "vec")), ((3,),), module=_PG,
+         kwargs={"check": False},
+         ref=lambda R, t: -np.einsum("...ji,...j->...i", np.asarray(R, float), t)),
+    Spec("camera_translation", (R_CAM, Arg("C", (3,), "vec")), ((3,),), module=_PG,
+         kwargs={"check": False},
+         ref=lambda R, C: -np.einsum("...ij,...j->...i", np.asarray(R, float), C)),
+]
+# end photogrammetry
+
 ALL_NAMES = [s.name for s in SPECS]
 
 
+def _module(name: str):
+    import importlib
+
+    return importlib.import_module(name)
+
+
+def _has(s: Spec) -> bool:
+    return hasattr(_module(s.module), s.name)
+
+
 def available() -> list[Spec]:
-    return [s for s in SPECS if hasattr(eigrot, s.name)]
+    return [s for s in SPECS if _has(s)]
 
 
 def param(specs=None, pred=lambda s: True):
@@ -388,7 +472,7 @@ def param(specs=None, pred=lambda s: True):
     for s in SPECS if specs is None else specs:
         if not pred(s):
             continue
-        marks = [] if hasattr(eigrot, s.name) else [
+        marks = [] if _has(s) else [
             pytest.mark.skip(reason=f"eigrot.{s.name} not in this build yet")]
         out.append(pytest.param(s, id=s.name, marks=marks))
     return out

@@ -283,7 +283,8 @@ def test_python_scalar_keeps_float32(spec, rng):
     x = inputs(spec, (3,), rng)
     a = [v.astype(np.float32) if arg.core else 0.5 for v, arg in zip(x, spec.args)]
     for o in outputs(call_checked(spec, *a), spec):
-        assert o.dtype == result_dtype(spec, len(spec.args) > 1)
+        # float32 when some array argument is float32 (dji_gimbal_to_ypr has none)
+        assert o.dtype == result_dtype(spec, any(arg.core for arg in spec.args))
 
 
 # ---------------------------------------------------------------------------

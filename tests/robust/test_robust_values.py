@@ -237,7 +237,8 @@ def test_not_a_rotation(spec, which, rng):
         call_checked(spec, M)
     msg = str(e.value)
     assert msg.startswith(spec.name + ":"), msg
-    assert "'M'" in msg and "not a rotation matrix" in msg and "check=False" in msg, msg
+    name = spec.args[0].name  # 'M' (photogrammetry's camera matrices: 'R')
+    assert f"'{name}'" in msg and "not a rotation matrix" in msg and "check=False" in msg, msg
     assert "1 of 4" in msg and "first at index (1, 0)" in msg, msg
     # check=False converts it anyway, without crashing; the rotations are unaffected
     res = call_checked(spec, M, check=False)

@@ -48,13 +48,16 @@ inline void refuse(T* o, index_t k, index_t i, BatchStatus& st) noexcept {
 template <class T>
 inline void times_mount(T* m, index_t cnt, const T* cam, index_t cam_step, bool transpose,
                         bool* bad) noexcept {
-  Mat3<T> c;
-  bool c_bad = false;
+  const auto mount = [transpose](const Mat3<T>& cj) {
+    return eigrot::detail::swap_ned_enu_rows(transpose ? Mat3<T>(cj.transpose()) : cj);
+  };
+  Mat3<T> c = mount(load_mat(cam));  // broadcast (cam_step 0): once per chunk
+  bool c_bad = !acceptable_rotation(load_mat(cam));
   for (index_t j = 0; j < cnt; ++j) {
-    if (j == 0 || cam_step != 0) {
+    if (cam_step != 0 && j != 0) {
       const Mat3<T> cj = load_mat(cam + j * cam_step);
       c_bad = !acceptable_rotation(cj);
-      c = eigrot::detail::swap_ned_enu_rows(transpose ? Mat3<T>(cj.transpose()) : cj);
+      c = mount(cj);
     }
     bad[j] = c_bad;
     store_mat(Mat3<T>(load_mat(m + 9 * j) * c), m + 9 * j);
