@@ -467,7 +467,8 @@ def np_ypr_to_opk(ypr, gamma):
 
 def sp_ypr_to_opk(ypr, gamma):
     S = R.from_matrix(_S_NED)
-    return (R.from_euler("z", gamma) * S * R.from_euler("ZYX", ypr) * S).as_euler("XYZ")
+    g = np.asarray(gamma)[..., None]  # (N, 1): one angle per rotation
+    return (R.from_euler("z", g) * S * R.from_euler("ZYX", ypr) * S).as_euler("XYZ")
 # end photogrammetry
 
 
