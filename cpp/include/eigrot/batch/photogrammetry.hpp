@@ -27,6 +27,16 @@
 #include "../matrix.hpp"
 #include "../photogrammetry.hpp"
 #include "../types.hpp"
+// The blocked Euler kernels: eigrot/batch/euler.hpp once the layout split
+// lands; before it, eigrot/euler.hpp holds them.
+#if __has_include("euler.hpp")
+#include "euler.hpp"
+#endif
+
+// Marks the batch layer (no single-rotation header may pull it in).
+#ifndef EIGROT_BATCH_LAYER
+#define EIGROT_BATCH_LAYER 1
+#endif
 
 namespace eigrot::batch {
 
