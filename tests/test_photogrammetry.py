@@ -12,6 +12,7 @@ of 3x3 products and atan2), 5e-6 degrees for the published 5-decimal values.
 from __future__ import annotations
 
 import math
+import re
 import subprocess
 import sys
 import warnings
@@ -450,3 +451,47 @@ def test_doctests(name):
     mod = importlib.import_module(name)
     result = doctest.testmod(mod, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert result.attempted > 0 and result.failed == 0
+
+
+# ---------------------------------------------------------------------------
+# Boolean keywords take only bools (as tests/test_behaviour.py for eigrot's flat API)
+
+_R = eigrot.opk_to_matrix([0.1, 0.2, 0.3])
+FLAG_CALLS = {
+    "ypr_to_opk": lambda **kw: pg.ypr_to_opk([10.0, 5.0, 3.0], **kw),
+    "opk_to_ypr": lambda **kw: pg.opk_to_ypr([10.0, 5.0, 3.0], **kw),
+    "dji_gimbal_to_ypr": lambda **kw: pg.dji_gimbal_to_ypr(10.0, -80.0, 3.0, **kw),
+    "opk_to_camera_matrix": lambda **kw: pg.opk_to_camera_matrix([10.0, 5.0, 3.0], **kw),
+    "camera_matrix_to_opk": lambda **kw: pg.camera_matrix_to_opk(_R, **kw),
+    "flip_camera_axes": lambda **kw: pg.flip_camera_axes(_R, **kw),
+    "camera_center": lambda **kw: pg.camera_center(_R, [1.0, 2, 3], **kw),
+    "camera_translation": lambda **kw: pg.camera_translation(_R, [1.0, 2, 3], **kw),
+    "grid_convergence": lambda **kw: pg.grid_convergence(0.3, 0.9, 32634, **kw),
+}
+
+
+def _flags_of(name):
+    import inspect
+
+    params = inspect.signature(getattr(pg, name)).parameters.values()
+    return [p.name for p in params if isinstance(p.default, bool)]
+
+
+def test_every_function_with_a_boolean_keyword_is_covered():
+    assert {n for n in pg.__all__ if _flags_of(n)} == set(FLAG_CALLS)
+
+
+@pytest.mark.parametrize("name", sorted(FLAG_CALLS))
+@pytest.mark.parametrize("bad", [None, 2, 1.0, "no", [True], np.int64(1)], ids=repr)
+def test_boolean_keywords_take_only_bools(name, bad):
+    if name == "grid_convergence":
+        pytest.importorskip("pyproj")
+    for flag in _flags_of(name):
+        msg = f"{name}: argument '{flag}' must be True or False, got {bad!r}"
+        with pytest.raises(TypeError, match=re.escape(msg)):
+            FLAG_CALLS[name](**{flag: bad})
+    for flag in _flags_of(name):  # numpy bools, 0 and 1 are the same as True / False
+        for value in (True, False):
+            want = FLAG_CALLS[name](**{flag: value})
+            for same in (np.bool_(value), int(value)):
+                np.testing.assert_array_equal(FLAG_CALLS[name](**{flag: same}), want)

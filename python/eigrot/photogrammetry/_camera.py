@@ -54,11 +54,18 @@ def opk_to_camera_matrix(
 ) -> np.ndarray:
     """World-to-camera rotations ``R`` (``x_cam = R (X - C)``) of omega-phi-kappa.
 
-    ``patb``: Wolf's object-to-image matrix ``opk_to_matrix(opk)`` (camera x
-    right, y image top, z backwards); ``opencv``: ``F opk_to_matrix(opk)`` with
-    ``F = diag(1, -1, -1)`` (x right, y image bottom, z forwards), the
-    rotation COLMAP, OpenCV and OpenSfM store. See the table in
-    :mod:`eigrot.photogrammetry._camera`'s docstring (``help(flip_camera_axes)``).
+    ================ ============================ ==================================
+    ``convention``   camera axes                  ``R`` as stored by
+    ================ ============================ ==================================
+    ``"opencv"``     x right, y down, z forwards  OpenCV, COLMAP (``images.txt``),
+                                                  OpenSfM, OpenDroneMap, OpenMVG
+    ``"patb"``       x right, y up, z backwards   PATB, Pix4D / Metashape / Wolf's
+                                                  omega-phi-kappa, OpenGL, Blender
+    ================ ============================ ==================================
+
+    ``patb``: Wolf's object-to-image matrix ``opk_to_matrix(opk)``;
+    ``opencv``: ``F opk_to_matrix(opk)`` with ``F = diag(1, -1, -1)``
+    (:func:`flip_camera_axes`).
 
     Parameters
     ----------
