@@ -38,3 +38,14 @@ __all__ = sorted(
      "get_include", "__version__"]
     + _stat_all  # statistics (algebra2)
 )
+
+
+# photogrammetry: the subpackage eigrot.photogrammetry is imported on first use
+# (`import eigrot.photogrammetry`, or the attribute), so `import eigrot` stays light.
+def __getattr__(name: str):
+    if name == "photogrammetry":
+        import importlib
+
+        return importlib.import_module("." + name, __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+# end photogrammetry

@@ -49,7 +49,8 @@ target_compile_options(eigrot_test_main PRIVATE ${_eigrot_test_warnings})
 # named after the header ("batch/euler: ...").
 foreach(t IN ITEMS
     quaternion axis_angle matrix batch euler
-    detail/sincos detail/atan2 detail/half_angle)
+    detail/sincos detail/atan2 detail/half_angle
+    photogrammetry)
   get_filename_component(_dir "${t}" DIRECTORY)
   get_filename_component(_name "${t}" NAME)
   if(_dir)
