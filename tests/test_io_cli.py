@@ -1,0 +1,252 @@
+"""The `eigrot` command end to end: exit codes, one-line messages, files written or not.
+
+A few runs go through a real subprocess (the console script when installed, else
+``python -m eigrot.io``: the same ``main``); the many bad-input cases call ``main``
+in-process, which is the same code without the interpreter start-up.
+The photos are tiny JPEG / TIFF files written here with Pillow (tests/io_photos.py).
+"""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+pytest.importorskip("PIL")
+pytest.importorskip("pyproj")
+pytest.importorskip("defusedxml")
+
+import io_photos  # noqa: E402
+from eigrot import io  # noqa: E402
+from eigrot.io._cli import main  # noqa: E402
+
+DATA = pathlib.Path(__file__).resolve().parent / "data" / "io"
+PIX4D = DATA / "pix4d_calibrated_external_camera_parameters.txt"
+
+# Pix4D community, "Kappa, omega, phi angles - working example" (issue #18): DJI gimbal
+# roll 0.00, yaw 125.60, pitch -89.90 at 54 deg 31' 54.39" N, 18 deg 32' 47.40" E gives,
+# in UTM zone 34N, omega -0.06101, phi -0.07923, kappa -127.59868 degrees.
+PIX4D_EXAMPLE = {"lat_dms": (54, 31, 54.39), "lon_dms": (18, 32, 47.40), "alt": 120.0,
+                 "gimbal": (125.60, -89.90, 0.00), "flight": (124.1, 2.3, -0.8)}
+PIX4D_OPK = [-0.06101, -0.07923, -127.59868]
+
+
+def _command() -> list[str]:
+    script = pathlib.Path(sys.executable).with_name("eigrot")
+    if script.exists():
+        return [str(script)]
+    return [sys.executable, "-m", "eigrot.io"]
+
+
+def run(*args, cwd=None):
+    return subprocess.run([*_command(), *map(str, args)], capture_output=True, text=True,
+                          timeout=120, cwd=cwd)
+
+
+def needs_photogrammetry():
+    return pytest.importorskip("eigrot.photogrammetry")
+
+
+@pytest.fixture
+def flight(tmp_path):
+    """A folder with the Pix4D worked example and two more photos (one TIFF)."""
+    d = tmp_path / "DCIM"
+    d.mkdir()
+    io_photos.make_photo(d / "DJI_0420.JPG", **PIX4D_EXAMPLE)
+    io_photos.make_photo(d / "DJI_0421.JPG", lat=54.5320, lon=18.5470, alt=121.0,
+                         gimbal=(-54.4, -89.9, 0.0))
+    io_photos.make_photo(d / "DJI_0422.tif", lat=54.5322, lon=18.5475, alt=119.5,
+                         gimbal=(125.6, -60.0, 0.0), fmt="TIFF")
+    (d / "notes.txt").write_text("not a photo, not listed\n")
+    return d
+
+
+# --- subprocess: the real command ----------------------------------------------------------
+def test_help_has_examples_and_both_commands():
+    r = run("--help")
+    assert r.returncode == 0, r.stderr
+    assert "examples:" in r.stdout
+    assert "eigrot photos DCIM/100MEDIA -o poses.txt --to pix4d --crs EPSG:32634" in r.stdout
+    assert "eigrot convert" in r.stdout
+
+
+def test_python_m_eigrot_still_prints_paths_and_version():
+    r = subprocess.run([sys.executable, "-m", "eigrot", "--includes", "--cmakedir", "--version"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    version, includes, cmakedir = r.stdout.splitlines()
+    import eigrot
+
+    assert version == eigrot.__version__
+    assert os.path.isfile(os.path.join(includes, "eigrot", "eigrot.hpp"))
+    assert os.path.isdir(cmakedir)
+
+
+def test_convert_end_to_end(tmp_path):
+    out = tmp_path / "images.txt"
+    r = run("convert", PIX4D, "-o", out, "--to", "colmap", "--crs", "EPSG:32634")
+    assert r.returncode == 0, r.stderr
+    assert r.stderr.strip() == f"wrote 2 poses to {out} (colmap)"
+    rec = [ln.split() for ln in out.read_text().splitlines() if ln and not ln.startswith("#")]
+    # the hand-worked COLMAP records (tests/data/io/README.md): QW QX QY QZ TX TY TZ
+    np.testing.assert_allclose([float(x) for x in rec[0][1:8]],
+                               [0, 1, 0, 0, -500000, 6000000, 120], atol=1e-9)
+    np.testing.assert_allclose([float(x) for x in rec[1][1:8]],
+                               [0, 2 ** -0.5, 2 ** -0.5, 0, -6000000, -500010, 120], atol=1e-9)
+
+
+def test_convert_malformed_line_is_one_line_error_and_no_output(tmp_path):
+    bad = tmp_path / "poses.txt"
+    bad.write_text("imageName X Y Z Omega Phi Kappa\na.jpg 1 2 3 0 0 0\nb.jpg 1 2 3 0 zero 0\n")
+    out = tmp_path / "out.csv"
+    r = run("convert", bad, "-o", out, "--to", "metashape")
+    assert r.returncode == 1
+    assert r.stderr == f"eigrot: error: {bad}:3: expected a number for Phi, got 'zero'\n"
+    assert not out.exists()
+    assert sorted(os.listdir(tmp_path)) == ["poses.txt"]
+
+
+def test_photos_end_to_end_pix4d_worked_example(tmp_path, flight):
+    needs_photogrammetry()
+    out = tmp_path / "poses.txt"
+    r = run("photos", flight, "-o", out, "--to", "pix4d", "--crs", "EPSG:32634")
+    assert r.returncode == 0, r.stderr
+    assert "\r" not in r.stderr  # no progress bar when stderr is not a terminal
+    assert r.stderr.strip() == f"wrote 3 poses to {out} (pix4d)"
+    lines = out.read_text().splitlines()
+    assert lines[0] == "imageName X Y Z Omega Phi Kappa"
+    row = dict((ln.split()[0], ln.split()[1:]) for ln in lines[1:])
+    assert sorted(row) == ["DJI_0420.JPG", "DJI_0421.JPG", "DJI_0422.tif"]
+    vals = [float(x) for x in row["DJI_0420.JPG"]]
+    np.testing.assert_allclose(vals[3:], PIX4D_OPK, atol=1e-5)
+    import pyproj
+
+    e, n = pyproj.Transformer.from_crs("EPSG:4326", "EPSG:32634", always_xy=True).transform(
+        18 + 32 / 60 + 47.40 / 3600, 54 + 31 / 60 + 54.39 / 3600)
+    np.testing.assert_allclose(vals[:3], [e, n, 120.0], atol=0.01)
+
+
+def test_photos_missing_tags_listed_and_skipped_only_when_asked(tmp_path, flight):
+    needs_photogrammetry()
+    io_photos.make_photo(flight / "DJI_0500.JPG", lat=54.53, lon=18.55, alt=100.0)  # no XMP
+    io_photos.make_photo(flight / "DJI_0501.JPG", gimbal=(0, -90, 0))  # no GPS
+    out = tmp_path / "images.txt"
+    r = run("photos", flight, "-o", out, "--to", "colmap", "--crs", "EPSG:32634")
+    assert r.returncode == 1
+    assert r.stderr.count("\n") == 1 and r.stderr.startswith("eigrot: error: 2 photo(s) lack")
+    assert "DJI_0500.JPG: no XMP drone-dji:GimbalYaw/Pitch/RollDegree" in r.stderr
+    assert "DJI_0501.JPG: no EXIF GPSLatitude/GPSLongitude" in r.stderr
+    assert not out.exists()
+    r = run("photos", flight, "-o", out, "--to", "colmap", "--crs", "EPSG:32634",
+            "--skip-missing", "--quiet")
+    assert r.returncode == 0, r.stderr
+    assert r.stderr.splitlines() == [
+        f"eigrot: skipped {flight / 'DJI_0500.JPG'}: no XMP drone-dji:GimbalYaw/Pitch/RollDegree",
+        f"eigrot: skipped {flight / 'DJI_0501.JPG'}: no EXIF GPSLatitude/GPSLongitude"]
+    assert [p for p in io.read(out).names] == ["DJI_0420.JPG", "DJI_0421.JPG", "DJI_0422.tif"]
+
+
+# --- in-process: the same main, for the many error cases ----------------------------------
+def cli(capsys, *args):
+    rc = main([str(a) for a in args])
+    cap = capsys.readouterr()
+    return rc, cap.out, cap.err
+
+
+def test_existing_output_needs_force(tmp_path, capsys):
+    out = tmp_path / "o.json"
+    out.write_text("keep me")
+    rc, _, err = cli(capsys, "convert", PIX4D, "-o", out, "--to", "opensfm")
+    assert rc == 1 and err == f"eigrot: error: {out}: exists (use --force to overwrite)\n"
+    assert out.read_text() == "keep me"
+    rc, _, err = cli(capsys, "convert", PIX4D, "-o", out, "--to", "opensfm", "--force", "-q")
+    assert rc == 0 and err == ""
+    assert io.read(out).names == ["DJI_0001.JPG", "DJI_0002.JPG"]
+
+
+@pytest.mark.parametrize("crs", ["EPSG:999999", "not a crs"])
+def test_unknown_crs(tmp_path, capsys, crs):
+    rc, _, err = cli(capsys, "convert", PIX4D, "-o", tmp_path / "x", "--to", "colmap",
+                     "--crs", crs)
+    assert rc == 1 and err.startswith(f"eigrot: error: unknown CRS {crs!r}")
+    assert err.count("\n") == 1
+    assert not (tmp_path / "x").exists()
+
+
+def test_unknown_format_is_a_usage_error(tmp_path, capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["convert", str(PIX4D), "-o", str(tmp_path / "x"), "--to", "bundler"])
+    assert e.value.code == 2
+    assert "invalid choice: 'bundler'" in capsys.readouterr().err
+
+
+def test_undetectable_input_asks_for_from(tmp_path, capsys):
+    f = tmp_path / "poses.dat"
+    f.write_text("something else\n")
+    rc, _, err = cli(capsys, "convert", f, "-o", tmp_path / "x", "--to", "colmap")
+    assert rc == 1 and "cannot tell the format from the content; give --from" in err
+
+
+def test_missing_input_file(tmp_path, capsys):
+    rc, _, err = cli(capsys, "convert", tmp_path / "nope.txt", "-o", tmp_path / "x", "--to",
+                     "colmap", "--from", "pix4d")
+    assert rc == 1 and err.startswith(f"eigrot: error: {tmp_path / 'nope.txt'}: cannot read")
+
+
+def test_convert_reprojects_when_the_input_names_its_crs(tmp_path, capsys):
+    out = tmp_path / "o.txt"
+    rc, _, err = cli(capsys, "convert", DATA / "metashape_reference.csv", "-o", out, "--to",
+                     "pix4d", "--crs", "EPSG:32633", "-q")
+    assert rc == 0, err
+    p = io.read(out)
+    import pyproj
+
+    tr = pyproj.Transformer.from_crs("EPSG:32634", "EPSG:32633", always_xy=True)
+    np.testing.assert_allclose(p.positions[0], tr.transform(500000.0, 6000000.0, 120.0),
+                               atol=1e-5)
+    # a nadir camera stays nadir; its kappa turns by the convergence difference (~5 deg)
+    opk = p.opk(degrees=True)
+    np.testing.assert_allclose(opk[:, :2], 0, atol=1e-9)
+    assert 4 < abs(opk[0, 2]) < 6
+
+
+def test_photos_bad_inputs(tmp_path, capsys, flight):
+    needs_photogrammetry()
+    (flight / "DJI_0999.JPG").write_bytes(b"\xff\xd8 this is not a JPEG")
+    out = tmp_path / "o.txt"
+    rc, _, err = cli(capsys, "photos", flight, "-o", out, "--to", "pix4d", "--crs", "EPSG:32634")
+    assert rc == 1 and err.startswith(f"eigrot: error: {flight / 'DJI_0999.JPG'}: cannot read")
+    (flight / "DJI_0999.JPG").unlink()
+    rc, _, err = cli(capsys, "photos", flight, "-o", out, "--to", "pix4d", "--crs", "EPSG:4326")
+    assert rc == 1 and "expected a projected CRS" in err and "geographic" in err
+    rc, _, err = cli(capsys, "photos", tmp_path / "none", "-o", out, "--to", "pix4d", "--crs",
+                     "EPSG:32634")
+    assert rc == 1 and "no such file or folder" in err
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    rc, _, err = cli(capsys, "photos", empty, "-o", out, "--to", "pix4d", "--crs", "EPSG:32634")
+    assert rc == 1 and "no JPEG or TIFF photos found" in err
+    assert not out.exists()
+
+
+def test_photos_xmp_with_entities_refused(tmp_path, capsys):
+    needs_photogrammetry()
+    d = tmp_path / "p"
+    d.mkdir()
+    from PIL import Image
+
+    bomb = (b'<?xml version="1.0"?><!DOCTYPE x [<!ENTITY a "aaaaaaaaaa">'
+            b'<!ENTITY b "&a;&a;&a;&a;">]><x:xmpmeta xmlns:x="adobe:ns:meta/">&b;</x:xmpmeta>')
+    Image.new("RGB", (4, 4)).save(d / "a.jpg", xmp=bomb)
+    rc, _, err = cli(capsys, "photos", d, "-o", tmp_path / "o", "--to", "pix4d", "--crs",
+                     "EPSG:32634")
+    assert rc == 1 and "unreadable XMP packet" in err
+
+
+def test_console_script_declared():
+    text = (pathlib.Path(__file__).resolve().parents[1] / "pyproject.toml").read_text()
+    assert 'eigrot = "eigrot.io._cli:main"' in text
