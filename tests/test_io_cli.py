@@ -250,3 +250,55 @@ def test_photos_xmp_with_entities_refused(tmp_path, capsys):
 def test_console_script_declared():
     text = (pathlib.Path(__file__).resolve().parents[1] / "pyproject.toml").read_text()
     assert 'eigrot = "eigrot.io._cli:main"' in text
+
+
+class _Terminal:
+    """A stand-in stderr that says it is a terminal and keeps what was written."""
+
+    def __init__(self):
+        import io as _stdio
+
+        self.buf = _stdio.StringIO()
+
+    def isatty(self):
+        return True
+
+    def write(self, s):
+        return self.buf.write(s)
+
+    def flush(self):
+        pass
+
+
+def test_progress_bar_on_a_terminal_only(tmp_path, monkeypatch, flight):
+    needs_photogrammetry()
+    pytest.importorskip("tqdm")
+    term = _Terminal()
+    monkeypatch.setattr(sys, "stderr", term)
+    assert main(["photos", str(flight), "-o", str(tmp_path / "a"), "--to", "pix4d",
+                 "--crs", "EPSG:32634"]) == 0
+    assert "reading photos" in term.buf.getvalue() and "3/3" in term.buf.getvalue()
+    term2 = _Terminal()
+    monkeypatch.setattr(sys, "stderr", term2)
+    assert main(["photos", str(flight), "-o", str(tmp_path / "b"), "--to", "pix4d",
+                 "--crs", "EPSG:32634", "--quiet"]) == 0
+    assert term2.buf.getvalue() == ""
+
+
+def test_read_photos_in_worker_processes_same_as_in_one(flight):
+    pytest.importorskip("defusedxml")
+    paths = sorted(str(p) for p in flight.iterdir() if p.suffix != ".txt")
+    one = io.read_photos(paths, workers=1)
+    two = io.read_photos(paths, workers=2)
+    assert one.names == two.names == ["DJI_0420.JPG", "DJI_0421.JPG", "DJI_0422.tif"]
+    np.testing.assert_array_equal(one.lonlat_alt, two.lonlat_alt)
+    np.testing.assert_array_equal(one.gimbal, two.gimbal)
+    # the worked example's position from its degrees, minutes, seconds
+    np.testing.assert_allclose(one.lonlat_alt[0], [18 + 32 / 60 + 47.40 / 3600,
+                                                   54 + 31 / 60 + 54.39 / 3600, 120.0],
+                               atol=1e-9)
+    np.testing.assert_allclose(one.gimbal[0], [125.6, -89.9, 0.0])
+    np.testing.assert_allclose(one.flight[0], [124.1, 2.3, -0.8])
+    (flight / "DJI_0423.JPG").write_bytes(b"garbage")
+    with pytest.raises(io.FormatError, match="DJI_0423.JPG: cannot read as a photo"):
+        io.read_photos([*paths, str(flight / "DJI_0423.JPG")], workers=2)

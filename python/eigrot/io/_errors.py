@@ -16,6 +16,16 @@ class FormatError(ValueError):
         self.path = os.fspath(path)
         self.line = line
 
+    def __reduce__(self):  # picklable, so that worker processes can raise it
+        return (_rebuild_format_error, (str(self), self.path, self.line))
+
+
+def _rebuild_format_error(text: str, path: str, line: int | None) -> FormatError:
+    e = FormatError.__new__(FormatError)
+    ValueError.__init__(e, text)
+    e.path, e.line = path, line
+    return e
+
 
 class MissingTagsError(ValueError):
     """Photos without the GPS or gimbal tags a pose needs (``missing`` lists them)."""

@@ -127,7 +127,7 @@ def read_photo(path: str) -> tuple[list[float] | None, list[float] | None, list[
     """
     Image = require("PIL.Image", "reading photos")
     try:
-        im = Image.open(path)
+        im = Image.open(path, formats=("JPEG", "TIFF"))
     except (OSError, SyntaxError, ValueError) as e:  # UnidentifiedImageError is an OSError
         raise FormatError(path, f"cannot read as a photo ({type(e).__name__}: {e})") from None
     with im:
@@ -171,24 +171,54 @@ def read_photo(path: str) -> tuple[list[float] | None, list[float] | None, list[
     return pos, gimbal, flight, ", ".join(missing)
 
 
-def read_photos(paths: Sequence[str], *, progress: Callable[[Iterable], Iterable] | None = None
-                ) -> PhotoMetadata:
+def _read_chunk(paths: list[str]) -> list[tuple]:
+    return [read_photo(p) for p in paths]
+
+
+def _default_workers(n: int) -> int:
+    if n < 1000:  # a pool's start-up (importing Pillow per process) is not worth it
+        return 1
+    return max(1, min(8, os.cpu_count() or 1))
+
+
+def read_photos(paths: Sequence[str], *, progress: Callable[[Iterable], Iterable] | None = None,
+                workers: int | None = None) -> PhotoMetadata:
     """Read the metadata of ``paths``; photos lacking tags go to ``missing`` (not an error).
 
-    ``progress`` wraps the iteration (e.g. ``tqdm.tqdm``); unreadable files raise FormatError.
+    ``progress`` wraps the iteration over the photos (e.g. ``tqdm.tqdm``); unreadable
+    files raise FormatError (the first in ``paths`` order). ``workers`` processes parse
+    the files (default: one for fewer than 1000 photos, else up to 8, one per core):
+    the parsing is Python code in Pillow and defusedxml, so processes, not threads.
     """
-    it = progress(paths) if progress is not None else paths
+    paths = [os.fspath(p) for p in paths]
+    nw = _default_workers(len(paths)) if workers is None else max(1, int(workers))
+    pool = None
+    if nw > 1:
+        import concurrent.futures
+        import itertools
+
+        size = max(16, min(256, len(paths) // (nw * 8) or 1))
+        chunks = [paths[i:i + size] for i in range(0, len(paths), size)]
+        pool = concurrent.futures.ProcessPoolExecutor(nw)
+        results: Iterable = itertools.chain.from_iterable(pool.map(_read_chunk, chunks))
+    else:
+        results = map(read_photo, paths)
+    it = progress(results) if progress is not None else results
     names, kept, pos, gim, fl, missing = [], [], [], [], [], []
-    for p in it:
-        xyz, g, f, why = read_photo(p)
-        if xyz is None or g is None:
-            missing.append((p, "no " + why))
-            continue
-        names.append(os.path.basename(p))
-        kept.append(p)
-        pos.append(xyz)
-        gim.append(g)
-        fl.append(f)
+    try:
+        for i, (xyz, g, f, why) in enumerate(it):  # to the end: a progress bar completes
+            p = paths[i]
+            if xyz is None or g is None:
+                missing.append((p, "no " + why))
+                continue
+            names.append(os.path.basename(p))
+            kept.append(p)
+            pos.append(xyz)
+            gim.append(g)
+            fl.append(f)
+    finally:
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
     return PhotoMetadata(names, kept, np.asarray(pos, dtype=np.float64).reshape(-1, 3),
                          np.asarray(gim, dtype=np.float64).reshape(-1, 3),
                          np.asarray(fl, dtype=np.float64).reshape(-1, 3), missing)
