@@ -254,13 +254,15 @@ def photos_to_poses(meta: PhotoMetadata, crs: str, *, skip_missing: bool = False
 
 def _gimbal_to_opk(gimbal_deg: np.ndarray, lon: np.ndarray, lat: np.ndarray, crs: str
                    ) -> np.ndarray:
-    """Omega-phi-kappa (radians) of DJI gimbal angles (degrees) at (lon, lat) in ``crs``."""
-    try:
-        from eigrot import photogrammetry as pg
-    except ImportError as e:
-        raise ImportError("eigrot.io: photos need eigrot.photogrammetry (dji_gimbal_to_ypr, "
-                          "grid_convergence, ypr_to_opk)") from e
+    """Omega-phi-kappa (radians) of DJI gimbal angles (degrees) at (lon, lat) in ``crs``.
+
+    The intermediate yaw-pitch-roll of a camera looking at the horizon (DJI gimbal pitch
+    0) sits at pitch 90, where ZYX angles lock: the rotation is still exact there, so that
+    step does not warn; the omega-phi-kappa written out do (matrix_to_opk's policy).
+    """
+    from eigrot import photogrammetry as pg
+
     g = np.radians(gimbal_deg)
-    ypr = pg.dji_gimbal_to_ypr(g[:, 0], g[:, 1], g[:, 2])
-    gamma = pg.grid_convergence(lon, lat, crs)
+    ypr = pg.dji_gimbal_to_ypr(g[:, 0], g[:, 1], g[:, 2], gimbal="ignore")
+    gamma = np.radians(pg.grid_convergence(lon, lat, crs, degrees=True))  # lon, lat: degrees
     return pg.ypr_to_opk(ypr, convergence=gamma)

@@ -21,7 +21,9 @@ camera-to-world rotation with the PATB camera axes (x right, y to the image
 top, z backwards), and Wolf's object-to-image matrix
 ``eigrot.opk_to_matrix(opk) = C_EB^T`` is the world-to-camera rotation in PATB
 axes. The OpenCV axes differ from PATB by the flip ``F = diag(1, -1, -1)``:
-``R_opencv = F @ opk_to_matrix(opk)``.
+``R_opencv = F @ opk_to_matrix(opk)``. The conversions are eigrot.photogrammetry's
+(``opk_to_camera_matrix``, ``camera_matrix_to_opk``, ``camera_center``,
+``camera_translation``), batched: one call per file.
 """
 
 from __future__ import annotations
@@ -31,20 +33,13 @@ from typing import Any
 
 import numpy as np
 
-import eigrot
+from eigrot import photogrammetry as pg
 
 __all__ = ["Poses", "PATB_TO_OPENCV"]
 
 #: The camera-axes flip between PATB (x right, y up, z back) and OpenCV
 #: (x right, y down, z forward); it is its own inverse.
 PATB_TO_OPENCV = np.diag([1.0, -1.0, -1.0])
-
-
-def _flip_rows(R: np.ndarray) -> np.ndarray:
-    """``diag(1, -1, -1) @ R`` for a batch of matrices (rows 2 and 3 negated)."""
-    out = np.array(R, dtype=np.float64, copy=True)
-    out[..., 1:, :] *= -1.0
-    return out
 
 
 @dataclass
@@ -97,9 +92,9 @@ class Poses:
     def from_opk(cls, names, positions, opk, *, degrees: bool = False, crs: str | None = None,
                  extras: dict | None = None) -> Poses:
         """Poses from omega-phi-kappa (Pix4D's convention, see the module docstring)."""
-        M = eigrot.opk_to_matrix(np.asarray(opk, dtype=np.float64).reshape(-1, 3),
-                                 degrees=degrees)
-        return cls(names, positions, _flip_rows(M), crs, dict(extras or {}))
+        R = pg.opk_to_camera_matrix(np.asarray(opk, dtype=np.float64).reshape(-1, 3),
+                                    convention="opencv", degrees=degrees)
+        return cls(names, positions, R, crs, dict(extras or {}))
 
     @classmethod
     def from_world_to_camera(cls, names, R, t, *, crs: str | None = None,
@@ -107,7 +102,7 @@ class Poses:
         """Poses from OpenCV world-to-camera ``x_cam = R X + t`` (centre ``C = -R^T t``)."""
         R = np.asarray(R, dtype=np.float64).reshape(-1, 3, 3)
         t = np.asarray(t, dtype=np.float64).reshape(-1, 3)
-        C = -np.einsum("nji,nj->ni", R, t)
+        C = pg.camera_center(R, t)
         return cls(names, C, R, crs, dict(extras or {}))
 
     # --- views in the conventions of the formats -----------------------------------------
@@ -115,11 +110,13 @@ class Poses:
         """Omega-phi-kappa ``(N, 3)`` (Pix4D's convention); gimbal lock warns as matrix_to_opk."""
         if len(self) == 0:
             return np.empty((0, 3))
-        return eigrot.matrix_to_opk(_flip_rows(self.rotations), degrees=degrees)
+        return pg.camera_matrix_to_opk(self.rotations, convention="opencv", degrees=degrees)
 
     def translations(self) -> np.ndarray:
         """OpenCV world-to-camera translations ``t = -R C``, ``(N, 3)``."""
-        return -np.einsum("nij,nj->ni", self.rotations, self.positions)
+        if len(self) == 0:
+            return np.empty((0, 3))
+        return pg.camera_translation(self.rotations, self.positions)
 
     def select(self, index) -> Poses:
         """The poses at ``index`` (a slice, mask or index array); extras indexed alike."""
