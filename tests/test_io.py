@@ -339,3 +339,27 @@ def test_text_formats_need_numpy_only():
     lines = r.stdout.splitlines()
     assert lines[0] == "2"
     assert 'pip install "eigrot[photo]"' in lines[1] and "'PIL'" in lines[1]
+
+
+@pytest.mark.parametrize("name", ["eigrot.io", "eigrot.io._poses"])
+def test_doctests(name):
+    import doctest
+    import importlib
+
+    result = doctest.testmod(importlib.import_module(name),
+                             optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted > 0 and result.failed == 0
+
+
+def test_readme_photogrammetry_commands_are_the_cli_examples():
+    import re
+
+    import eigrot.io._cli as cli
+
+    text = (pathlib.Path(__file__).resolve().parents[1] / "README.md").read_text()
+    section = text[text.index("## For photogrammetry"):text.index("<!-- end io -->")]
+    cmds = re.findall(r"^eigrot .*$", section, flags=re.M)
+    assert len(cmds) == 2 and cmds[0].startswith("eigrot photos ")
+    assert cmds[0] in cli.EXAMPLES  # the documented command is the --help example
+    for c in cmds:  # and both parse
+        cli._parser().parse_args(c.split()[1:])
