@@ -363,3 +363,27 @@ def test_readme_photogrammetry_commands_are_the_cli_examples():
     assert cmds[0] in cli.EXAMPLES  # the documented command is the --help example
     for c in cmds:  # and both parse
         cli._parser().parse_args(c.split()[1:])
+
+
+def test_opensfm_topocentric_frame_to_utm(tmp_path):
+    pyproj = pytest.importorskip("pyproj")
+    p = io.read(DATA / "opensfm_reference_lla.json")
+    assert p.crs == "+proj=topocentric +lat_0=54.531775 +lon_0=18.5465 +h_0=100.0 +ellps=WGS84"
+    q = io.reproject(p, "EPSG:32634")
+    lon, lat = 18.5465, 54.531775
+    e, n = pyproj.Transformer.from_crs("EPSG:4326", "EPSG:32634", always_xy=True).transform(
+        lon, lat)
+    np.testing.assert_allclose(q.positions[0], [e, n, 100.0], atol=1e-4)
+    gamma = pyproj.Proj("EPSG:32634").get_factors(lon, lat).meridian_convergence
+    np.testing.assert_allclose(q.opk(degrees=True)[0], [0, 0, gamma], atol=1e-6)
+    d = q.positions[1] - q.positions[0]
+    k = pyproj.Proj("EPSG:32634").get_factors(lon, lat).meridional_scale
+    # 100 m at 100 m height is 100 R / (R + h) on the ellipsoid, then times the scale factor
+    assert abs(np.hypot(d[0], d[1]) - 100 * k * 6.37e6 / (6.37e6 + 100)) < 2e-4
+    assert abs(math.degrees(math.atan2(d[0], d[1])) - (90 - gamma)) < 1e-3
+    assert abs(d[2] - 100.0 ** 2 / (2 * 6.37e6)) < 1e-5  # the tangent plane rises above
+    # and back: UTM -> the same topocentric frame gives the file's cameras again
+    back = io.reproject(q, p.crs)
+    assert_same_poses(back, p, atol_pos=1e-6, atol_rot=1e-9)
+    io.write(back, tmp_path / "r.json", "opensfm")
+    assert io.read(tmp_path / "r.json").crs == p.crs

@@ -43,7 +43,9 @@ world to camera, the centre is ``-R^T t``, camera axes x right, y down, z
 forward). OpenSfM: "Reconstruction file format" in OpenSfM's documentation
 (``rotation`` is the angle-axis vector of the world-to-camera rotation,
 ``translation`` the world-to-camera translation, same camera axes as COLMAP;
-positions are in a local topocentric frame at ``reference_lla``).
+positions are in a local topocentric (east, north, up) frame at ``reference_lla``:
+read as that frame's CRS tag, so ``--crs`` reprojects them; written with
+``reference_lla`` when the poses are in such a frame, else as they are, without).
 """
 
 from __future__ import annotations
@@ -418,9 +420,17 @@ def read_opensfm(path: str) -> Poses:
                           if key not in ("rotation", "translation")})
     Rm = eigrot.rotvec_to_matrix(np.asarray(R, dtype=np.float64).reshape(-1, 3))
     extras = {"opensfm_shot": shots, "opensfm_cameras": cameras}
+    crs = None
     if ref is not None:
         extras["opensfm_reference_lla"] = ref
-    return Poses.from_world_to_camera(names, Rm, t, extras=extras)
+        try:
+            from ._reproject import topocentric_crs
+
+            crs = topocentric_crs(ref["latitude"], ref["longitude"], ref["altitude"])
+        except (KeyError, TypeError, ValueError):
+            raise FormatError(path, "expected \"reference_lla\" with latitude, longitude, "
+                              f"altitude, got {ref!r}") from None
+    return Poses.from_world_to_camera(names, Rm, t, crs=crs, extras=extras)
 
 
 def write_opensfm(poses: Poses, f) -> None:
@@ -434,8 +444,12 @@ def write_opensfm(poses: Poses, f) -> None:
         shot.update(shots_ex[i])
         shots[name] = shot
     rec = {"cameras": ex.get("opensfm_cameras", {}), "shots": shots, "points": {}}
-    if "opensfm_reference_lla" in ex:
-        rec["reference_lla"] = ex["opensfm_reference_lla"]
+    from ._reproject import _TOPO_RE
+
+    m = _TOPO_RE.match(poses.crs.strip()) if poses.crs else None
+    if m is not None:  # positions in a topocentric frame: say where (OpenSfM's georeference)
+        lat, lon, alt = (float(v) for v in m.groups())
+        rec["reference_lla"] = {"latitude": lat, "longitude": lon, "altitude": alt}
     json.dump([rec], f, indent=2, allow_nan=True)
     f.write("\n")
 

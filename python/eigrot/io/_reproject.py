@@ -15,6 +15,8 @@ cameras in one call.
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
 import eigrot
@@ -22,12 +24,44 @@ import eigrot
 from ._errors import require
 from ._poses import Poses
 
-__all__ = ["check_crs", "transformer", "reproject"]
+__all__ = ["check_crs", "transformer", "reproject", "topocentric_crs"]
+
+_TOPO_RE = re.compile(r"^\+proj=topocentric \+lat_0=(\S+) \+lon_0=(\S+) \+h_0=(\S+) "
+                      r"\+ellps=WGS84$")
+
+
+def topocentric_crs(lat: float, lon: float, alt: float) -> str:
+    """The CRS tag of a local east-north-up frame at (lat, lon, alt) on WGS84 (OpenSfM's).
+
+    OpenSfM and OpenDroneMap keep their reconstructions in this frame, at the
+    ``reference_lla`` of reconstruction.json; PROJ's ``topocentric`` conversion from
+    geocentric (ECEF) coordinates is the same frame.
+    """
+    return (f"+proj=topocentric +lat_0={float(lat)!r} +lon_0={float(lon)!r} "
+            f"+h_0={float(alt)!r} +ellps=WGS84")
+
+
+def _topo_pipeline(crs: str):
+    """pyproj Transformer from EPSG:4979 degrees to the topocentric frame ``crs``, or None."""
+    m = _TOPO_RE.match(crs.strip())
+    if m is None:
+        return None
+    pyproj = require("pyproj", "map projections (--crs)")
+    lat, lon, h = m.groups()
+    return pyproj.Transformer.from_pipeline(
+        "+proj=pipeline +step +proj=unitconvert +xy_in=deg +xy_out=rad "
+        f"+step +proj=cart +ellps=WGS84 +step +proj=topocentric +ellps=WGS84 +lat_0={lat} "
+        f"+lon_0={lon} +h_0={h}")
 
 
 def check_crs(crs: str):
-    """A pyproj CRS for ``crs`` (EPSG code, WKT, PROJ string) or ValueError saying it is unknown."""
+    """A pyproj CRS for ``crs`` (EPSG code, WKT, PROJ string) or ValueError saying it is unknown.
+
+    A topocentric frame (:func:`topocentric_crs`) gives None (it is not a pyproj CRS).
+    """
     pyproj = require("pyproj", "map projections (--crs)")
+    if _TOPO_RE.match(crs.strip()):
+        return None
     try:
         return pyproj.CRS.from_user_input(crs)
     except pyproj.exceptions.CRSError as e:
@@ -41,6 +75,29 @@ def transformer(src: str, dst: str):
     return pyproj.Transformer.from_crs(a, b, always_xy=True)
 
 
+def _transform_fn(src: str, dst: str):
+    """``f(x, y, z) -> (x, y, z)`` from ``src`` to ``dst``; topocentric frames via EPSG:4979."""
+    ts, td = _topo_pipeline(src), _topo_pipeline(dst)
+    if ts is None and td is None:
+        return transformer(src, dst).transform
+    steps = []
+    if ts is not None:
+        steps.append(lambda x, y, z: ts.transform(x, y, z, direction="INVERSE"))
+        if td is None:
+            steps.append(transformer("EPSG:4979", dst).transform)
+    else:
+        steps.append(transformer(src, "EPSG:4979").transform)
+    if td is not None:
+        steps.append(td.transform)
+
+    def f(x, y, z):
+        for step in steps:
+            x, y, z = step(x, y, z)
+        return x, y, z
+
+    return f
+
+
 def reproject(poses: Poses, crs: str) -> Poses:
     """``poses`` with positions and rotations expressed in ``crs`` (needs ``poses.crs``)."""
     if poses.crs is None:
@@ -48,14 +105,14 @@ def reproject(poses: Poses, crs: str) -> Poses:
                          "input's CRS")
     src = check_crs(poses.crs)
     dst = check_crs(crs)
-    if src == dst:
+    if (src is not None and src == dst) or poses.crs.strip() == crs.strip():
         return Poses(poses.names, poses.positions, poses.rotations, crs, dict(poses.extras))
-    tr = transformer(poses.crs, crs)
+    fn = _transform_fn(poses.crs, crs)
     n = len(poses)
     if n == 0:
         return Poses([], [], [], crs, dict(poses.extras))
     X = poses.positions
-    h = np.array([1e-5, 1e-5, 1.0]) if src.is_geographic else np.ones(3)
+    h = np.array([1e-5, 1e-5, 1.0]) if src is not None and src.is_geographic else np.ones(3)
     # 7 points per camera: the centre, then +-h along each axis (one pyproj call)
     pts = np.repeat(X[None], 7, axis=0)
     for k in range(3):
@@ -63,7 +120,7 @@ def reproject(poses: Poses, crs: str) -> Poses:
         pts[2 + 2 * k, :, k] -= h[k]
     flat = pts.reshape(-1, 3)
     out = np.stack([np.asarray(c, dtype=np.float64)
-                    for c in tr.transform(flat[:, 0], flat[:, 1], flat[:, 2])], axis=-1)
+                    for c in fn(flat[:, 0], flat[:, 1], flat[:, 2])], axis=-1)
     out = out.reshape(7, n, 3)
     if not np.all(np.isfinite(out[:, np.isfinite(X).all(axis=1)])):
         raise ValueError(f"reproject: some positions cannot be expressed in {crs!r} "
