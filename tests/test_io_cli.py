@@ -302,3 +302,14 @@ def test_read_photos_in_worker_processes_same_as_in_one(flight):
     (flight / "DJI_0423.JPG").write_bytes(b"garbage")
     with pytest.raises(io.FormatError, match="DJI_0423.JPG: cannot read as a photo"):
         io.read_photos([*paths, str(flight / "DJI_0423.JPG")], workers=2)
+
+
+def test_gimbal_lock_warning_is_one_line(tmp_path, capsys):
+    # phi = 90 deg: omega-phi-kappa lock; the written angles warn, in one line
+    f = tmp_path / "p.txt"
+    f.write_text("imageName X Y Z Omega Phi Kappa\na.jpg 1 2 3 10 90 20\n")
+    rc, _, err = cli(capsys, "convert", f, "-o", tmp_path / "o.txt", "--to", "pix4d")
+    assert rc == 0
+    first = err.splitlines()[0]
+    assert first.startswith("eigrot: warning: ") and "gimbal" in first.lower()
+    assert err.splitlines()[1].startswith("wrote 1 poses")

@@ -140,10 +140,18 @@ def _photos(args) -> str:
     return f"wrote {len(poses)} poses to {args.output} ({args.to}{skipped})"
 
 
+def _one_line_warning(message, category, filename, lineno, file=None, line=None):
+    print(f"eigrot: warning: {' '.join(str(message).split())}", file=file or sys.stderr)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
+    import warnings
+
     try:
-        msg = _convert(args) if args.command == "convert" else _photos(args)
+        with warnings.catch_warnings():
+            warnings.showwarning = _one_line_warning  # e.g. GimbalLockWarning, one line
+            msg = _convert(args) if args.command == "convert" else _photos(args)
     except (FormatError, MissingTagsError, ValueError, OSError, ImportError) as e:
         text = " ".join(str(e).split())  # one line
         print(f"eigrot: error: {text}", file=sys.stderr)
