@@ -313,3 +313,24 @@ def test_gimbal_lock_warning_is_one_line(tmp_path, capsys):
     first = err.splitlines()[0]
     assert first.startswith("eigrot: warning: ") and "gimbal" in first.lower()
     assert err.splitlines()[1].startswith("wrote 1 poses")
+
+
+def test_convert_of_photos_points_to_the_photos_command(tmp_path, capsys, flight):
+    rc, _, err = cli(capsys, "convert", flight, "-o", tmp_path / "o", "--to", "colmap")
+    assert rc == 1 and "photos, not a pose file: use 'eigrot photos" in err
+
+
+def test_input_crs_contradicting_the_file(tmp_path, capsys):
+    rc, _, err = cli(capsys, "convert", DATA / "metashape_reference.csv", "-o", tmp_path / "o",
+                     "--to", "colmap", "--input-crs", "EPSG:32633")
+    assert rc == 1 and "the file says its CRS is EPSG:32634, --input-crs says EPSG:32633" in err
+
+
+def test_photo_with_garbled_or_empty_gps(tmp_path):
+    from fractions import Fraction
+
+    p = tmp_path / "a.jpg"
+    io_photos.make_photo(p, lat_dms=(Fraction(95), Fraction(0), Fraction(0)),
+                         lon_dms=(1, 2, 3), alt=10.0, gimbal=(0, -90, 0))
+    with pytest.raises(io.FormatError, match=r"a.jpg: EXIF GPS position: expected latitude"):
+        io.read_photos([str(p)])

@@ -12,7 +12,15 @@ import argparse
 import os
 import sys
 
-from . import READ_FORMATS, WRITE_FORMATS, FormatError, MissingTagsError, read, write
+from . import (
+    READ_FORMATS,
+    WRITE_FORMATS,
+    FormatError,
+    MissingTagsError,
+    detect_format,
+    read,
+    write,
+)
 
 EXAMPLES = """\
 examples:
@@ -101,9 +109,17 @@ def _convert(args) -> str:
     for c in (args.crs, args.input_crs):
         if c is not None:
             check_crs(c)
+    if args.from_ is None and detect_format(args.input) == "photos":
+        raise ValueError(f"{args.input}: photos, not a pose file: use "
+                         f"'eigrot photos {args.input} -o {args.output} --to {args.to} "
+                         "--crs EPSG:...'")
     poses = read(args.input, args.from_)
-    if poses.crs is None and args.input_crs is not None:
-        poses.crs = args.input_crs
+    if args.input_crs is not None:
+        if poses.crs is None:
+            poses.crs = args.input_crs
+        elif check_crs(poses.crs) != check_crs(args.input_crs):
+            raise ValueError(f"{args.input}: the file says its CRS is {poses.crs}, "
+                             f"--input-crs says {args.input_crs}")
     if args.crs is not None:
         if poses.crs is None:
             poses.crs = args.crs

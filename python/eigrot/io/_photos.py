@@ -25,6 +25,7 @@ child elements.
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
@@ -159,6 +160,12 @@ def read_photo(path: str) -> tuple[list[float] | None, list[float] | None, list[
             alt = float("nan")
             missing.append("EXIF GPSAltitude")
         pos = [lon, lat, alt]
+        if not (math.isfinite(lat) and math.isfinite(lon)):  # e.g. 0/0 rationals: no fix
+            missing.append("valid EXIF GPS position (not a number)")
+            pos = None
+        elif abs(lat) > 90 or abs(lon) > 180:
+            raise FormatError(path, "EXIF GPS position: expected latitude in [-90, 90] and "
+                              f"longitude in [-180, 180] degrees, got {lat!r}, {lon!r}")
     else:
         missing.append("EXIF GPSLatitude/GPSLongitude")
     angles = _xmp_angles(xmp, path) if xmp else {}
@@ -166,8 +173,10 @@ def read_photo(path: str) -> tuple[list[float] | None, list[float] | None, list[
     if gimbal is None:
         missing.append("XMP drone-dji:GimbalYaw/Pitch/RollDegree")
     flight = [angles.get(k, float("nan")) for k in _FLIGHT]
-    if missing and pos is not None and "EXIF GPSAltitude" in missing:
+    if pos is not None and not math.isfinite(pos[2]):
         pos = None
+        if "EXIF GPSAltitude" not in missing:
+            missing.append("valid EXIF GPSAltitude (not a number)")
     return pos, gimbal, flight, ", ".join(missing)
 
 
