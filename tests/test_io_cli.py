@@ -334,3 +334,26 @@ def test_photo_with_garbled_or_empty_gps(tmp_path):
                          lon_dms=(1, 2, 3), alt=10.0, gimbal=(0, -90, 0))
     with pytest.raises(io.FormatError, match=r"a.jpg: EXIF GPS position: expected latitude"):
         io.read_photos([str(p)])
+
+
+@pytest.mark.parametrize("fmt", io.WRITE_FORMATS)
+def test_photos_to_every_format_carry_the_worked_example(tmp_path, capsys, flight, fmt):
+    needs_photogrammetry()
+    out = tmp_path / "out"
+    rc, _, err = cli(capsys, "photos", flight, "-o", out, "--to", fmt, "--crs", "EPSG:32634",
+                     "-q")
+    assert rc == 0, err
+    p = io.read(out, fmt)
+    i = p.names.index("DJI_0420.JPG")
+    np.testing.assert_allclose(p.opk(degrees=True)[i], PIX4D_OPK, atol=1e-5)
+
+
+def test_help_examples_all_parse():
+    from eigrot.io._cli import EXAMPLES, _parser
+
+    cmds = [ln.strip().split()[1:] for ln in EXAMPLES.splitlines()
+            if ln.strip().startswith("eigrot ")]
+    assert len(cmds) >= 4
+    for c in cmds:
+        args = _parser().parse_args(c)
+        assert args.command in ("convert", "photos")

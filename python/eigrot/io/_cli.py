@@ -33,8 +33,11 @@ examples:
   # Pix4D's file to a Metashape reference CSV (input format detected)
   eigrot convert poses.txt -o reference.csv --to metashape --crs EPSG:32634
 
-  # an OpenDroneMap reconstruction.json to COLMAP, overwriting the output
-  eigrot convert opensfm/reconstruction.json --from opensfm -o images.txt --to colmap --force
+  # OpenDroneMap's reconstruction.json (topocentric at reference_lla) to Pix4D in UTM
+  eigrot convert opensfm/reconstruction.json -o poses.txt --to pix4d --crs EPSG:32634
+
+  # a COLMAP model to OpenSfM, overwriting the output
+  eigrot convert sparse/0/images.txt --from colmap -o reconstruction.json --to opensfm --force
 
 formats: pix4d (imageName X Y Z Omega Phi Kappa text), pix4d-csv (image geolocation
 CSV), metashape (reference CSV, omega-phi-kappa), colmap (images.txt), opensfm
