@@ -357,3 +357,15 @@ def test_help_examples_all_parse():
     for c in cmds:
         args = _parser().parse_args(c)
         assert args.command in ("convert", "photos")
+
+
+def test_photos_pixels_never_decoded(monkeypatch, flight):
+    from PIL import ImageFile
+
+    def no_decoding(self, *a, **k):
+        raise AssertionError("pixels decoded")
+
+    monkeypatch.setattr(ImageFile.ImageFile, "load", no_decoding)
+    paths = sorted(str(p) for p in flight.iterdir() if p.suffix != ".txt")
+    meta = io.read_photos(paths, workers=1)  # in this process, where load is patched
+    assert meta.names == ["DJI_0420.JPG", "DJI_0421.JPG", "DJI_0422.tif"] and not meta.missing
