@@ -387,3 +387,16 @@ def test_opensfm_topocentric_frame_to_utm(tmp_path):
     assert_same_poses(back, p, atol_pos=1e-6, atol_rot=1e-9)
     io.write(back, tmp_path / "r.json", "opensfm")
     assert io.read(tmp_path / "r.json").crs == p.crs
+
+
+def test_written_file_has_the_usual_mode(tmp_path):
+    out = tmp_path / "a.txt"
+    mask = os.umask(0o022)
+    try:
+        io.write(random_poses(), out, "pix4d")
+    finally:
+        os.umask(mask)
+    assert out.stat().st_mode & 0o777 == 0o644  # not mkstemp's 0600
+    out.chmod(0o640)
+    io.write(random_poses(), out, "pix4d", force=True)
+    assert out.stat().st_mode & 0o777 == 0o640  # an overwritten file keeps its mode

@@ -9,6 +9,12 @@ import tempfile
 __all__ = ["atomic_open"]
 
 
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
 @contextlib.contextmanager
 def atomic_open(path: str | os.PathLike, *, force: bool = False):
     """Open a temporary file beside ``path`` for writing text; on success it becomes ``path``.
@@ -30,6 +36,12 @@ def atomic_open(path: str | os.PathLike, *, force: bool = False):
             yield f
             f.flush()
             os.fsync(f.fileno())
+        # mkstemp makes the file 0600: give it the mode a new file gets (or the old one's)
+        try:
+            mode = os.stat(path).st_mode & 0o7777
+        except OSError:
+            mode = 0o666 & ~_umask()
+        os.chmod(tmp, mode)
         if force:
             os.replace(tmp, path)
         else:
