@@ -23,8 +23,10 @@ def dms(deg: float) -> tuple[Fraction, Fraction, Fraction]:
     return Fraction(d), Fraction(m), Fraction(s).limit_denominator(10000)
 
 
-def dji_xmp(gimbal=None, flight=None) -> bytes:
+def dji_xmp(gimbal=None, flight=None, absolute_altitude=None) -> bytes:
     attrs = []
+    if absolute_altitude is not None:
+        attrs.append(f'drone-dji:AbsoluteAltitude="{absolute_altitude:+.3f}"')
     if gimbal is not None:
         for k, v in zip(("Yaw", "Pitch", "Roll"), gimbal):
             attrs.append(f'drone-dji:Gimbal{k}Degree="{v:+.2f}"')
@@ -35,7 +37,8 @@ def dji_xmp(gimbal=None, flight=None) -> bytes:
 
 
 def make_photo(path, *, lat=None, lon=None, alt=None, lat_dms=None, lon_dms=None,
-               gimbal=None, flight=None, fmt="JPEG", size=(8, 6)) -> None:
+               gimbal=None, flight=None, absolute_altitude=None, fmt="JPEG",
+               size=(8, 6)) -> None:
     """Write a tiny photo with EXIF GPS (lat / lon in degrees, or as d, m, s) and DJI XMP."""
     from PIL import Image
 
@@ -55,7 +58,7 @@ def make_photo(path, *, lat=None, lon=None, alt=None, lat_dms=None, lon_dms=None
         exif[0x8825] = gps
     kw = {"exif": exif}
     if gimbal is not None or flight is not None:
-        packet = dji_xmp(gimbal, flight)
+        packet = dji_xmp(gimbal, flight, absolute_altitude)
         if fmt == "JPEG":
             kw["xmp"] = packet
         else:  # TIFF: the XMP packet is tag 700 (XMLPacket) of the image's IFD

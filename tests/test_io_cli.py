@@ -369,3 +369,12 @@ def test_photos_pixels_never_decoded(monkeypatch, flight):
     paths = sorted(str(p) for p in flight.iterdir() if p.suffix != ".txt")
     meta = io.read_photos(paths, workers=1)  # in this process, where load is patched
     assert meta.names == ["DJI_0420.JPG", "DJI_0421.JPG", "DJI_0422.tif"] and not meta.missing
+
+
+def test_altitude_from_dji_xmp_when_exif_has_none(tmp_path):
+    a, b = tmp_path / "a.jpg", tmp_path / "b.jpg"
+    io_photos.make_photo(a, lat=54.5, lon=18.5, gimbal=(0, -90, 0), absolute_altitude=151.25)
+    io_photos.make_photo(b, lat=54.5, lon=18.5, gimbal=(0, -90, 0))
+    meta = io.read_photos([str(a), str(b)])
+    np.testing.assert_allclose(meta.lonlat_alt, [[18.5, 54.5, 151.25]], atol=1e-3)
+    assert meta.missing == [(str(b), "no EXIF GPSAltitude (nor XMP drone-dji:AbsoluteAltitude)")]

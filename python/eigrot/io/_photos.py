@@ -10,7 +10,7 @@ namespace ``http://www.dji.com/drone-dji/1.0/`` as DJI's drones write it):
 * position: GPS IFD ``GPSLatitude`` / ``GPSLatitudeRef`` (N/S),
   ``GPSLongitude`` / ``GPSLongitudeRef`` (E/W), degrees-minutes-seconds
   rationals; ``GPSAltitude`` (metres) with ``GPSAltitudeRef`` (1 = below sea
-  level);
+  level), else DJI's ``drone-dji:AbsoluteAltitude``;
 * camera attitude: ``drone-dji:GimbalYawDegree``, ``GimbalPitchDegree`` (-90 at
   nadir), ``GimbalRollDegree``: DJI's Z-Y-X angles in NED of a camera whose zero
   attitude looks forward (converted by
@@ -98,7 +98,7 @@ def _xmp_angles(packet: bytes, path: str) -> dict[str, float]:
         root = ET.fromstring(packet.strip(b"\x00 \n\r\t"))
     except Exception as e:  # ParseError, or defusedxml's refusal of entities
         raise FormatError(path, f"unreadable XMP packet ({type(e).__name__}: {e})") from None
-    wanted = set(_GIMBAL + _FLIGHT)
+    wanted = set(_GIMBAL + _FLIGHT + ("AbsoluteAltitude",))
     found: dict[str, float] = {}
     for el in root.iter():
         for key, val in el.attrib.items():
@@ -157,8 +157,7 @@ def read_photo(path: str) -> tuple[list[float] | None, list[float] | None, list[
             if (ref[0] if isinstance(ref, bytes) and ref else ref) == 1:
                 alt = -alt
         else:
-            alt = float("nan")
-            missing.append("EXIF GPSAltitude")
+            alt = None
         pos = [lon, lat, alt]
         if not (math.isfinite(lat) and math.isfinite(lon)):  # e.g. 0/0 rationals: no fix
             missing.append("valid EXIF GPS position (not a number)")
@@ -169,14 +168,18 @@ def read_photo(path: str) -> tuple[list[float] | None, list[float] | None, list[
     else:
         missing.append("EXIF GPSLatitude/GPSLongitude")
     angles = _xmp_angles(xmp, path) if xmp else {}
+    if pos is not None and pos[2] is None:  # no EXIF altitude: DJI's XMP has it too
+        pos[2] = angles.get("AbsoluteAltitude", float("nan"))
+        if not math.isfinite(pos[2]):
+            missing.append("EXIF GPSAltitude (nor XMP drone-dji:AbsoluteAltitude)")
     gimbal = [angles[k] for k in _GIMBAL] if all(k in angles for k in _GIMBAL) else None
     if gimbal is None:
         missing.append("XMP drone-dji:GimbalYaw/Pitch/RollDegree")
     flight = [angles.get(k, float("nan")) for k in _FLIGHT]
     if pos is not None and not math.isfinite(pos[2]):
-        pos = None
-        if "EXIF GPSAltitude" not in missing:
+        if not any(m.startswith("EXIF GPSAltitude") for m in missing):
             missing.append("valid EXIF GPSAltitude (not a number)")
+        pos = None
     return pos, gimbal, flight, ", ".join(missing)
 
 
