@@ -143,6 +143,14 @@ def test_every_reader_feeds_every_writer(tmp_path, src, dst):
         np.testing.assert_allclose(x.rotations, HAND_R, atol=1e-12, rtol=0)
 
 
+@pytest.mark.parametrize("fmt", list(SAMPLES))
+def test_names_with_blanks_and_unicode(tmp_path, fmt):
+    p = random_poses(n=3)
+    p.names[:] = ["flight 1/DJI 0001.JPG", "Überflug_é.JPG", "x"]
+    io.write(p, tmp_path / "o", fmt)
+    assert io.read(tmp_path / "o", fmt).names == p.names
+
+
 def test_empty_poses_round_trip(tmp_path):
     p = io.Poses([], [], [])
     for fmt in io.WRITE_FORMATS:
@@ -333,12 +341,15 @@ def test_text_formats_need_numpy_only():
     code = ("import sys; sys.modules['PIL'] = sys.modules['pyproj'] = None\n"
             "from eigrot import io\n"
             f"p = io.read({str(DATA / SAMPLES['colmap'])!r}); print(len(p))\n"
-            "try:\n    io.read_photos(['x.jpg'])\nexcept ImportError as e:\n    print(e)\n")
+            "try:\n    io.read_photos(['x.jpg'])\nexcept ImportError as e:\n    print(e)\n"
+            "p.crs = 'EPSG:32634'\n"
+            "try:\n    io.reproject(p, 'EPSG:32633')\nexcept ImportError as e:\n    print(e)\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
     assert lines[0] == "2"
     assert 'pip install "eigrot[photo]"' in lines[1] and "'PIL'" in lines[1]
+    assert 'pip install "eigrot[photo]"' in lines[2] and "'pyproj'" in lines[2]
 
 
 @pytest.mark.parametrize("name", ["eigrot.io", "eigrot.io._poses"])
