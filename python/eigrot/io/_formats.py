@@ -35,7 +35,13 @@ orientation ("Camera exterior orientation", Agisoft forum, A. Pasumansky):
 ``Metashape.Utils.mat2opk(R)``, i.e. the camera-to-world rotation in the same
 classical camera axes (the ``diag(1, -1, -1)`` flips Metashape's internal
 z-forward camera frame to x right, y up, z back) and the same omega-phi-kappa
-as Pix4D. Metashape's yaw, pitch, roll are refused: Agisoft's documentation
+as Pix4D, with the world axes taken as the CRS's easting, northing, up.
+Caveat: that recipe's ``m = chunk.crs.localframe(...)`` is documented only as
+"the transformation to LSE (local space Euclidean) coordinates at the point";
+if for a projected CRS that frame is the true-north ENU rather than the grid,
+Metashape's kappa differs from these by the grid convergence (0 on the
+central meridian, up to ~3 deg at a UTM zone's edge): not pinned down by
+Agisoft's documentation. Metashape's yaw, pitch, roll are refused: Agisoft's documentation
 does not pin down their axis order and signs (its own ``ypr2mat`` and the
 reference pane disagree on the rest pose). COLMAP: "Output format" in COLMAP's
 documentation (``images.txt``; the quaternion and translation project from
