@@ -352,7 +352,7 @@ def test_text_formats_need_numpy_only():
     assert 'pip install "eigrot[photo]"' in lines[2] and "'pyproj'" in lines[2]
 
 
-@pytest.mark.parametrize("name", ["eigrot.io", "eigrot.io._poses"])
+@pytest.mark.parametrize("name", ["eigrot.io", "eigrot.io._poses", "eigrot.io._reproject"])
 def test_doctests(name):
     import doctest
     import importlib

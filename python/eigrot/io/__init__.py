@@ -54,7 +54,39 @@ WRITE_FORMATS = tuple(WRITERS)
 
 
 def read(path: str | os.PathLike, format: str | None = None) -> Poses:
-    """Read a pose file (``format`` one of :data:`READ_FORMATS`, detected if None)."""
+    """Read a pose file into :class:`Poses`.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    format : str, optional
+        One of ``pix4d``, ``pix4d-csv``, ``metashape``, ``colmap``, ``opensfm``; detected
+        from the content when None (:func:`detect_format`).
+
+    Returns
+    -------
+    Poses
+        Names, camera centres, OpenCV world-to-camera rotations and the file's CRS (None
+        when the file does not say).
+
+    Raises
+    ------
+    FormatError
+        Unreadable file, or a line that is not what the format expects (``path:line:
+        expected ..., got ...``).
+    ValueError
+        Unknown format.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> f = pathlib.Path(tempfile.mkdtemp()) / "poses.txt"
+    >>> _ = f.write_text("imageName X Y Z Omega Phi Kappa\\nIMG_1.JPG 10 20 30 0 0 90\\n")
+    >>> p = read(f)
+    >>> p.names, p.positions.tolist()
+    (['IMG_1.JPG'], [[10.0, 20.0, 30.0]])
+    """
     path = os.fspath(path)
     if format is None:
         format = detect_format(path)
@@ -68,7 +100,22 @@ def read(path: str | os.PathLike, format: str | None = None) -> Poses:
 
 
 def write(poses: Poses, path: str | os.PathLike, format: str, *, force: bool = False) -> None:
-    """Write ``poses`` atomically (nothing or the whole file; no overwrite unless ``force``)."""
+    """Write ``poses`` to ``path`` in ``format`` (one of :data:`WRITE_FORMATS`), atomically.
+
+    The file is written to a temporary file beside ``path`` and renamed onto it: a
+    failure leaves nothing (or the old file) behind. An existing ``path`` is a
+    FileExistsError unless ``force``. Positions are written in ``poses.crs`` as they are
+    (see :func:`reproject`); pix4d, colmap and opensfm refuse longitude, latitude.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> p = Poses.from_opk(["IMG_1.JPG"], [[10.0, 20.0, 30.0]], [[0.0, 0.0, 0.0]])
+    >>> f = pathlib.Path(tempfile.mkdtemp()) / "images.txt"
+    >>> write(p, f, "colmap")
+    >>> f.read_text().splitlines()[-2]    # nadir: 180 deg about x in OpenCV axes; t = -R C
+    '1 0.0 1.0 0.0 0.0 -10.0 20.0 30.0 1 IMG_1.JPG'
+    """
     if format not in WRITERS:
         raise ValueError(f"eigrot.io.write: unknown format {format!r}; expected one of "
                          f"{', '.join(WRITERS)}")

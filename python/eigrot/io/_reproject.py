@@ -99,7 +99,21 @@ def _transform_fn(src: str, dst: str):
 
 
 def reproject(poses: Poses, crs: str) -> Poses:
-    """``poses`` with positions and rotations expressed in ``crs`` (needs ``poses.crs``)."""
+    """``poses`` with positions and rotations expressed in ``crs`` (needs ``poses.crs``).
+
+    Positions by pyproj; each world-to-camera rotation turned by the polar factor of
+    the local Jacobian (module docstring), all cameras in one call.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from eigrot.io import Poses
+    >>> p = Poses.from_opk(["a"], [[18.5465, 54.531775, 100.0]], [[0.0, 0.0, 0.0]],
+    ...                    crs="EPSG:4326")          # nadir, image top to true north
+    >>> q = reproject(p, "EPSG:32634")
+    >>> np.round(q.opk(degrees=True), 4) + 0.0       # kappa = the meridian convergence
+    array([[ 0.    ,  0.    , -1.9986]])
+    """
     if poses.crs is None:
         raise ValueError("reproject: the poses have no CRS (the file did not say); give the "
                          "input's CRS")
