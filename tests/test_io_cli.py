@@ -378,3 +378,23 @@ def test_altitude_from_dji_xmp_when_exif_has_none(tmp_path):
     meta = io.read_photos([str(a), str(b)])
     np.testing.assert_allclose(meta.lonlat_alt, [[18.5, 54.5, 151.25]], atol=1e-3)
     assert meta.missing == [(str(b), "no EXIF GPSAltitude (nor XMP drone-dji:AbsoluteAltitude)")]
+
+
+def test_dji_angles_as_xmp_elements(tmp_path):
+    # some writers put the drone-dji values in child elements instead of attributes
+    from PIL import Image
+
+    packet = (b'<x:xmpmeta xmlns:x="adobe:ns:meta/"><rdf:RDF '
+              b'xmlns:rdf="http://www.w3.org/1999/02/22-rdf-syntax-ns#"><rdf:Description '
+              b'xmlns:drone-dji="http://www.dji.com/drone-dji/1.0/">'
+              b'<drone-dji:GimbalYawDegree>-12.5</drone-dji:GimbalYawDegree>'
+              b'<drone-dji:GimbalPitchDegree>-45.0</drone-dji:GimbalPitchDegree>'
+              b'<drone-dji:GimbalRollDegree>+0.30</drone-dji:GimbalRollDegree>'
+              b'</rdf:Description></rdf:RDF></x:xmpmeta>')
+    exif = Image.Exif()
+    exif[0x8825] = {1: "S", 2: (33.0, 30.0, 0.0), 3: "W", 4: (70.0, 15.0, 0.0), 5: b"\x00",
+                    6: 512.5}
+    Image.new("RGB", (4, 4)).save(tmp_path / "a.jpg", exif=exif, xmp=packet)
+    meta = io.read_photos([str(tmp_path / "a.jpg")])
+    np.testing.assert_allclose(meta.gimbal, [[-12.5, -45.0, 0.3]])
+    np.testing.assert_allclose(meta.lonlat_alt, [[-70.25, -33.5, 512.5]])  # S and W negative
