@@ -411,3 +411,21 @@ def test_written_file_has_the_usual_mode(tmp_path):
     out.chmod(0o640)
     io.write(random_poses(), out, "pix4d", force=True)
     assert out.stat().st_mode & 0o777 == 0o640  # an overwritten file keeps its mode
+
+
+@pytest.mark.parametrize("fmt", list(SAMPLES))
+def test_special_rotations_survive_every_format(tmp_path, fmt):
+    # identity, half turns (quaternion w = 0, rotation vector of length pi) and the
+    # omega-phi-kappa gimbal lock (phi = +-90 deg): the rotation comes back, to rounding
+    opk = np.array([[0, 0, 0], [180, 0, 0], [0, 0, 180], [0, 180, 0], [30, 90, 40],
+                    [-20, -90, 10], [0, 89.9999999, 0]], dtype=float)
+    R = eigrot.euler_to_matrix(np.radians(opk), "XYZ", passive=True)
+    p = io.Poses([f"{i}.jpg" for i in range(len(R))], np.zeros((len(R), 3)),
+                 R[:, [0, 1, 2]] * np.array([1, -1, -1])[:, None], "EPSG:32634")
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", eigrot.GimbalLockWarning)
+        io.write(p, tmp_path / "o", fmt)
+    q = io.read(tmp_path / "o", fmt)
+    np.testing.assert_allclose(q.rotations, p.rotations, atol=1e-12, rtol=0)
