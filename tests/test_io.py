@@ -238,6 +238,9 @@ BAD = [
     ("opensfm", "[{\"shots\": {\"a\": {\"rotation\": [0, 0]}}}]", r"shot 'a': expected"),
     ("opensfm", "[{\"shots\": ", r":1: not valid JSON"),
     ("opensfm", "{\"points\": {}}", r"expected a list of reconstructions"),
+    ("opensfm", "[{\"shots\": {}, \"reference_lla\": {\"latitude\": 1, \"longitude\": 2, "
+     "\"altitude\": 3}}, {\"shots\": {}, \"reference_lla\": {\"latitude\": 5, "
+     "\"longitude\": 2, \"altitude\": 3}}]", r"reconstruction 1 has another reference_lla"),
 ]
 
 

@@ -406,8 +406,13 @@ def read_opensfm(path: str) -> Poses:
     cameras: dict = {}
     for k, rec in enumerate(data):
         cameras.update(rec.get("cameras", {}))
-        if ref is None and "reference_lla" in rec:
-            ref = rec["reference_lla"]
+        if "reference_lla" in rec:
+            if ref is None:
+                ref = rec["reference_lla"]
+            elif rec["reference_lla"] != ref:  # positions in two frames: not one Poses
+                raise FormatError(path, f"reconstruction {k} has another reference_lla "
+                                  f"({rec['reference_lla']!r}) than the first ({ref!r}): "
+                                  "expected one frame for all shots")
         for name, shot in rec["shots"].items():
             try:
                 r = [float(x) for x in shot["rotation"]]
