@@ -398,3 +398,26 @@ def test_dji_angles_as_xmp_elements(tmp_path):
     meta = io.read_photos([str(tmp_path / "a.jpg")])
     np.testing.assert_allclose(meta.gimbal, [[-12.5, -45.0, 0.3]])
     np.testing.assert_allclose(meta.lonlat_alt, [[-70.25, -33.5, 512.5]])  # S and W negative
+
+
+def test_chain_of_conversions_equals_the_direct_route(tmp_path, capsys, flight):
+    # photos -> Metashape (UTM 34) -> OpenSfM -> COLMAP -> Pix4D reprojected to UTM 33
+    # must equal photos -> Pix4D in UTM 33 directly: the reprojection (pyproj's Jacobian)
+    # and the photos' route (grid_convergence, ypr_to_opk) are independent computations
+    needs_photogrammetry()
+    d = tmp_path
+    steps = [
+        ["photos", flight, "-o", d / "ref.csv", "--to", "metashape", "--crs", "EPSG:32634"],
+        ["convert", d / "ref.csv", "-o", d / "recon.json", "--to", "opensfm"],
+        ["convert", d / "recon.json", "-o", d / "images.txt", "--to", "colmap"],
+        ["convert", d / "images.txt", "-o", d / "back.txt", "--to", "pix4d", "--crs",
+         "EPSG:32633", "--input-crs", "EPSG:32634"],
+        ["photos", flight, "-o", d / "direct.txt", "--to", "pix4d", "--crs", "EPSG:32633"],
+    ]
+    for s in steps:
+        rc, _, err = cli(capsys, *s, "-q")
+        assert rc == 0, err
+    a, b = io.read(d / "back.txt"), io.read(d / "direct.txt")
+    assert a.names == b.names
+    np.testing.assert_allclose(a.positions, b.positions, atol=1e-6, rtol=0)
+    np.testing.assert_allclose(a.opk(degrees=True), b.opk(degrees=True), atol=1e-6, rtol=0)
