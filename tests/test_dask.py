@@ -53,8 +53,10 @@ def test_every_array_function_has_its_core_signature(spec):
 
 
 def test_signature_registry_covers_the_public_api():
+    import eigrot.photogrammetry
+
     names = set(_lazy.signatures())
-    assert names <= set(eigrot.__all__)
+    assert names <= set(eigrot.__all__) | set(eigrot.photogrammetry.__all__)
     assert {s.name for s in ARRAY_SPECS} <= names
 
 

@@ -85,13 +85,16 @@ def _check_gimbal(fn: str, gimbal: object) -> None:
         )
 
 
-def _angles_out(fn: str, res: tuple, gimbal: str, degrees: bool, seq: str | None) -> np.ndarray:
+def _angles_out(fn: str, res: tuple, gimbal: str, degrees: bool, seq: str | None,
+                what: str | None = None) -> np.ndarray:
     """Turn the kernel's (angles, n_gimbal, first_index) into the result (the
     callers return the angles themselves when there is nothing to do: a call on
     one rotation costs a few hundred nanoseconds, this function a fifth of it).
-    seq: the sequence, None for omega-phi-kappa."""
+    seq: the sequence, None for omega-phi-kappa; what: the angles' description in the
+    message instead (photogrammetry's yaw-pitch-roll)."""
     angles, count, first = res
-    what = f"sequence {seq!r}" if seq is not None else "omega-phi-kappa (phi = +-90 deg)"
+    if what is None:
+        what = f"sequence {seq!r}" if seq is not None else "omega-phi-kappa (phi = +-90 deg)"
     if count and gimbal != "ignore":
         total = angles.size // 3
         msg = (

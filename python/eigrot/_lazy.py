@@ -50,6 +50,9 @@ class CoreSignature(NamedTuple):
     """Core shape of each array argument; None for a size that varies (the
     angles of ``euler_to_matrix``: as many as the sequence has axes)."""
     outs: tuple[tuple[int | None, ...], ...]
+    what: str | None = None
+    """For functions with a gimbal policy: the angles' description in the
+    lazy call's warning (default: the Euler sequence, or omega-phi-kappa)."""
 
 
 _REGISTRY: dict[str, Callable[..., Any]] = {}
@@ -72,7 +75,8 @@ def _parse(text: str) -> tuple[tuple[tuple[int | None, ...], ...],
     return groups(lhs), groups(rhs)
 
 
-def core_signature(text: str, args: tuple[str, ...] | None = None) -> Callable[[F], F]:
+def core_signature(text: str, args: tuple[str, ...] | None = None,
+                   what: str | None = None) -> Callable[[F], F]:
     """Record ``text`` as the core signature of the decorated function.
 
     ``args`` names the array parameters in the signature's order; by default
@@ -91,7 +95,7 @@ def core_signature(text: str, args: tuple[str, ...] | None = None) -> Callable[[
         if len(names) != len(ins):
             raise ValueError(f"core_signature: {fn.__name__} has {len(ins)} core inputs in "
                              f"{text!r} but names {names!r}")
-        fn.__eigrot_signature__ = CoreSignature(text, tuple(names), ins, outs)  # type: ignore[attr-defined]
+        fn.__eigrot_signature__ = CoreSignature(text, tuple(names), ins, outs, what)  # type: ignore[attr-defined]
         _REGISTRY[fn.__name__] = fn
         return fn
 
@@ -252,7 +256,8 @@ def defer(fn: Callable[..., Any], frame_locals: dict[str, Any]) -> Any:
     if count_gimbal:
         *outs, counts = res
         seq = static.get("seq")
-        what = f"sequence {seq!r}" if seq is not None else "omega-phi-kappa (phi = +-90 deg)"
+        what = sig.what or (f"sequence {seq!r}" if seq is not None
+                            else "omega-phi-kappa (phi = +-90 deg)")
         # One task warns: a delayed, not a blockwise layer (dask would fuse a
         # blockwise step into every block that depends on it, warning per block).
         from dask import delayed

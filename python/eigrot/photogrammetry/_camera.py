@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _core
+from .._lazy import core_signature, defer
 from .._euler import GIMBAL_ATOL, _check_gimbal
 from .._util import flag as _flag
 from .._util import radians_in
@@ -45,6 +46,7 @@ Convention = Literal["opencv", "patb"]
 Gimbal = Literal["warn", "raise", "ignore"]
 
 
+@core_signature("(3)->(3,3)")
 def opk_to_camera_matrix(
     opk: ArrayLike,
     *,
@@ -94,12 +96,16 @@ def opk_to_camera_matrix(
     >>> (R @ [0, 0, -1.0]).tolist()   # the ground below: straight ahead (+z) for OpenCV
     [0.0, 0.0, 1.0]
     """
-    fn = "opk_to_camera_matrix"
-    if degrees is not False:
-        _flag(fn, "degrees", degrees)
-    return _core._photo_opk_to_camera_matrix(radians_in(opk, degrees), convention, out)
+    try:
+        fn = "opk_to_camera_matrix"
+        if degrees is not False:
+            _flag(fn, "degrees", degrees)
+        return _core._photo_opk_to_camera_matrix(radians_in(opk, degrees), convention, out)
+    except _core.LazyArrayInput:
+        return defer(opk_to_camera_matrix, locals())
 
 
+@core_signature("(3,3)->(3)")
 def camera_matrix_to_opk(
     R: ArrayLike,
     *,
@@ -141,16 +147,20 @@ def camera_matrix_to_opk(
     >>> np.round(camera_matrix_to_opk(R, degrees=True), 10)
     array([ 1., -2., 30.])
     """
-    fn = "camera_matrix_to_opk"
-    if degrees is not False:
-        _flag(fn, "degrees", degrees)
-    _check_gimbal(fn, gimbal)
-    res = _core._photo_camera_matrix_to_opk(R, convention, check, GIMBAL_ATOL, out)
-    if res[1] or degrees:
-        return _angles_out(fn, res, gimbal, degrees, _OPK)
-    return res[0]
+    try:
+        fn = "camera_matrix_to_opk"
+        if degrees is not False:
+            _flag(fn, "degrees", degrees)
+        _check_gimbal(fn, gimbal)
+        res = _core._photo_camera_matrix_to_opk(R, convention, check, GIMBAL_ATOL, out)
+        if res[1] or degrees:
+            return _angles_out(fn, res, gimbal, degrees, _OPK)
+        return res[0]
+    except _core.LazyArrayInput:
+        return defer(camera_matrix_to_opk, locals())
 
 
+@core_signature("(3,3)->(3,3)")
 def flip_camera_axes(
     R: ArrayLike, *, camera_to_world: bool = False, out: np.ndarray | None = None
 ) -> np.ndarray:
@@ -193,9 +203,13 @@ def flip_camera_axes(
            [ 0., -1.,  0.],
            [ 0.,  0., -1.]])
     """
-    return _core._photo_flip_camera_axes(R, camera_to_world, out)
+    try:
+        return _core._photo_flip_camera_axes(R, camera_to_world, out)
+    except _core.LazyArrayInput:
+        return defer(flip_camera_axes, locals())
 
 
+@core_signature("(3,3),(3)->(3)")
 def camera_center(
     R: ArrayLike, t: ArrayLike, *, check: bool = True, out: np.ndarray | None = None
 ) -> np.ndarray:
@@ -229,9 +243,13 @@ def camera_center(
     >>> camera_center(R, camera_translation(R, [500.0, 200.0, 120.0]))
     array([500., 200., 120.])
     """
-    return _core._photo_camera_center(R, t, check, out)
+    try:
+        return _core._photo_camera_center(R, t, check, out)
+    except _core.LazyArrayInput:
+        return defer(camera_center, locals())
 
 
+@core_signature("(3,3),(3)->(3)")
 def camera_translation(
     R: ArrayLike, C: ArrayLike, *, check: bool = True, out: np.ndarray | None = None
 ) -> np.ndarray:
@@ -259,4 +277,7 @@ def camera_translation(
     >>> camera_translation(np.eye(3), [1.0, 2.0, 3.0])
     array([-1., -2., -3.])
     """
-    return _core._photo_camera_translation(R, C, check, out)
+    try:
+        return _core._photo_camera_translation(R, C, check, out)
+    except _core.LazyArrayInput:
+        return defer(camera_translation, locals())

@@ -2,15 +2,15 @@
 
 from __future__ import annotations
 
-import warnings
 from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _core
-from .._errors import GimbalLockError, GimbalLockWarning
+from .._lazy import any_lazy, core_signature, defer
 from .._euler import GIMBAL_ATOL, _check_gimbal
+from .._euler import _angles_out as _euler_angles_out
 from .._util import flag as _flag
 from .._util import radians_in
 
@@ -23,24 +23,9 @@ _YPR = "yaw-pitch-roll (pitch = +-90 deg)"
 
 
 def _angles_out(fn: str, res: tuple, gimbal: str, degrees: bool, what: str) -> np.ndarray:
-    """The kernel's (angles, n_gimbal, first_index) to the result, with the gimbal policy
-    of eigrot.matrix_to_euler."""
-    angles, count, first = res
-    if count and gimbal != "ignore":
-        total = angles.size // 3
-        msg = (
-            f"{fn}: {count} of {total} rotation{'s' if total != 1 else ''} "
-            f"within {GIMBAL_ATOL:g} rad of gimbal lock for {what} (first at index {first}); "
-            "only the sum or difference of the first and third angle is well determined "
-            "there (the angles returned still reproduce the rotation; where the split is "
-            "undetermined the third angle is 0)"
-        )
-        if gimbal == "raise":
-            raise GimbalLockError(msg)
-        warnings.warn(msg, GimbalLockWarning, stacklevel=3)
-    if degrees:
-        np.rad2deg(angles, out=angles)
-    return angles
+    """The kernel's (angles, n_gimbal, first_index) to the result: eigrot's one gimbal
+    policy (warn / raise / ignore, warned once per lazy compute), with ``what`` named."""
+    return _euler_angles_out(fn, res, gimbal, degrees, None, what)
 
 
 def _convergence(fn, convergence, lon, lat, crs, degrees):
@@ -66,6 +51,7 @@ def _convergence(fn, convergence, lon, lat, crs, degrees):
     return np.deg2rad(g, out=g) if degrees else g
 
 
+@core_signature("(3),(),(),()->(3)", args=('ypr', 'convergence', 'lon', 'lat'))
 def ypr_to_opk(
     ypr: ArrayLike,
     *,
@@ -133,17 +119,23 @@ def ypr_to_opk(
     >>> np.round(ypr_to_opk([10.0, 0, 0], convergence=-2.0, degrees=True), 12) + 0.0
     array([  0.,   0., -12.])
     """
-    fn = "ypr_to_opk"
-    if degrees is not False:
-        _flag(fn, "degrees", degrees)
-    _check_gimbal(fn, gimbal)
-    conv = _convergence(fn, convergence, lon, lat, crs, degrees)
-    res = _core._photo_ypr_to_opk(radians_in(ypr, degrees), conv, camera_to_body, GIMBAL_ATOL, out)
-    if res[1] or degrees:
-        return _angles_out(fn, res, gimbal, degrees, _OPK)
-    return res[0]
+    if any_lazy(ypr, convergence, lon, lat):  # before any eager pre-processing
+        return defer(ypr_to_opk, locals())
+    try:
+        fn = "ypr_to_opk"
+        if degrees is not False:
+            _flag(fn, "degrees", degrees)
+        _check_gimbal(fn, gimbal)
+        conv = _convergence(fn, convergence, lon, lat, crs, degrees)
+        res = _core._photo_ypr_to_opk(radians_in(ypr, degrees), conv, camera_to_body, GIMBAL_ATOL, out)
+        if res[1] or degrees:
+            return _angles_out(fn, res, gimbal, degrees, _OPK)
+        return res[0]
+    except _core.LazyArrayInput:
+        return defer(ypr_to_opk, locals())
 
 
+@core_signature("(3),(),(),()->(3)", args=('opk', 'convergence', 'lon', 'lat'), what=_YPR)
 def opk_to_ypr(
     opk: ArrayLike,
     *,
@@ -186,17 +178,23 @@ def opk_to_ypr(
     >>> np.round(opk_to_ypr(opk, convergence=-2.0, degrees=True), 10).tolist()
     [125.6, 0.1, -3.0]
     """
-    fn = "opk_to_ypr"
-    if degrees is not False:
-        _flag(fn, "degrees", degrees)
-    _check_gimbal(fn, gimbal)
-    conv = _convergence(fn, convergence, lon, lat, crs, degrees)
-    res = _core._photo_opk_to_ypr(radians_in(opk, degrees), conv, camera_to_body, GIMBAL_ATOL, out)
-    if res[1] or degrees:
-        return _angles_out(fn, res, gimbal, degrees, _YPR)
-    return res[0]
+    if any_lazy(opk, convergence, lon, lat):  # before any eager pre-processing
+        return defer(opk_to_ypr, locals())
+    try:
+        fn = "opk_to_ypr"
+        if degrees is not False:
+            _flag(fn, "degrees", degrees)
+        _check_gimbal(fn, gimbal)
+        conv = _convergence(fn, convergence, lon, lat, crs, degrees)
+        res = _core._photo_opk_to_ypr(radians_in(opk, degrees), conv, camera_to_body, GIMBAL_ATOL, out)
+        if res[1] or degrees:
+            return _angles_out(fn, res, gimbal, degrees, _YPR)
+        return res[0]
+    except _core.LazyArrayInput:
+        return defer(opk_to_ypr, locals())
 
 
+@core_signature("(),(),()->(3)", what=_YPR)
 def dji_gimbal_to_ypr(
     yaw: ArrayLike,
     pitch: ArrayLike,
@@ -260,14 +258,17 @@ def dji_gimbal_to_ypr(
     >>> (np.round(dji_gimbal_to_ypr(30.0, -90.0, 180.0, degrees=True), 10) + 0.0).tolist()
     [-150.0, 0.0, 0.0]
     """
-    fn = "dji_gimbal_to_ypr"
-    if degrees is not False:
-        _flag(fn, "degrees", degrees)
-    _check_gimbal(fn, gimbal)
-    res = _core._photo_dji_gimbal_to_ypr(
-        radians_in(yaw, degrees), radians_in(pitch, degrees), radians_in(roll, degrees),
-        GIMBAL_ATOL, out,
-    )
-    if res[1] or degrees:
-        return _angles_out(fn, res, gimbal, degrees, _YPR)
-    return res[0]
+    try:
+        fn = "dji_gimbal_to_ypr"
+        if degrees is not False:
+            _flag(fn, "degrees", degrees)
+        _check_gimbal(fn, gimbal)
+        res = _core._photo_dji_gimbal_to_ypr(
+            radians_in(yaw, degrees), radians_in(pitch, degrees), radians_in(roll, degrees),
+            GIMBAL_ATOL, out,
+        )
+        if res[1] or degrees:
+            return _angles_out(fn, res, gimbal, degrees, _YPR)
+        return res[0]
+    except _core.LazyArrayInput:
+        return defer(dji_gimbal_to_ypr, locals())

@@ -7,6 +7,7 @@ import functools
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .._lazy import any_lazy, core_signature, defer
 from .._util import flag as _flag
 
 __all__ = ["grid_convergence"]
@@ -68,6 +69,7 @@ def _real(fn: str, name: str, x) -> np.ndarray:
     return a
 
 
+@core_signature("(),()->()")
 def grid_convergence(
     lon: ArrayLike, lat: ArrayLike, crs: object, *, degrees: bool = False
 ) -> np.ndarray:
@@ -119,6 +121,8 @@ def grid_convergence(
     >>> round(float(g), 4)   # (18.546 - 21) sin(54.532) = -1.9985: the closed form, nearly
     -1.999
     """
+    if any_lazy(lon, lat):  # pyproj would compute a dask array whole: chunk by chunk
+        return defer(grid_convergence, locals())
     fn = "grid_convergence"
     if degrees is not False:
         _flag(fn, "degrees", degrees)
