@@ -237,6 +237,24 @@ def mp_euler_matrix(angles, seq):
     return mp_matmul(mp_matmul(r[2], r[1]), r[0])
 
 
+def mp_euler_quat(angles, seq):
+    """Product of the elementary quaternions (cos(t/2), sin(t/2) e_axis), in
+    the order of mp_euler_matrix; canonical sign."""
+    ax = ["xyz".index(c.lower()) for c in seq]
+    qs = []
+    for k in range(3):
+        q = np.empty((len(angles), 4), object)
+        q[:] = mp.mpf(0)
+        q[:, 0] = _cos(angles[:, k] / 2)
+        q[:, 1 + ax[k]] = _sin(angles[:, k] / 2)
+        qs.append(q)
+    if seq.isupper():
+        r = mp_multiply(mp_multiply(qs[0], qs[1]), qs[2])
+    else:
+        r = mp_multiply(mp_multiply(qs[2], qs[1]), qs[0])
+    return mp_canonical(r)
+
+
 def mp_rotate(q, v):
     return np.einsum("nij,nj->ni", mp_quat_matrix(q), v)
 
@@ -710,7 +728,15 @@ def cases(args):
             axes, rev = eigen_axes(seq)
             for regime in EULER_REGIMES:
                 seed += 1
-                if not (on("euler_to_matrix") or on("matrix_to_euler")):
+                if not any(
+                    on(f)
+                    for f in (
+                        "euler_to_matrix",
+                        "matrix_to_euler",
+                        "euler_to_quat",
+                        "quat_to_euler",
+                    )
+                ):
                     continue
                 rng = np.random.default_rng([14, seed, int(f32)])
                 a = cast(euler_angles(rng, regime, seq, args.n))
@@ -730,6 +756,56 @@ def cases(args):
                             "Eigen": lambda a_e=a_e, axes=axes: E(
                                 "euler_to_matrix", a_e, width=9, axes=axes
                             ).reshape(-1, 3, 3),
+                        },
+                    )
+                if on("euler_to_quat") and regime in ("random", "at lock"):
+                    ref = L(mp_euler_quat(M(a), seq))
+                    a_e = a[:, ::-1] if rev else a
+                    yield (
+                        f"euler_to_quat[{seq}]",
+                        regime,
+                        dt,
+                        lambda out, ref=ref: err_quat(out, ref),
+                        {
+                            "eigrot": lambda a=a, seq=seq: eigrot.euler_to_quat(a, seq),
+                            "scipy": lambda a=a, seq=seq: sc(
+                                Rotation.from_euler(seq, np.asarray(a, np.float64)).as_quat(
+                                    scalar_first=True
+                                )
+                            ),
+                            "Eigen": lambda a_e=a_e, axes=axes: E(
+                                "euler_to_quat", a_e, width=4, axes=axes
+                            ),
+                        },
+                    )
+                if on("quat_to_euler"):
+                    qq = cast(
+                        Rotation.from_euler(seq, np.asarray(a, np.float64)).as_quat(
+                            scalar_first=True
+                        )
+                    )
+                    qrot = L(mp_quat_matrix(M(qq)))
+
+                    def eig_q2e(qq=qq, axes=axes, rev=rev):
+                        o = E("quat_to_euler", qq, width=3, axes=axes)
+                        return o[:, ::-1] if rev else o
+
+                    def scipy_q2e(qq=qq, seq=seq):
+                        with warnings.catch_warnings():
+                            warnings.simplefilter("ignore")
+                            return sc(scipy_q(qq).as_euler(seq))
+
+                    yield (
+                        f"quat_to_euler[{seq}]",
+                        regime,
+                        dt,
+                        lambda out, rot=qrot, seq=seq: err_euler(out, seq, rot),
+                        {
+                            "eigrot": lambda qq=qq, seq=seq: eigrot.quat_to_euler(
+                                qq, seq, gimbal="ignore"
+                            ),
+                            "scipy": scipy_q2e,
+                            "Eigen": eig_q2e,
                         },
                     )
                 if on("matrix_to_euler"):

@@ -101,6 +101,13 @@ int run(const char* op, long n, const T* a, const T* b, T* o, int i, int j, int 
       const Quat<T> q = AA(t[0], Vec3<T>::Unit(i)) * AA(t[1], Vec3<T>::Unit(j)) * AA(t[2], Vec3<T>::Unit(k));
       sm<T>(q.toRotationMatrix(), o + 9 * e);
     }
+  } else if (is("euler_to_quat")) {
+    for (long e = 0; e < n; ++e) {
+      const T* t = a + 3 * e;
+      sq<T>(AA(t[0], Vec3<T>::Unit(i)) * AA(t[1], Vec3<T>::Unit(j)) * AA(t[2], Vec3<T>::Unit(k)), o + 4 * e);
+    }
+  } else if (is("quat_to_euler")) {
+    for (long e = 0; e < n; ++e) sv<T>(lq(a + 4 * e).toRotationMatrix().eulerAngles(i, j, k), o + 3 * e);
   } else if (is("matrix_to_euler")) {
     for (long e = 0; e < n; ++e) sv<T>(lm(a + 9 * e).eulerAngles(i, j, k), o + 3 * e);
   } else {
