@@ -3,8 +3,8 @@
 
 Usage::
 
-    python benchmarks/accuracy.py            # 4000 samples per case (~3-4 min on a loaded 2-core host)
-    python benchmarks/accuracy.py --quick    # 500 samples per case (CI scale)
+    python benchmarks/accuracy.py            # 4000 samples per case (~6 min of CPU)
+    python benchmarks/accuracy.py --quick    # 500 samples per case (~40 s of CPU; CI scale)
     python benchmarks/accuracy.py --ops matrix_to_quat,quat_rotate --dtypes float64
 
 For every operation and input regime (random; near identity, from 1e-15 rad;
