@@ -27,9 +27,17 @@ from ._paths import get_cmake_dir, get_include  # noqa: F401
 from ._quaternion import *  # noqa: F403
 from ._quaternion import __all__ as _q_all
 
+# --- rotation objects (issue 17): scipy.spatial.transform drop-ins ---
+from ._rigid_transform import RigidTransform  # noqa: E402, F401
+from ._rotation import Rotation  # noqa: E402, F401
+from ._slerp import Slerp  # noqa: E402, F401
+
+_rotation_all = ["Rotation", "Slerp", "RigidTransform"]
+# --- end rotation objects ---
+
 __version__: str = _core.__version__
 
 __all__ = sorted(
     [*_q_all, *_aa_all, *_m_all, *_e_all, "GimbalLockError", "GimbalLockWarning", "get_cmake_dir",
-     "get_include", "__version__"]
+     "get_include", "__version__", *_rotation_all]
 )
