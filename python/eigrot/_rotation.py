@@ -471,7 +471,10 @@ class Rotation:
         """Uniformly distributed random rotations.
 
         scipy's sampler exactly (normalised standard normal 4-vectors, scalar
-        last), so a seed gives the same rotations as scipy's.
+        last) with scipy's seeding rules, so a seed gives the same rotations as
+        scipy: ``rng=`` by keyword goes through ``numpy.random.default_rng``;
+        given by position (or as ``random_state=``) an int seeds the legacy
+        ``numpy.random.RandomState``, scipy's transitional behaviour.
 
         Examples
         --------
@@ -479,16 +482,7 @@ class Rotation:
         >>> Rotation.random(5, rng=0).shape
         (5,)
         """
-        s = _shape_arg("Rotation.random", num, shape)
-        if random_state is not None:
-            if rng is not None:
-                raise ValueError("Rotation.random: give `rng` or `random_state`, not both")
-            gen = (random_state if hasattr(random_state, "normal")
-                   else np.random.RandomState(random_state))  # type: ignore[arg-type]
-        else:
-            gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
-        sample = gen.normal(size=(() if s is None else s) + (4,))
-        return Rotation.from_quat(sample)
+        return _random(num, rng, shape, random_state, False)
 
     @staticmethod
     def concatenate(rotations: Rotation | Iterable[Rotation]) -> Rotation:
@@ -932,6 +926,49 @@ class Rotation:
 
 
 _object_new = object.__new__
+
+
+def _random(num: object, rng: object, shape: object, random_state: object,
+            legacy: bool) -> Rotation:
+    s = _shape_arg("Rotation.random", num, shape)
+    if random_state is not None:
+        if rng is not None:
+            raise ValueError("Rotation.random: give `rng` or `random_state`, not both")
+        rng, legacy = random_state, True
+    if legacy and not isinstance(rng, np.random.Generator):
+        if rng is None or rng is np.random:
+            gen = np.random.mtrand._rand
+        elif isinstance(rng, np.random.RandomState):
+            gen = rng
+        else:
+            gen = np.random.RandomState(rng)  # type: ignore[arg-type]
+    else:
+        gen = np.random.default_rng(rng)  # type: ignore[arg-type]
+    sample = gen.normal(size=(() if s is None else s) + (4,))
+    return Rotation.from_quat(sample)
+
+
+def _random_positional(f):  # noqa: ANN001, ANN202 - keeps f's signature (__wrapped__)
+    """scipy's ``_transition_to_rng``: ``rng`` given by position keeps the
+    legacy meaning of ``random_state`` (an int seeds ``RandomState``)."""
+    import functools
+
+    @functools.wraps(f)
+    def random(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+        if len(args) >= 2:
+            num, rng, *rest = args
+            if rest:
+                raise TypeError(f"Rotation.random takes at most 2 positional arguments, "
+                                f"got {len(args)}")
+            if "rng" in kwargs or "num" in kwargs:
+                raise TypeError("Rotation.random: argument given by position and by name")
+            return _random(num, rng, kwargs.get("shape"), kwargs.get("random_state"), True)
+        return f(*args, **kwargs)
+
+    return staticmethod(random)
+
+
+Rotation.random = _random_positional(Rotation.__dict__["random"].__func__)
 
 
 def _from_wxyz(q: np.ndarray) -> Rotation:

@@ -49,6 +49,8 @@ def mean(q: np.ndarray, weights: object, axis: object, fn: str) -> np.ndarray:
         K = np.swapaxes(qe, -1, -2) * qe
     else:
         w = _float_array(weights, fn, "weights").astype(q.dtype, copy=False)
+        if single and w.ndim != 1:  # scipy: one rotation is a (1,) set here
+            raise ValueError(f"{fn}: expected `weights` to be 1 dimensional, got {w.shape}")
         if np.any(w < 0):
             raise ValueError(f"{fn}: `weights` must be non-negative")
         try:
