@@ -361,12 +361,9 @@ class RigidTransform:
 
     def __pow__(self, n: float) -> RigidTransform:
         """``n``-th power through the exponential coordinates (``n`` a scalar)."""
-        if isinstance(n, np.ndarray):
-            if n.shape == (1,):
-                n = n[0]
-            elif n.ndim != 0:
-                raise ValueError("RigidTransform.__pow__: array exponent must be a scalar, "
-                                 f"got shape {n.shape}")
+        if isinstance(n, np.ndarray) and n.ndim != 0:  # scipy: TypeError here
+            raise TypeError("RigidTransform.__pow__: the exponent must be a scalar, "
+                            f"got an array of shape {n.shape}")
         if n == 0:
             return RigidTransform.identity(shape=self.shape)._astype(self._q.dtype)
         if n == -1:
