@@ -356,7 +356,6 @@ class RigidTransform:
             raise ValueError(f"RigidTransform.__mul__: cannot broadcast {self.shape} transforms "
                              f"in first to {other.shape} transforms in second object") from None
         t += self._t
-        _core.quat_normalize(q, q)
         return _tf(q, t)
 
     def __pow__(self, n: float) -> RigidTransform:

@@ -58,6 +58,7 @@ _rv2q = _core.rotvec_to_quat
 _e2q = _core.euler_to_quat
 _q2e = _core.quat_to_euler
 _is_rot = _core.is_rotation_matrix
+_q2aa = _core.quat_to_axis_angle
 
 #: scipy's gimbal-lock band for ``as_euler`` (radians of the middle angle):
 #: ``Rotation.as_euler`` warns where scipy warns.
@@ -713,7 +714,8 @@ class Rotation:
         except ValueError:
             raise ValueError(f"Rotation.__mul__: cannot broadcast {self.shape} rotations in first "
                              f"to {other.shape} rotations in second object") from None
-        _normalize(q, q)
+        # not renormalised (scipy does): the product of unit quaternions is unit to
+        # rounding, and every kernel normalises on use; a second pass would cost 1.6x
         r = _object_new(Rotation)
         r._q = q
         return r
@@ -1012,10 +1014,8 @@ def _from_matrix_fix(m: np.ndarray, ok: np.ndarray) -> np.ndarray:
 
 
 def _magnitude(q: np.ndarray) -> np.ndarray:
-    """``2 atan2(|v|, |w|)`` in ``[0, pi]``."""
-    v = q[..., 1:]
-    s = np.sqrt(np.einsum("...i,...i->...", v, v))
-    return 2.0 * np.arctan2(s, np.abs(q[..., 0]))
+    """``2 atan2(|v|, |w|)`` in ``[0, pi]`` (the angle of quat_to_axis_angle)."""
+    return _q2aa(q)[1]
 
 
 def _mrp_to_quat(p: np.ndarray) -> np.ndarray:
