@@ -602,6 +602,9 @@ def main(argv=None):
     ap.add_argument("--dtypes", default="float64,float32")
     ap.add_argument("--repeats", type=int, default=0)
     ap.add_argument("--no-scipy", action="store_true")
+    ap.add_argument("--objects", choices=("yes", "no", "only"), default="yes",
+                    help="rows of the Rotation / RigidTransform objects (issue 17): with the "
+                         "other rows (yes), not at all (no), or alone (only)")
     ap.add_argument("--markdown", metavar="JSON", help="print README tables from a results file")
     ap.add_argument("--simd", choices=("default", "generic", "avx2"), default="default",
                     help="the instruction set of eigrot's kernels: the best this CPU has "
@@ -636,6 +639,23 @@ def main(argv=None):
     if not HAVE_EULER:
         print("# NOTE: this eigrot has no euler_to_matrix/matrix_to_euler/opk_to_matrix/"
               "matrix_to_opk yet: the Euler and omega-phi-kappa rows are skipped.")
+
+    if args.objects == "only":
+        obj_sizes = sorted({min(sizes), max(sizes)})
+        obj_records, obj_targets = run_objects(obj_sizes, dtypes, repeats, min_time, use_scipy)
+        print("\n## import time after numpy (fresh interpreters)")
+        imp = import_time(3 if args.quick else 7)
+        for k, v in imp.items():
+            if v:
+                print(f"  import {k:26s} {v['median'] * 1e3:8.1f} ms (min {v['min'] * 1e3:.1f})")
+        if args.json:
+            p = Path(args.json)
+            p.parent.mkdir(parents=True, exist_ok=True)
+            p.write_text(json.dumps({"machine": info, "objects": obj_records,
+                                     "object_targets": obj_targets, "import_time_s": imp,
+                                     "date": time.strftime("%Y-%m-%d %H:%M:%S %z")}, indent=1))
+            print(f"\nwrote {p}")
+        return None
 
     records = []
 
@@ -750,6 +770,11 @@ def main(argv=None):
           " when idle; the numpy-copy control shows what two threads get of the memory"
           " bandwidth, the limit of the kernels that run near memory speed)")
 
+    obj_records, obj_targets = [], []
+    if args.objects == "yes":
+        obj_records, obj_targets = run_objects(sorted({min(sizes), max(sizes)}), dtypes,
+                                               repeats, min_time, use_scipy)
+
     targets = check_targets(records, imp, thr)
     print("\n## targets (float64; issue #4)")
     for t in targets:
@@ -759,6 +784,7 @@ def main(argv=None):
               "have_euler": HAVE_EULER, "units": "N=1: microseconds per call; N>1: "
               "nanoseconds per rotation", "records": records, "import_time_s": imp,
               "threads": thr, "targets": targets,
+              "objects": obj_records, "object_targets": obj_targets,
               "date": time.strftime("%Y-%m-%d %H:%M:%S %z")}
     if args.json:
         p = Path(args.json)
@@ -766,6 +792,142 @@ def main(argv=None):
         p.write_text(json.dumps(result, indent=1))
         print(f"\nwrote {p}")
     return result
+
+
+# ---------------------------------------------------------------------------
+# Rotation objects (issue 17): eigrot.Rotation / RigidTransform vs scipy's
+# classes and vs eigrot's functional API doing the same work, side by side.
+
+#: (name, one-rotation speed class vs scipy: 10 = ">= 10x", 3 = ">= 3x", 0 = none)
+OBJECT_TARGETS = {"from_quat": 10, "from_euler": 10, "from_matrix": 10, "as_matrix": 3,
+                  "as_euler": 3, "apply": 10, "mul": 10, "inv": 10}
+
+
+def object_rows(n, dt, rng):
+    """(name, eigrot callable, scipy callable or None, functional callable) per method.
+
+    The functional column is the same work in eigrot's array API (what the
+    method costs over its kernels is the object's overhead)."""
+    from eigrot import RigidTransform as ET
+    from eigrot import Rotation as E
+
+    q = _unit_quats(n, dt, rng)
+    qx = eigrot.wxyz_to_xyzw(q)
+    a = _angles3(n, dt, rng)
+    M = eigrot.quat_to_matrix(q)
+    rv = _rotvecs(n, dt, rng)
+    v = _rotvecs(n, dt, rng)
+    t = _rotvecs(n, dt, rng)
+    if n == 1:
+        q, qx, a, M, rv, v, t = (x[0] for x in (q, qx, a, M, rv, v, t))
+    e1, e2 = E.from_quat(qx), E.from_quat(eigrot.wxyz_to_xyzw(_unit_quats(max(n, 1), dt, rng))
+                                          [0 if n == 1 else slice(None)])
+    te = ET.from_components(t, e1)
+    def f64(x):
+        return np.asarray(x, np.float64)
+
+    # scipy computes in float64: give it float64 arrays made beforehand
+    qx64, q64, a64, M64, rv64, v64 = (f64(x) for x in (qx, q, a, M, rv, v))
+    s1 = s2 = ts = None
+    if R is not None:
+        from scipy.spatial.transform import RigidTransform as ST
+
+        s1, s2 = R.from_quat(qx64), R.from_quat(f64(e2.as_quat()))
+        ts = ST.from_components(f64(t), s1)
+    qq, q2 = e1._q, e2._q
+    rows = [
+        ("from_quat", lambda: E.from_quat(qx), s1 and (lambda: R.from_quat(qx64)),
+         lambda: eigrot.quat_normalize(eigrot.xyzw_to_wxyz(qx))),
+        ("from_quat(scalar_first)", lambda: E.from_quat(q, scalar_first=True),
+         s1 and (lambda: R.from_quat(q64, scalar_first=True)), lambda: eigrot.quat_normalize(q)),
+        ("from_euler", lambda: E.from_euler("xyz", a), s1 and (lambda: R.from_euler("xyz", a64)),
+         lambda: eigrot.euler_to_quat(a, "xyz")),
+        ("from_matrix", lambda: E.from_matrix(M), s1 and (lambda: R.from_matrix(M64)),
+         lambda: (eigrot.is_rotation_matrix(M, atol=1e-12 if dt == np.float64 else 1e-6),
+                  eigrot._core.matrix_to_quat(M, False, None))),
+        ("from_matrix(assume_valid)", lambda: E.from_matrix(M, assume_valid=True),
+         s1 and (lambda: R.from_matrix(M64, assume_valid=True)),
+         lambda: eigrot.matrix_to_quat(M, check=False)),
+        ("from_rotvec", lambda: E.from_rotvec(rv), s1 and (lambda: R.from_rotvec(rv64)),
+         lambda: eigrot.rotvec_to_quat(rv)),
+        ("as_quat", lambda: e1.as_quat(), s1 and (lambda: s1.as_quat()),
+         lambda: eigrot.wxyz_to_xyzw(qq)),
+        ("as_matrix", lambda: e1.as_matrix(), s1 and (lambda: s1.as_matrix()),
+         lambda: eigrot.quat_to_matrix(qq)),
+        ("as_rotvec", lambda: e1.as_rotvec(), s1 and (lambda: s1.as_rotvec()),
+         lambda: eigrot.quat_to_rotvec(qq)),
+        ("as_euler", lambda: e1.as_euler("xyz"), s1 and (lambda: s1.as_euler("xyz")),
+         lambda: eigrot.quat_to_euler(qq, "xyz")),
+        ("apply", lambda: e1.apply(v), s1 and (lambda: s1.apply(v64)),
+         lambda: eigrot.quat_rotate(qq, v)),
+        ("apply(inverse)", lambda: e1.apply(v, inverse=True),
+         s1 and (lambda: s1.apply(v64, inverse=True)),
+         lambda: eigrot.quat_rotate(eigrot.quat_conjugate(qq), v)),
+        ("mul", lambda: e1 * e2, s1 and (lambda: s1 * s2), lambda: eigrot.quat_multiply(qq, q2)),
+        ("inv", lambda: e1.inv(), s1 and (lambda: s1.inv()), lambda: eigrot.quat_conjugate(qq)),
+        ("magnitude", lambda: e1.magnitude(), s1 and (lambda: s1.magnitude()),
+         lambda: eigrot.quat_to_axis_angle(qq)),
+        ("pow(0.5)", lambda: e1**0.5, s1 and (lambda: s1**0.5),
+         lambda: eigrot.rotvec_to_quat(eigrot.quat_to_rotvec(qq) * 0.5)),
+        ("RigidTransform.apply", lambda: te.apply(v), (lambda: ts.apply(v64)) if ts is not None else None,
+         lambda: eigrot.quat_rotate(qq, v) + t),
+        ("RigidTransform.mul", lambda: te * te, (lambda: ts * ts) if ts is not None else None,
+         lambda: (eigrot.quat_multiply(qq, qq), eigrot.quat_rotate(qq, t) + t)),
+        ("RigidTransform.inv", lambda: te.inv(), (lambda: ts.inv()) if ts is not None else None,
+         lambda: (lambda c: (c, -eigrot.quat_rotate(c, t)))(eigrot.quat_conjugate(qq))),
+    ]
+    return rows
+
+
+def run_objects(sizes, dtypes, repeats, min_time, use_scipy):
+    """Print and return the Rotation-object rows and their targets (issue 17)."""
+    records = []
+    for dt in dtypes:
+        for n in sizes:
+            rng = np.random.default_rng(777)
+            print(f"\n## Rotation objects, {dt.name}, N = {n:g} (eigrot.Rotation vs scipy's "
+                  "Rotation vs eigrot's functional API for the same work)")
+            print(f"{'method':26s} {'eigrot obj':>15s} {'scipy obj':>15s} {'functional':>15s}"
+                  f" {'scipy/obj':>9s} {'obj/func':>9s}")
+            per = 1e6 if n == 1 else 1e9 / n
+            for name, fe, fs, ff in object_rows(n, dt, rng):
+                cands = {"eigrot": fe, "functional": ff}
+                if use_scipy and fs is not None:
+                    cands["scipy"] = fs
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")
+                    res = timeit_many(cands, repeats, min_time)
+                row = {"op": name, "dtype": dt.name, "N": n}
+                for k, (med, lo) in res.items():
+                    row[k] = {"median": med * per, "min": lo * per}
+                records.append(row)
+                sp = row.get("scipy")
+                print(f"{name:26s} {_fmt(row['eigrot'], n == 1)} {_fmt(sp, n == 1)} "
+                      f"{_fmt(row['functional'], n == 1)} "
+                      f"{(sp['median'] / row['eigrot']['median']) if sp else float('nan'):9.1f} "
+                      f"{row['eigrot']['median'] / row['functional']['median']:9.2f}")
+    targets = []
+    for r in records:
+        if r["dtype"] != "float64":
+            continue
+        e, f = r["eigrot"]["median"], r["functional"]["median"]
+        if r["N"] == 1 and r["op"] in OBJECT_TARGETS:
+            targets.append({"what": f"objects N=1: {r['op']} <= 1.5 us", "met": e <= 1.5,
+                            "detail": f"{e:.2f} us"})
+            need = OBJECT_TARGETS[r["op"]]
+            if "scipy" in r:
+                ratio = r["scipy"]["median"] / e
+                targets.append({"what": f"objects N=1: {r['op']} >= {need}x faster than scipy",
+                                "met": ratio >= need, "detail": f"{ratio:.1f}x"})
+        if r["N"] > 1:
+            targets.append({"what": f"objects N={r['N']:g}: {r['op']} within 1.2x of the "
+                                    "functional API", "met": e <= 1.2 * f,
+                            "detail": f"{e / f:.2f}x ({e:.1f} vs {f:.1f} ns)"})
+    print("\n## targets (Rotation objects, float64; issue #17; timings on a shared machine)")
+    for t in targets:
+        print(f"  [{'met' if t['met'] else 'NOT MET'}] {t['what']}: {t['detail']}")
+    return records, targets
+# --- end rotation objects ---
 
 
 def _fmt(v, n1):
