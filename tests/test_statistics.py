@@ -148,8 +148,8 @@ def test_mean_errors():
         eigrot.quat_mean([[1.0, 0, 0, 0], [0, 0, 0, 0]])
     with pytest.raises(ValueError, match=r"^quat_mean: argument 'q' must have shape \(\.\.\., 4\)"):
         eigrot.quat_mean(np.ones((3, 3)))
-    with pytest.raises(ValueError, match=r"^quat_mean: argument 'weights' of shape \(3,\) does "
-                                         r"not broadcast"):
+    with pytest.raises(ValueError, match=r"^quat_mean: the batch shapes of the arguments do "
+                                         r"not broadcast: 'q' \(2,\), 'weights' \(3,\)"):
         eigrot.quat_mean(q, [1.0, 2.0, 3.0])
     with pytest.raises(np.exceptions.AxisError, match=r"^quat_mean: axis 2 is out of bounds"):
         eigrot.quat_mean(np.ones((2, 3, 4)), axis=2)
@@ -436,7 +436,7 @@ def test_align_errors():
     with pytest.raises(ValueError, match=r"^align_vectors: cannot align a zero vector"):
         eigrot.align_vectors([1.0, 0, 0], [0.0, 0, 0])
     with pytest.raises(ValueError, match=r"^align_vectors: argument 'a' must have shape "
-                                         r"\(\.\.\., N, 3\)"):
+                                         r"\(\.\.\., 2, 3\)"):
         eigrot.align_vectors(np.ones((2, 4)), np.ones((2, 3)))
     with pytest.raises(ValueError, match=r"^align_vectors: arguments 'a' and 'b' must hold the "
                                          r"same number"):

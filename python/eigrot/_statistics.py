@@ -100,6 +100,22 @@ def _quat_mean_sums(q: ArrayLike, weights: ArrayLike | None = None, axis: object
     if qa.ndim < 1 or qa.shape[-1] != 4:
         raise ValueError(f"{fn}: argument 'q' must have shape (..., 4), got shape {qa.shape}")
     batch = qa.shape[:-1]
+    wa = None
+    if weights is not None:
+        if type(weights) in (int, float):  # a Python scalar does not decide the precision
+            f32 = qa.dtype.kind == "f" and qa.dtype.itemsize <= 4
+            wa = np.asarray(weights, np.float32 if f32 else np.float64)
+        else:
+            wa = _asarray(fn, "weights", weights)
+        try:
+            full = np.broadcast_shapes(batch, wa.shape)
+        except ValueError:
+            raise ValueError(f"{fn}: the batch shapes of the arguments do not broadcast: 'q' "
+                             f"{batch}, 'weights' {wa.shape}") from None
+        if full != batch:
+            qa = np.broadcast_to(qa, (*full, 4))
+            batch = full
+        wa = np.broadcast_to(wa, batch)
     nb = len(batch)
     axes = _axes(fn, axis, nb, batch)
     keep = [i for i in range(nb) if i not in axes]
@@ -110,15 +126,7 @@ def _quat_mean_sums(q: ArrayLike, weights: ArrayLike | None = None, axis: object
                          f"shape {batch}, the reduced axes {axes} are empty)")
     perm = (*keep, *axes)
     qg = qa.transpose(*perm, nb).reshape(*kept, m, 4)
-    wg = None
-    if weights is not None:
-        wa = _asarray(fn, "weights", weights)
-        try:
-            wa = np.broadcast_to(wa, batch)
-        except ValueError:
-            raise ValueError(f"{fn}: argument 'weights' of shape {wa.shape} does not broadcast "
-                             f"to the batch shape {batch} of 'q'") from None
-        wg = wa.transpose(*perm).reshape(*kept, m)
+    wg = None if wa is None else wa.transpose(*perm).reshape(*kept, m)
     return _core._quat_mean_sums(qg, wg)
 
 
@@ -162,8 +170,10 @@ def quat_mean(q: ArrayLike, weights: ArrayLike | None = None, *, axis: object = 
         ``q / |q|`` (as scipy normalises them), so that only ``weights`` decide
         the influence of a rotation. A zero quaternion is a ``ValueError``.
     weights : array_like, optional
-        Non-negative weights, broadcastable to the batch shape ``q.shape[:-1]``
-        (default: all equal). Negative weights, and weights that are all zero
+        Non-negative weights (default: all equal). Their shape broadcasts
+        against the batch shape ``q.shape[:-1]`` (scipy's rule is the special
+        case of weights broadcastable to it); the axes refer to the broadcast
+        batch shape. Negative weights, and weights that are all zero
         for a mean, are a ``ValueError``. An infinite weight gives NaN.
     axis : None, int or tuple of ints, optional
         The batch axes to average over, as in numpy (``None``: all of them;
@@ -198,19 +208,29 @@ def quat_mean(q: ArrayLike, weights: ArrayLike | None = None, *, axis: object = 
 
 
 def _pair_arrays(fn: str, a: ArrayLike, b: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-    aa = _asarray(fn, "a", a)
-    ba = _asarray(fn, "b", b)
-    for name, x in (("a", aa), ("b", ba)):
+    """a and b as (..., N, 3) arrays (a single vector (3,) is one pair), with
+    errors that say which shape was expected (N taken from the other one)."""
+    arrs = {"a": _asarray(fn, "a", a), "b": _asarray(fn, "b", b)}
+
+    def n_of(x):
+        return x.shape[-2] if x.ndim >= 2 and x.shape[-1] == 3 else (
+            1 if x.shape == (3,) else None)
+
+    for name, other in (("a", "b"), ("b", "a")):
+        x = arrs[name]
         if x.ndim < 1 or x.shape[-1] != 3:
-            raise ValueError(f"{fn}: argument '{name}' must have shape (..., N, 3) or (3,), got "
-                             f"shape {x.shape}")
-    if aa.ndim == 1:
-        aa = aa[None]
-    if ba.ndim == 1:
-        ba = ba[None]
+            n = n_of(arrs[other])
+            if n is None and x.ndim >= 2:
+                n = x.shape[-2]
+            want = f"(..., {n}, 3)" if n is not None else "(..., N, 3)"
+            raise ValueError(f"{fn}: argument '{name}' must have shape {want} (N vectors per "
+                             f"set, or (3,) for one), got shape {x.shape}")
+    aa, ba = (x[None] if x.ndim == 1 else x for x in (arrs["a"], arrs["b"]))
     if aa.shape[-2] != ba.shape[-2]:
-        raise ValueError(f"{fn}: arguments 'a' and 'b' must hold the same number N of vectors "
-                         f"(shape (..., N, 3)), got shapes {aa.shape} and {ba.shape}")
+        raise ValueError(f"{fn}: arguments 'a' and 'b' must hold the same number N of vectors: "
+                         f"'a' has shape {arrs['a'].shape}, 'b' {arrs['b'].shape} (expected "
+                         f"'b' of shape (..., {aa.shape[-2]}, 3) for this 'a', or 'a' of shape "
+                         f"(..., {ba.shape[-2]}, 3) for this 'b')")
     return aa, ba
 
 

@@ -211,6 +211,41 @@ def opk_to_m(opk):
     return euler_to_m(opk, "XYZ", passive=True)
 
 
+# --- statistics (algebra2) ---------------------------------------------------
+# The reductions fit the table as elementwise functions: quat_mean with
+# axis=() averages over no axis (each rotation is its own mean: the shapes,
+# dtypes, layouts, NaN and out= rules are those of the reduction's kernels,
+# groups of one); align_vectors with a fixed N = 5 pairs per set (core
+# (5, 3)), batched over the leading axes. The reductions proper (axis=None /
+# int / tuple, weights, N = 1, infinite weights, errors) and random_quat,
+# which takes a shape rather than arrays, are tested explicitly in
+# tests/test_statistics.py.
+
+def _canonical(q):
+    q = q_normalize(q)
+    return np.where(q[..., :1] < 0, -q, q)
+
+
+def _check_align(inputs, res, tol):
+    """(q, rssd) minimises sum |a - R b|^2 (no worse than numpy's Kabsch:
+    degenerate sets have several minimisers) and rssd^2 is that sum."""
+    a, b = (np.asarray(x, float) for x in inputs)
+    q, rssd = (np.asarray(x, float) for x in res)
+    H = np.swapaxes(b, -1, -2) @ a
+    U, _, Vt = np.linalg.svd(H)
+    V = np.swapaxes(Vt, -1, -2)
+    d = np.sign(np.linalg.det(V @ np.swapaxes(U, -1, -2)))
+    D = np.ones((*d.shape, 3))
+    D[..., 2] = d
+    R_ref = (V * D[..., None, :]) @ np.swapaxes(U, -1, -2)
+    R = q_to_m(q)
+    loss = np.sum((a - b @ np.swapaxes(R, -1, -2)) ** 2, axis=(-1, -2))
+    loss_ref = np.sum((a - b @ np.swapaxes(R_ref, -1, -2)) ** 2, axis=(-1, -2))
+    size = 1 + np.sum(a * a + b * b, axis=(-1, -2))
+    assert np.all(loss <= loss_ref + 10 * tol * size), f"not optimal: {loss} > {loss_ref}"
+    np.testing.assert_allclose(rssd**2, loss, rtol=10 * tol, atol=10 * tol * size.max(initial=1))
+
+
 # ---------------------------------------------------------------------------
 # The table.
 
@@ -371,6 +406,11 @@ SPECS: list[Spec] = [
          kwargs={"gimbal": "ignore"}, scale_invariant=True),
     Spec("is_gimbal_lock", (M,), ((),), after=("xyz",), seq=True, takes_out=False,
          out_bool=True),
+    # --- statistics (algebra2); see the comment above _canonical
+    Spec("quat_mean", (Q,), ((4,),), kwargs={"axis": ()}, refuses="zero_quat", ref=_canonical,
+         quat_out=True, scale_invariant=True),
+    Spec("align_vectors", (Arg("a", (5, 3), "vecs"), Arg("b", (5, 3), "vecs")), ((4,), ()),
+         takes_out=False, verify=_check_align),
 ]
 
 ALL_NAMES = [s.name for s in SPECS]
@@ -405,6 +445,8 @@ def values(kind: str, shape: tuple[int, ...], rng) -> np.ndarray:
         return q * rng.uniform(0.5, 2.0, size=(*shape, 1))  # not unit: kernels must cope
     if kind in ("vec", "rotvec"):
         return rng.uniform(-3, 3, size=(*shape, 3))
+    if kind == "vecs":  # align_vectors' sets of 5 vectors (statistics, algebra2)
+        return rng.uniform(-3, 3, size=(*shape, 5, 3))
     if kind == "axis":
         return rng.normal(size=(*shape, 3)) + 0.1
     if kind == "angle":

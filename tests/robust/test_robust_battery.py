@@ -63,6 +63,7 @@ def test_table_covers_public_api():
         if callable(getattr(eigrot, n)) and not isinstance(getattr(eigrot, n), type)
     }
     not_array_functions = {"get_include", "get_cmake_dir"}  # paths for C++ users
+    not_array_functions |= {"random_quat"}  # takes a shape: tests/test_statistics.py
     missing = public - {s.name for s in SPECS} - not_array_functions
     assert not missing, f"public functions without a row in specs.py: {sorted(missing)}"
 
