@@ -27,6 +27,10 @@ from ._paths import get_cmake_dir, get_include  # noqa: F401
 from ._quaternion import *  # noqa: F403
 from ._quaternion import __all__ as _q_all
 
+# --- statistics (algebra2)
+from ._statistics import *  # noqa: F403, E402
+from ._statistics import __all__ as _stat_all  # noqa: E402
+
 # --- rotation objects (issue 17): scipy.spatial.transform drop-ins ---
 from ._rigid_transform import RigidTransform  # noqa: E402, F401
 from ._rotation import Rotation  # noqa: E402, F401
@@ -39,5 +43,7 @@ __version__: str = _core.__version__
 
 __all__ = sorted(
     [*_q_all, *_aa_all, *_m_all, *_e_all, "GimbalLockError", "GimbalLockWarning", "get_cmake_dir",
-     "get_include", "__version__", *_rotation_all]
+     "get_include", "__version__"]
+    + _stat_all  # statistics (algebra2)
+    + _rotation_all  # rotation objects (issue 17)
 )
