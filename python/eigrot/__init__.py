@@ -27,14 +27,14 @@ from ._paths import get_cmake_dir, get_include  # noqa: F401
 from ._quaternion import *  # noqa: F403
 from ._quaternion import __all__ as _q_all
 
-# --- statistics (algebra2)
-from ._statistics import *  # noqa: F403, E402
-from ._statistics import __all__ as _stat_all  # noqa: E402
-
 # --- rotation objects (issue 17): scipy.spatial.transform drop-ins ---
 from ._rigid_transform import RigidTransform  # noqa: E402, F401
 from ._rotation import Rotation  # noqa: E402, F401
 from ._slerp import Slerp  # noqa: E402, F401
+
+# --- statistics (algebra2)
+from ._statistics import *  # noqa: F403, E402
+from ._statistics import __all__ as _stat_all  # noqa: E402
 
 _rotation_all = ["Rotation", "Slerp", "RigidTransform"]
 # --- end rotation objects ---

@@ -15,6 +15,8 @@ import numpy as np
 from . import _core
 from ._errors import GimbalLockWarning
 from ._rotation import Rotation, _float_array, _new
+from ._statistics import align_vectors as _align_vectors_kernel
+from ._statistics import quat_mean as _quat_mean
 
 __all__ = ["align_vectors", "as_davenport", "create_group", "mean", "reduce"]
 
@@ -44,10 +46,8 @@ def mean(q: np.ndarray, weights: object, axis: object, fn: str) -> np.ndarray:
     if ax != () and (min(ax) < -nd or max(ax) > nd - 1):
         raise ValueError(f"{fn}: axis {ax} is out of bounds for rotations of shape {q.shape[:-1]}")
     ax = tuple(sorted({a % nd for a in ax}))
-    qe = q[..., None, :]
-    if weights is None:
-        K = np.swapaxes(qe, -1, -2) * qe
-    else:
+    w = None
+    if weights is not None:
         w = _float_array(weights, fn, "weights").astype(q.dtype, copy=False)
         if single and w.ndim != 1:  # scipy: one rotation is a (1,) set here
             raise ValueError(f"{fn}: expected `weights` to be 1 dimensional, got {w.shape}")
@@ -58,12 +58,10 @@ def mean(q: np.ndarray, weights: object, axis: object, fn: str) -> np.ndarray:
         except ValueError:
             raise ValueError(f"{fn}: expected `weights` to be broadcastable to the rotation "
                              f"shape, got shape {w.shape} for {q.shape[:-1]} rotations") from None
-        K = np.swapaxes(w[..., None, None] * qe, -1, -2) * qe
-    K = np.mean(K, axis=ax) if ax else K
-    _, v = np.linalg.eigh(K)
-    m = np.ascontiguousarray(v[..., -1])
-    if single:
-        m = m.reshape(4) if m.ndim == 2 and m.shape[0] == 1 else m
+    # Markley's eigenvector method in eigrot's kernel (axis counts batch axes)
+    m = np.ascontiguousarray(_quat_mean(q, w, axis=ax))
+    if single and m.ndim == 2 and m.shape[0] == 1:
+        m = m.reshape(4)
     return m
 
 
@@ -102,74 +100,23 @@ def align_vectors(a: object, b: object, weights: object, return_sensitivity: boo
     n_inf = int(np.sum(inf))
     if n_inf > 1:
         raise ValueError(f"{fn}: only one infinite weight is allowed")
+    if n_inf == 1 and return_sensitivity:
+        raise ValueError(f"{fn}: cannot return the sensitivity matrix with an infinite "
+                         "weight or one vector pair")
     if n_inf == 1:
-        if return_sensitivity:
-            raise ValueError(f"{fn}: cannot return the sensitivity matrix with an infinite "
-                             "weight or one vector pair")
-        q, rssd = _align_fixed(A, B, w, N, inf)
-        r = _new(q)
-        return (r, rssd)
-    H = (w[:, None] * A).T @ B
-    u, s, vh = np.linalg.svd(H)
-    if np.linalg.det(u @ vh) < 0:
-        s[-1] = -s[-1]
-        u[:, -1] = -u[:, -1]
-    C = u @ vh
-    if s[1] + s[2] < 1e-16 * s[0]:
-        warnings.warn("Optimal rotation is not uniquely or poorly defined for the given sets "
-                      "of vectors.", UserWarning, stacklevel=3)
-    ssd = float(np.sum(w * np.sum(A**2 + B**2, axis=1)) - 2 * np.sum(s))
-    rssd = math.sqrt(max(ssd, 0.0))
-    r = _new(_core.matrix_to_quat(np.ascontiguousarray(C), False, None))
-    if not return_sensitivity:
-        return (r, rssd)
-    zeta = (s[0] + s[1]) * (s[1] + s[2]) * (s[2] + s[0])
-    kappa = s[0] * s[1] + s[1] * s[2] + s[2] * s[0]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        sens = np.mean(w) / zeta * (kappa * np.eye(3) + H @ H.T)
-    return (r, rssd, sens)
-
-
-def _align_fixed(A: np.ndarray, B: np.ndarray, w: np.ndarray, N: int, inf: np.ndarray
-                 ) -> tuple[np.ndarray, float]:
-    """One pair aligned exactly (infinite weight), the rest by the best turn about it."""
-    fn = "Rotation.align_vectors"
-    i = int(np.argmax(inf))
-    a_pri, b_pri = A[i], B[i]
-    na, nb = np.linalg.norm(a_pri), np.linalg.norm(b_pri)
-    if na == 0 or nb == 0:
-        raise ValueError(f"{fn}: cannot align zero length primary vectors")
-    a_pri = a_pri / na
-    b_pri = b_pri / nb
-    cross = np.cross(b_pri, a_pri)
-    cn = np.linalg.norm(cross)
-    theta = math.atan2(cn, float(np.dot(a_pri, b_pri)))
-    if math.pi - theta < 1e-3:  # anti-parallel: a half turn about any perpendicular axis
-        k = int(np.argmin(np.abs(a_pri)))
-        e = np.zeros(3)
-        e[k] = 1.0
-        r = np.cross(a_pri, e) if cn == 0 else cross
-        q_pri = _core.rotvec_to_quat(r / np.linalg.norm(r) * math.pi, None)
-        if cn != 0:
-            q_pri = _core.quat_multiply(_core.rotvec_to_quat(-cross / cn * (math.pi - theta)),
-                                        q_pri, None)
-    elif cn == 0:
-        q_pri = np.array([1.0, 0, 0, 0])
+        i = int(np.argmax(inf))
+        if not (np.any(A[i] != 0) and np.any(B[i] != 0)):
+            raise ValueError(f"{fn}: cannot align zero length primary vectors")
     else:
-        q_pri = _core.rotvec_to_quat(cross / cn * theta, None)
-    q = q_pri
-    if N > 1:
-        mask = np.arange(N) != i
-        a_sec, b_sec, w_sec = A[mask], B[mask], w[mask]
-        c_sec = _core.quat_rotate(q_pri, b_sec, None)
-        sin_t = np.cross(c_sec, a_sec) @ a_pri
-        cos_t = np.sum(c_sec * a_sec, axis=1) - (c_sec @ a_pri) * (a_sec @ a_pri)
-        phi = math.atan2(float(np.sum(w_sec * sin_t)), float(np.sum(w_sec * cos_t)))
-        q = _core.quat_multiply(_core.rotvec_to_quat(phi * a_pri, None), q_pri, None)
-    w0 = np.where(inf, 0.0, w) if (N > 1 or np.isinf(w[0])) else w
-    est = _core.quat_rotate(q, B, None)
-    rssd = math.sqrt(float(np.sum(w0 @ (A - est) ** 2)))
-    return np.ascontiguousarray(q), rssd
+        # scipy's warning for a degenerate (e.g. all parallel) set of vectors
+        sv = np.linalg.svd((w[:, None] * A).T @ B, compute_uv=False)
+        if sv[1] + sv[2] < 1e-16 * sv[0]:
+            warnings.warn("Optimal rotation is not uniquely or poorly defined for the given "
+                          "sets of vectors.", UserWarning, stacklevel=3)
+    res = _align_vectors_kernel(A, B, None if weights is None else w,
+                                return_sensitivity=bool(return_sensitivity))
+    r = _new(np.ascontiguousarray(res[0]))
+    return (r, *res[1:])
 
 
 # ------------------------------------------------------------------ Davenport
