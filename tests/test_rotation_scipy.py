@@ -757,3 +757,46 @@ def test_difference_slerp_times_float64():
     s = Slerp(t, E.from_rotvec(np.array([[0, 0, 0], [0, 0, 1.0]], np.float32)))
     assert s.times.dtype == np.float64
     np.testing.assert_allclose(s(t[0] + 0.25).as_rotvec(), [0, 0, 0.25], atol=1e-6)
+
+
+def test_difference_mul_not_renormalised():
+    # scipy renormalises the product; eigrot's product of unit quaternions is
+    # unit to rounding, and stays so over many compositions
+    q = rand_q((1000,))
+    e = E.from_quat(q)
+    acc = E.identity(1000)
+    for _ in range(200):  # 200 compositions of 1000 rotations each
+        acc = e * acc
+    n = np.linalg.norm(acc.as_quat(), axis=-1)
+    assert np.all(np.abs(n - 1) < 1e-13)
+    s = S.from_quat(q)
+    sacc = S.identity(1000)
+    for _ in range(200):
+        sacc = s * sacc
+    same(acc, sacc, atol=1e-11)
+
+
+def test_difference_reduce_ties():
+    # with overlapping groups several (l, r) reach the smallest magnitude; both
+    # libraries return one of them (the magnitudes agree, test_reduce)
+    q = rand_q((10,))
+    re, li, ri = E.from_quat(q).reduce(E.create_group("O"), E.create_group("D3"),
+                                       return_indices=True)
+    rs = S.from_quat(q).reduce(S.create_group("O"), S.create_group("D3"))
+    np.testing.assert_allclose(re.magnitude(), rs.magnitude(), atol=1e-12)
+    g_o, g_d = E.create_group("O"), E.create_group("D3")
+    np.testing.assert_allclose((g_o[li] * E.from_quat(q) * g_d[ri]).as_matrix(), re.as_matrix(),
+                               atol=1e-12)
+
+
+def test_scipy_dropin_example_prints_the_same_numbers():
+    import pathlib
+    import re
+    import subprocess
+    import sys
+
+    ex = pathlib.Path(__file__).resolve().parents[1] / "examples" / "scipy_dropin.py"
+    r = subprocess.run([sys.executable, str(ex)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    m = re.search(r"largest difference between the two runs: (\S+)", r.stdout)
+    assert m and float(m.group(1)) < 1e-9, r.stdout
