@@ -19,8 +19,9 @@ import eigrot
 import numpy as np
 import pytest
 from eigrot import Rotation as E
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
 
 S = pytest.importorskip("scipy.spatial.transform").Rotation
 
@@ -800,3 +801,67 @@ def test_scipy_dropin_example_prints_the_same_numbers():
     assert r.returncode == 0, r.stderr
     m = re.search(r"largest difference between the two runs: (\S+)", r.stdout)
     assert m and float(m.group(1)) < 1e-9, r.stdout
+
+
+# ---------------------------------------------------------------- more hypothesis
+@settings(max_examples=25)
+@given(hnp.mutually_broadcastable_shapes(num_shapes=2, max_dims=3, max_side=3),
+       st.integers(0, 2**32 - 1), st.booleans())
+def test_apply_mul_broadcasting_hypothesis(shapes, seed, inverse):
+    rng = np.random.default_rng(seed)
+    sa, sb = shapes.input_shapes
+    qa, qb = rng.normal(size=sa + (4,)), rng.normal(size=sb + (4,))
+    v = rng.normal(size=sb + (3,))
+    e, s = both(lambda: E.from_quat(qa) * E.from_quat(qb),
+                lambda: S.from_quat(qa) * S.from_quat(qb))
+    if s is not None:
+        same(e, s, atol=1e-12)
+    e, s = both(lambda: E.from_quat(qa).apply(v, inverse),
+                lambda: S.from_quat(qa).apply(v, inverse))
+    if s is not None:
+        assert e.shape == s.shape
+        np.testing.assert_allclose(e, s, atol=1e-12)
+    e, s = both(lambda: E.from_quat(qa).approx_equal(E.from_quat(qb), atol=0.5),
+                lambda: S.from_quat(qa).approx_equal(S.from_quat(qb), atol=0.5))
+    if s is not None:
+        assert np.shape(e) == np.shape(s)
+        d = (S.from_quat(qb) * S.from_quat(qa).inv()).magnitude()
+        ok = np.abs(d - 0.5) > 1e-9  # away from the threshold the answers agree
+        np.testing.assert_array_equal(np.asarray(e)[ok], np.asarray(s)[ok])
+
+
+@settings(max_examples=25)
+@given(hnp.arrays(np.float64, st.sampled_from([(3,), (4, 3), (2, 2, 3)]),
+                  elements=st.floats(-10, 10, allow_nan=False)),
+       st.floats(-3, 3, allow_nan=False))
+def test_rotvec_family_hypothesis(rv, n):
+    e, s = E.from_rotvec(rv), S.from_rotvec(rv)
+    same(e, s, atol=1e-12)
+    same(E.from_rotvec(e.as_rotvec()), S.from_rotvec(s.as_rotvec()), atol=1e-12)
+    np.testing.assert_allclose(e.magnitude(), s.magnitude(), atol=1e-12)
+    same(E.from_mrp(e.as_mrp()), S.from_mrp(s.as_mrp()), atol=1e-12)
+    np.testing.assert_allclose(np.linalg.norm(e.as_mrp(), axis=-1) <= 1 + 1e-12, True)
+    same(e.inv(), s.inv(), atol=1e-12)
+    same(e**n, s**n, atol=1e-10)
+    np.testing.assert_allclose(e.as_matrix(), s.as_matrix(), atol=1e-13)
+
+
+@settings(max_examples=25)
+@given(st.integers(0, 2**32 - 1), st.floats(0, 0.3), st.sampled_from([(), (3,)]))
+def test_from_matrix_perturbed_hypothesis(seed, eps, shape):
+    rng = np.random.default_rng(seed)
+    m = S.random(shape=shape, rng=rng).as_matrix() + eps * rng.normal(size=shape + (3, 3))
+    e, s = both(lambda: E.from_matrix(m), lambda: S.from_matrix(m))
+    if s is not None:
+        same(e, s, atol=1e-9)
+
+
+@settings(max_examples=25)
+@given(st.integers(0, 2**32 - 1), st.sampled_from(SEQS), st.booleans())
+def test_as_euler_hypothesis(seed, seq, degrees):
+    q = np.random.default_rng(seed).normal(size=(8, 4))
+    e, s = E.from_quat(q), S.from_quat(q)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ae, as_ = e.as_euler(seq, degrees=degrees), s.as_euler(seq, degrees=degrees)
+    same(E.from_euler(seq, ae, degrees=degrees), S.from_euler(seq, as_, degrees=degrees), atol=1e-9)

@@ -784,8 +784,8 @@ class Rotation:
         --------
         >>> from eigrot import Rotation
         >>> a = Rotation.from_quat([0, 0, 0, 1])
-        >>> bool(a.approx_equal(Rotation.from_quat([0, 0, 0, -1])))
-        True
+        >>> a.approx_equal(Rotation.from_quat([0, 0, 0, -1]))
+        array([ True])
         """
         if atol is None:
             if degrees:
@@ -801,7 +801,10 @@ class Rotation:
                 "Rotation.approx_equal: expected broadcastable shapes, got "
                 f"{self.shape} rotations in first and {other.shape} rotations in second object"
             ) from None
-        return _magnitude(d) < atol
+        res = _magnitude(d) < atol
+        if d.ndim == 1:  # scipy 1.17 answers one comparison with a (1,) array
+            return res.reshape(1)
+        return res
 
     def mean(self, weights: ArrayLike | None = None,
              axis: None | int | tuple[int, ...] = None) -> Rotation:
