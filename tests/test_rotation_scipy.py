@@ -98,6 +98,30 @@ def test_constructor(normalize, scalar_first):
     np.testing.assert_allclose(e.as_quat(), s.as_quat(), atol=1e-15)
 
 
+def test_constructor_not_normalized_keeps_the_quaternion():
+    q = np.array([0.0, 0.0, 2.0, 0.0])  # not unit
+    for sf in (False, True):
+        e = E(q, normalize=False, scalar_first=sf)
+        s = S(q, normalize=False, scalar_first=sf)
+        np.testing.assert_array_equal(e.as_quat(scalar_first=sf), s.as_quat(scalar_first=sf))
+        np.testing.assert_allclose(E(q, scalar_first=sf).as_quat(scalar_first=sf),
+                                   S(q, scalar_first=sf).as_quat(scalar_first=sf))
+    # the input array is never modified, nor shared
+    q0 = q.copy()
+    r = E(q, normalize=False, copy=False, scalar_first=True)
+    assert np.array_equal(q, q0)
+    q[0] = 5.0
+    assert r.as_quat(scalar_first=True)[0] == 0.0
+
+
+def test_slerp_pickle():
+    from eigrot import Slerp
+
+    s = Slerp([0, 1, 2], E.from_rotvec([[0, 0, 0], [0, 0, 1.0], [0, 1.0, 0]]))
+    s2 = pickle.loads(pickle.dumps(s))
+    np.testing.assert_array_equal(s2([0.3, 1.7]).as_quat(), s([0.3, 1.7]).as_quat())
+
+
 def test_canonical_edge_cases():
     # w = 0 and leading zeros: the first non-zero of x, y, z decides
     for q in ([0, 0, -1, 0], [0, -1, 1, 0], [-1, 1, 1, 0], [0, 0, 0, -1], [1, 0, 0, 0]):

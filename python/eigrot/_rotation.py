@@ -985,10 +985,8 @@ def _from_quat_array(quat: object, scalar_first: bool, normalize: bool, fn: str)
     a = _float_array(quat, fn, "quat")
     if a.ndim == 0 or a.shape[-1] != 4:
         raise _shape_error(fn, "quat", "(..., 4)", a)
-    q = _normalize(a, None) if scalar_first else _xyzw_to_wxyz(a)
-    if not normalize:
-        return np.array(q, copy=True) if q is a else q
-    if not scalar_first:
+    q = np.array(a, copy=True) if scalar_first else _xyzw_to_wxyz(a)
+    if normalize:
         try:
             _normalize(q, q)
         except ValueError as e:
