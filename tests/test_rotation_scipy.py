@@ -889,3 +889,43 @@ def test_as_euler_hypothesis(seed, seq, degrees):
         warnings.simplefilter("ignore")
         ae, as_ = e.as_euler(seq, degrees=degrees), s.as_euler(seq, degrees=degrees)
     same(E.from_euler(seq, ae, degrees=degrees), S.from_euler(seq, as_, degrees=degrees), atol=1e-9)
+
+
+# ---------------------------------------------------------------- the API itself
+def _public(cls):
+    names = {n for n in dir(cls) if not n.startswith("_")}
+    return names | {n for n in ("__init__", "__call__", "__mul__", "__pow__", "__getitem__",
+                                "__setitem__", "__len__", "__iter__", "__bool__", "__repr__")
+                    if n in vars(cls)}
+
+
+@pytest.mark.parametrize("name", ["Rotation", "Slerp", "RigidTransform"])
+def test_same_names_arguments_defaults_as_scipy(name):
+    """Every public scipy method exists in eigrot with the same parameters (names,
+    kinds, order, defaults); eigrot may add keyword-only extras at the end."""
+    import inspect
+
+    import scipy.spatial.transform as sst
+
+    sc, ec = getattr(sst, name), getattr(eigrot, name)
+    missing = _public(sc) - _public(ec)
+    assert not missing, f"{name} lacks {sorted(missing)}"
+    for meth in sorted(_public(sc)):
+        a, b = getattr(sc, meth), getattr(ec, meth)
+        if isinstance(inspect.getattr_static(sc, meth), property):
+            assert isinstance(inspect.getattr_static(ec, meth), property), meth
+            continue
+        try:
+            ps = list(inspect.signature(a).parameters.values())
+        except (TypeError, ValueError):
+            continue
+        pe = list(inspect.signature(b).parameters.values())
+        ks = [(p.name, p.kind, p.default) for p in ps]
+        ke = [(p.name, p.kind, p.default) for p in pe[:len(ps)]]
+        assert ke == ks, f"{name}.{meth}: {ke} != {ks}"
+        extra = pe[len(ps):]
+        assert all(p.kind == p.KEYWORD_ONLY and p.default is not p.empty for p in extra), (
+            f"{name}.{meth}: extras {extra} must be keyword-only with defaults")
+        # static in scipy -> callable on the class in eigrot as well
+        assert isinstance(inspect.getattr_static(sc, meth), staticmethod) == isinstance(
+            inspect.getattr_static(ec, meth), staticmethod) or meth == "create_group", meth
