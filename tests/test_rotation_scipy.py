@@ -729,6 +729,11 @@ def test_difference_nan_in_nan_out():
     with pytest.raises(ValueError):
         S.from_quat(q)
     assert np.all(np.isnan(E.from_quat(q).as_matrix()))
+    m = np.full((3, 3), np.nan)
+    with pytest.raises(np.linalg.LinAlgError), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        S.from_matrix(m)
+    assert np.all(np.isnan(E.from_matrix(m).as_quat()))
 
 
 def test_difference_representative_from_rotvec_beyond_pi():

@@ -9,12 +9,12 @@ shape ``(*shape, 4)``, float64 or float32) and every operation is one call of
 eigrot's batched kernels: no Python loop over rotations.
 
 Deliberate differences from scipy (the README's table lists them, each has a
-test in ``tests/test_rotation_scipy.py``): float32 stays float32; NaN in gives
-NaN out instead of a "zero norm" error; quaternions returned by ``as_quat``
-after ``from_euler`` / ``from_matrix`` / ``from_rotvec`` are canonical
-(``w >= 0``) where scipy's sign is an artefact of its algorithm; Euler angles
-are in ``(-pi, pi]`` (scipy ``[-pi, pi)``) and near gimbal lock the outer
-angles are the accurate split (scipy zeroes the third within 1e-7 rad).
+``test_difference_*`` test in ``tests/test_rotation_scipy.py``): float32 stays
+float32; NaN in gives NaN out instead of a "zero norm" error; ``from_rotvec``
+of a vector longer than pi gives the canonical quaternion (``w >= 0``); near
+gimbal lock ``as_euler`` returns the accurate split of the outer angles (scipy
+zeroes the third within its 1e-7 rad band); a tuple index ``r[i, j]`` and
+``r[...]`` mean what they mean in numpy; composition is not renormalised.
 
 Extras beyond scipy: :attr:`Rotation.dtype`, :meth:`Rotation.astype`,
 :meth:`Rotation.from_opk` / :meth:`Rotation.as_opk`,
@@ -263,7 +263,7 @@ class Rotation:
         if assume_valid is True:
             return _new(_m2q(m, False, None))
         ok = _is_rot(m, 1e-12 if m.dtype is _f64 else 1e-6, None)
-        if ok.all():
+        if (ok if m.ndim == 2 else ok.all()):  # a numpy bool for one matrix
             return _new(_m2q(m, False, None))
         return _new(_from_matrix_fix(m, ok))
 
