@@ -879,14 +879,33 @@ def object_rows(n, dt, rng):
     return rows
 
 
+def _timeit_many_cpu(fs, repeats, min_time):
+    """timeit_many on this thread's CPU time (time.thread_time): on a shared
+    machine the wall clock also counts the time other processes hold the core,
+    which for microsecond calls swamps the differences being measured."""
+    loops = {k: _calibrate(f, min_time)[0] for k, f in fs.items()}
+    ts = {k: [] for k in fs}
+    for _ in range(repeats):
+        for k, f in fs.items():
+            n = loops[k]
+            t0 = time.thread_time()
+            for _ in range(n):
+                f()
+            ts[k].append((time.thread_time() - t0) / n)
+    return {k: (statistics.median(v), min(v)) for k, v in ts.items()}
+
+
 def run_objects(sizes, dtypes, repeats, min_time, use_scipy):
-    """Print and return the Rotation-object rows and their targets (issue 17)."""
+    """Print and return the Rotation-object rows and their targets (issue 17).
+
+    N = 1 rows are CPU time per call (thread_time), N > 1 rows wall time."""
     records = []
     for dt in dtypes:
         for n in sizes:
             rng = np.random.default_rng(777)
             print(f"\n## Rotation objects, {dt.name}, N = {n:g} (eigrot.Rotation vs scipy's "
-                  "Rotation vs eigrot's functional API for the same work)")
+                  "Rotation vs eigrot's functional API for the same work; "
+                  f"{'CPU time per call' if n == 1 else 'wall time per rotation'})")
             print(f"{'method':26s} {'eigrot obj':>15s} {'scipy obj':>15s} {'functional':>15s}"
                   f" {'scipy/obj':>9s} {'obj/func':>9s}")
             per = 1e6 if n == 1 else 1e9 / n
@@ -896,8 +915,9 @@ def run_objects(sizes, dtypes, repeats, min_time, use_scipy):
                     cands["scipy"] = fs
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
-                    res = timeit_many(cands, repeats, min_time)
-                row = {"op": name, "dtype": dt.name, "N": n}
+                    res = (_timeit_many_cpu if n == 1 else timeit_many)(cands, repeats, min_time)
+                row = {"op": name, "dtype": dt.name, "N": n,
+                       "clock": "thread CPU time" if n == 1 else "wall"}
                 for k, (med, lo) in res.items():
                     row[k] = {"median": med * per, "min": lo * per}
                 records.append(row)
