@@ -222,8 +222,7 @@ class Rotation:
         >>> Rotation.from_quat([0, 0, 1, 1]).as_rotvec().round(6)
         array([0.      , 0.      , 1.570796])
         """
-        a = quat if (type(quat) is _ndarray and quat.dtype is _f64) else _float_array(
-            quat, "Rotation.from_quat", "quat")
+        a = _as_float(quat, "Rotation.from_quat", "quat")
         if a.ndim == 0 or a.shape[-1] != 4:
             raise _shape_error("Rotation.from_quat", "quat", "(..., 4)", a)
         try:
@@ -686,8 +685,7 @@ class Rotation:
         >>> r.apply([1, 0, 0], inverse=True).round(12) + 0.0
         array([ 0., -1.,  0.])
         """
-        v = vectors if (type(vectors) is _ndarray and vectors.dtype is _f64) else _float_array(
-            vectors, "Rotation.apply", "vectors")
+        v = _as_float(vectors, "Rotation.apply", "vectors")
         if v.ndim == 0 or v.shape[-1] != 3:
             raise _shape_error("Rotation.apply", "vectors", "(..., 3)", v)
         q = _conjugate(self._q, None) if inverse else self._q
