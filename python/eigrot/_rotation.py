@@ -263,7 +263,9 @@ class Rotation:
             return _new(_m2q(m, False, None))
         ok = _is_rot(m, 1e-12 if m.dtype is _f64 else 1e-6, None)
         if (ok if m.ndim == 2 else ok.all()):  # a numpy bool for one matrix
-            return _new(_m2q(m, False, None))
+            r = _object_new(Rotation)
+            r._q = _m2q(m, False, None)
+            return r
         return _new(_from_matrix_fix(m, ok))
 
     @staticmethod
@@ -281,7 +283,9 @@ class Rotation:
             raise _shape_error("Rotation.from_rotvec", "rotvec", "(..., 3)", a)
         if degrees:
             a = np.deg2rad(a)
-        return _new(_rv2q(a, None))
+        r = _object_new(Rotation)
+        r._q = _rv2q(a, None)
+        return r
 
     @staticmethod
     def from_mrp(mrp: ArrayLike) -> Rotation:
@@ -330,7 +334,9 @@ class Rotation:
                     f"number of axes of {seq!r} (3), got shape {a.shape}")
             if degrees:
                 a = np.deg2rad(a)
-            return _new(_e2q(a, seq, False, None))
+            r = _object_new(Rotation)
+            r._q = _e2q(a, seq, False, None)
+            return r
         _check_seq("Rotation.from_euler", seq, 2)
         n = len(seq)
         a = _float_array(angles, "Rotation.from_euler", "angles")
