@@ -1003,7 +1003,8 @@ def _from_matrix_fix(m: np.ndarray, ok: np.ndarray) -> np.ndarray:
     is an error, the others become the nearest rotation (SVD)."""
     m = np.array(m, copy=True)
     bad = ~np.asarray(ok)
-    det = np.linalg.det(m)
+    with np.errstate(invalid="ignore"):  # NaN matrices: NaN out, quietly
+        det = np.linalg.det(m)
     neg = (det <= 0) & bad
     if np.any(neg):
         ind = np.argwhere(np.atleast_1d(neg))[0]
