@@ -344,3 +344,20 @@ def test_slerp_extrapolate_opt_in():
                                [[0, 0, -0.5], [0, 0, 1.5], [0, 0, 0.75]], atol=1e-12)
     with pytest.raises(ValueError, match="extrapolate"):
         ESlerp([0, 1, 2], r)(3.0)
+
+
+def test_bool_like_scipy():
+    # scipy's RigidTransform has no __bool__: bool() goes through __len__, which a
+    # single transform lacks (TypeError); many transforms are truthy if non-empty
+    for f in (lambda T: bool(T.identity()), lambda T: bool(T.identity(2)),
+              lambda T: bool(T.identity(0))):
+        e, s = both(lambda f=f: f(ET), lambda f=f: f(ST))
+        assert e == s
+
+
+def test_slerp_float32():
+    r = E.from_rotvec(np.array([[0, 0, 0], [0, 0, 1.0]], np.float32))
+    s = ESlerp([0, 1], r)
+    out = s([0.25, 0.5])
+    assert out.dtype == np.float32
+    np.testing.assert_allclose(out.as_rotvec(), [[0, 0, 0.25], [0, 0, 0.5]], atol=1e-6)
