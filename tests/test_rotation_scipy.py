@@ -934,3 +934,15 @@ def test_same_names_arguments_defaults_as_scipy(name):
         # static in scipy -> callable on the class in eigrot as well
         assert isinstance(inspect.getattr_static(sc, meth), staticmethod) == isinstance(
             inspect.getattr_static(ec, meth), staticmethod) or meth == "create_group", meth
+
+
+def test_random_keyword_rng_and_random_state():
+    for kw in ({"rng": 0}, {"rng": np.random.default_rng(3)}, {"random_state": 5},
+               {"random_state": np.random.RandomState(2)}):
+        kw_s = copy.deepcopy(kw)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            e, s = E.random(4, **kw), S.random(4, **kw_s)
+        np.testing.assert_allclose(e.as_quat(), s.as_quat(), atol=1e-15)
+    with pytest.raises(TypeError):
+        E.random(1, 2, 3)
