@@ -432,6 +432,7 @@ def build_ops():
            lambda q: R.from_quat(q, scalar_first=True).inv().as_quat(scalar_first=True), (4,),
            cmp=_same_rotation_q, memory_bound=True, note="scipy: from_quat(q).inv().as_quat()"),
     ]
+    ops += algebra_ops()  # algebra (issue 15, algebra1)
     return ops
 
 
@@ -451,6 +452,135 @@ def _sp_compose(p, q):
     return (R.from_quat(p, scalar_first=True) * R.from_quat(q, scalar_first=True)).as_quat(
         scalar_first=True)
 
+
+
+# algebra (issue 15, algebra1): numpy forms of the algebra functions
+
+
+def _np_qmul(p, q):
+    return np_quat_multiply(p, q)
+
+
+def _np_unit_pow(r, t):
+    """(cos(t phi), sin(t phi) u) of unit r, phi = atan2(|v|, w)."""
+    n = np.sqrt(np.sum(r[..., 1:] ** 2, -1))
+    phi = np.arctan2(n, r[..., 0])
+    a = t * phi
+    with np.errstate(invalid="ignore", divide="ignore"):
+        f = np.where(n > 0, np.sin(a) / n, 0.0)
+    return np.concatenate([np.cos(a)[..., None], f[..., None] * r[..., 1:]], -1)
+
+
+def np_quat_slerp(p, q, t):
+    p = p / np.linalg.norm(p, axis=-1, keepdims=True)
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    q = np.where(np.sum(p * q, -1, keepdims=True) < 0, -q, q)
+    r = _np_qmul(p * np.array([1, -1, -1, -1], p.dtype), q)
+    return _np_qmul(p, _np_unit_pow(r, t))
+
+
+def np_quat_power(q, t):
+    n = np.linalg.norm(q, axis=-1)
+    return (n ** t)[..., None] * _np_unit_pow(q / n[..., None], t)
+
+
+def np_quat_angle(p, q):
+    r = _np_qmul(p * np.array([1, -1, -1, -1], p.dtype), q)
+    return 2 * np.arctan2(np.linalg.norm(r[..., 1:], axis=-1), np.abs(r[..., 0]))
+
+
+def np_quat_to_mrp(q):
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    q = np.where(q[..., :1] < 0, -q, q)
+    return q[..., 1:] / (1 + q[..., :1])
+
+
+def np_mrp_to_quat(p):
+    n2 = np.sum(p * p, -1, keepdims=True)
+    s = np.where(n2 > 1, -p / n2, p)
+    s2 = np.sum(s * s, -1, keepdims=True)
+    return np.concatenate([1 - s2, 2 * s], -1) / (1 + s2)
+
+
+def np_quat_to_gibbs(q):
+    return q[..., 1:] / q[..., :1]
+
+
+def np_gibbs_to_quat(g):
+    q = np.concatenate([np.ones(g.shape[:-1] + (1,), g.dtype), g], -1)
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+def _sp_slerp(p, q, t):
+    # what scipy's Slerp computes between two keys: p * Exp(t * Log(p^-1 q)), for N pairs
+    rp = R.from_quat(p, scalar_first=True)
+    rv = (rp.inv() * R.from_quat(q, scalar_first=True)).as_rotvec()
+    return (rp * R.from_rotvec(rv * np.asarray(t)[..., None])).as_quat(scalar_first=True)
+
+
+def _sp_gibbs(q):
+    x = R.from_quat(q, scalar_first=True).as_quat(canonical=True)
+    return x[..., :3] / x[..., 3:]
+
+
+def _canon_quats(n, dt, rng):
+    q = _unit_quats(n, dt, rng)
+    return np.where(q[..., :1] < 0, -q, q)
+
+
+def _mrps(n, dt, rng):
+    return np_quat_to_mrp(_unit_quats(n, np.float64, rng)).astype(dt)
+
+
+def _gibbs(n, dt, rng):
+    return np_quat_to_gibbs(_canon_quats(n, np.float64, rng)).astype(dt)
+
+
+def algebra_ops():
+    t037 = 0.37
+    return [
+        Op("quat_slerp", lambda n, dt, g: (_unit_quats(n, dt, g), _unit_quats(n, dt, g),
+                                           g.uniform(0, 1, n).astype(dt)),
+           _e("quat_slerp"), np_quat_slerp, _sp_slerp, (4,), cmp=_same_rotation_q,
+           note="scipy: p * from_rotvec(t * (p.inv() * q).as_rotvec()), what Slerp computes"),
+        Op("quat_power", lambda n, dt, g: (_canon_quats(n, dt, g),),
+           _e("quat_power", t037), lambda q: np_quat_power(q, t037),
+           lambda q: (R.from_quat(q, scalar_first=True) ** t037).as_quat(scalar_first=True),
+           (4,), cmp=_same_rotation_q, note="t = 0.37 (scipy's __pow__ takes one exponent)"),
+        Op("quat_angle", lambda n, dt, g: (_unit_quats(n, dt, g), _unit_quats(n, dt, g)),
+           _e("quat_angle"), np_quat_angle,
+           lambda p, q: (R.from_quat(p, scalar_first=True).inv()
+                         * R.from_quat(q, scalar_first=True)).magnitude(), (),
+           note="scipy: (from_quat(p).inv() * from_quat(q)).magnitude()"),
+        Op("quat_to_mrp", lambda n, dt, g: (_unit_quats(n, dt, g),), _e("quat_to_mrp"),
+           np_quat_to_mrp, lambda q: R.from_quat(q, scalar_first=True).as_mrp(), (3,)),
+        Op("mrp_to_quat", lambda n, dt, g: (_mrps(n, dt, g),), _e("mrp_to_quat"),
+           np_mrp_to_quat, lambda p: R.from_mrp(p).as_quat(scalar_first=True), (4,),
+           cmp=_same_rotation_q),
+        Op("matrix_to_mrp", lambda n, dt, g: (_matrices(n, dt, g),), _e("matrix_to_mrp"),
+           lambda M: np_quat_to_mrp(np_matrix_to_quat(M)), lambda M: R.from_matrix(M).as_mrp(),
+           (3,)),
+        Op("mrp_to_matrix", lambda n, dt, g: (_mrps(n, dt, g),), _e("mrp_to_matrix"),
+           lambda p: np_quat_to_matrix(np_mrp_to_quat(p)), lambda p: R.from_mrp(p).as_matrix(),
+           (3, 3)),
+        Op("quat_to_gibbs", lambda n, dt, g: (_unit_quats(n, dt, g),), _e("quat_to_gibbs"),
+           np_quat_to_gibbs, _sp_gibbs, (3,),
+           note="scipy: from_quat(q).as_quat(canonical=True), then v / w"),
+        Op("gibbs_to_quat", lambda n, dt, g: (_gibbs(n, dt, g),), _e("gibbs_to_quat"),
+           np_gibbs_to_quat,
+           lambda x: R.from_quat(np.concatenate([x, np.ones(x.shape[:-1] + (1,))], -1)
+                                 ).as_quat(scalar_first=True), (4,), cmp=_same_rotation_q,
+           note="scipy: from_quat([g, 1]).as_quat() (normalises)"),
+        Op("matrix_to_gibbs", lambda n, dt, g: (_matrices(n, dt, g),), _e("matrix_to_gibbs"),
+           lambda M: np_quat_to_gibbs(np_matrix_to_quat(M)),
+           lambda M: _sp_gibbs(R.from_matrix(M).as_quat(scalar_first=True)), (3,),
+           note="scipy: from_matrix(M).as_quat(canonical=True), then v / w"),
+        Op("gibbs_to_matrix", lambda n, dt, g: (_gibbs(n, dt, g),), _e("gibbs_to_matrix"),
+           lambda x: np_quat_to_matrix(np_gibbs_to_quat(x)),
+           lambda x: R.from_quat(np.concatenate([x, np.ones(x.shape[:-1] + (1,))], -1)
+                                 ).as_matrix(), (3, 3),
+           note="scipy: from_quat([g, 1]).as_matrix()"),
+    ]
 
 # ---------------------------------------------------------------------------
 # Timing

@@ -5,7 +5,8 @@ import importlib
 
 import pytest
 
-MODULES = ["eigrot._quaternion", "eigrot._axis_angle", "eigrot._matrix", "eigrot._euler"]
+MODULES = ["eigrot._quaternion", "eigrot._axis_angle", "eigrot._matrix", "eigrot._euler",
+           "eigrot._algebra", "eigrot._rodrigues"]  # algebra (issue 15, algebra1)
 
 
 @pytest.mark.parametrize("name", MODULES)

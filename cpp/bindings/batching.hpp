@@ -490,5 +490,8 @@ void bind_quaternion(py::module_& m);
 void bind_axis_angle(py::module_& m);
 void bind_matrix(py::module_& m);
 void bind_euler(py::module_& m);
+// algebra (issue 15, algebra1)
+void bind_algebra(py::module_& m);
+void bind_rodrigues(py::module_& m);
 
 }  // namespace eigrot_py

@@ -277,6 +277,9 @@ PYBIND11_MODULE(_core, m, pybind11::mod_gil_not_used()) {
   eigrot_py::bind_axis_angle(m);
   eigrot_py::bind_matrix(m);
   eigrot_py::bind_euler(m);
+  // algebra (issue 15, algebra1)
+  eigrot_py::bind_algebra(m);
+  eigrot_py::bind_rodrigues(m);
 
   // SIMD level of the kernels (simd.hpp): the best the CPU has, unless
   // EIGROT_SIMD=generic. Private: for the tests and the benchmark.

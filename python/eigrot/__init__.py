@@ -16,6 +16,8 @@ inputs. Functions that return one array accept ``out=``.
 from __future__ import annotations
 
 from . import _core
+from ._algebra import *  # noqa: F403
+from ._algebra import __all__ as _alg_all
 from ._axis_angle import *  # noqa: F403
 from ._axis_angle import __all__ as _aa_all
 from ._errors import GimbalLockError, GimbalLockWarning  # noqa: F401
@@ -26,10 +28,14 @@ from ._matrix import __all__ as _m_all
 from ._paths import get_cmake_dir, get_include  # noqa: F401
 from ._quaternion import *  # noqa: F403
 from ._quaternion import __all__ as _q_all
+from ._rodrigues import *  # noqa: F403
+from ._rodrigues import __all__ as _rod_all
 
 __version__: str = _core.__version__
 
 __all__ = sorted(
     [*_q_all, *_aa_all, *_m_all, *_e_all, "GimbalLockError", "GimbalLockWarning", "get_cmake_dir",
-     "get_include", "__version__"]
+     "get_include", "__version__",
+     # algebra (issue 15, algebra1)
+     *_alg_all, *_rod_all]
 )

@@ -211,6 +211,141 @@ def opk_to_m(opk):
     return euler_to_m(opk, "XYZ", passive=True)
 
 
+
+# ---------------------------------------------------------------------------
+# algebra (issue 15, algebra1): numpy references of the algebra functions
+
+
+def _vnorm(v):
+    """|v| over the last axis without underflow/overflow (scaled by the largest)."""
+    m = np.max(np.abs(v), axis=-1)
+    ms = np.where(m > 0, m, 1.0)
+    with np.errstate(invalid="ignore", over="ignore"):
+        return m * np.linalg.norm(v / ms[..., None], axis=-1)
+
+
+def _polar(q):
+    """|q|, phi = atan2(|v|, w) and the unit axis u (x for v = 0) of general q."""
+    q = np.asarray(q, float)
+    n = _vnorm(q[..., 1:])
+    u = np.where((n > 0)[..., None], q[..., 1:] / np.where(n > 0, n, 1.0)[..., None],
+                 [1.0, 0, 0])
+    return _vnorm(q), np.arctan2(n, q[..., 0]), u
+
+
+def q_exp(q):
+    q = np.asarray(q, float)
+    n = _vnorm(q[..., 1:])
+    e = np.exp(q[..., 0])
+    f = np.where(n > 0, np.sin(n) / np.where(n > 0, n, 1.0), 1.0)
+    return np.concatenate([(e * np.cos(n))[..., None], (e * f)[..., None] * q[..., 1:]], -1)
+
+
+def q_log(q):
+    r, phi, u = _polar(q)
+    return np.concatenate([np.log(r)[..., None], phi[..., None] * u], -1)
+
+
+def q_pow(q, t):
+    r, phi, u = _polar(q)
+    t = np.asarray(t, float)
+    a = t * phi
+    rt = r**t
+    return np.concatenate([(rt * np.cos(a))[..., None], (rt * np.sin(a))[..., None] * u], -1)
+
+
+def q_slerp(p, q, t):
+    p, q = q_normalize(p), q_normalize(q)
+    q = np.where((q_dot(p, q) < 0)[..., None], -q, q)
+    r = q_mul(q_conj(p), q)
+    _, phi, u = _polar(r)
+    a = np.asarray(t, float) * phi
+    rt = np.concatenate([np.cos(a)[..., None], np.sin(a)[..., None] * u], -1)
+    return q_mul(p, rt)
+
+
+def q_angle(p, q):
+    r = q_mul(q_conj(q_normalize(p)), q_normalize(q))
+    return 2 * np.arctan2(_vnorm(r[..., 1:]), np.abs(r[..., 0]))
+
+
+def m_angle(a, b):
+    """atan2(sin, cos) of R = A^T B: sin from its skew part, cos from its trace."""
+    R = np.swapaxes(np.asarray(a, float), -1, -2) @ np.asarray(b, float)
+    s = np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0],
+                  R[..., 1, 0] - R[..., 0, 1]], -1)
+    return np.arctan2(_vnorm(s) / 2, (np.trace(R, axis1=-2, axis2=-1) - 1) / 2)
+
+
+def q_canonical(q):
+    q = np.asarray(q, float)
+    w, x, y, z = np.moveaxis(q, -1, 0)
+    flip = (w < 0) | ((w == 0) & ((x < 0) | ((x == 0) & ((y < 0) | ((y == 0) & (z < 0))))))
+    return np.where(flip[..., None], -q, q) + 0.0
+
+
+def q_continuous(q):
+    """Along axis 0; NaN and zero quaternions are not used as the reference."""
+    q = np.array(q, float)
+    if q.ndim == 1 or q.shape[0] == 0:
+        return q
+    out = q.copy()
+    ref = out[0].copy()
+    have = np.sum(ref * ref, -1) > 0
+    for i in range(1, q.shape[0]):
+        flip = have & (np.sum(ref * q[i], -1) < 0)
+        out[i] = np.where(flip[..., None], -q[i], q[i])
+        ok = np.sum(out[i] * out[i], -1) > 0
+        ref = np.where(ok[..., None], out[i], ref)
+        have = have | ok
+    return out
+
+
+def check_between(inputs, q, tol):
+    u, v = (np.asarray(a, float) for a in inputs[:2])
+    q = np.asarray(q, float)
+    un = u / _vnorm(u)[..., None]
+    vn = v / _vnorm(v)[..., None]
+    np.testing.assert_allclose(np.einsum("...ij,...j->...i", q_to_m(q), un), vn, atol=tol * 10)
+    assert np.all(q[..., 0] >= 0)
+    c = np.cross(un, vn)
+    ang = np.arctan2(_vnorm(c), np.sum(un * vn, -1))
+    np.testing.assert_allclose(2 * np.arctan2(_vnorm(q[..., 1:]), q[..., 0]), ang,
+                               atol=max(tol, 1e-7) * 10)
+
+
+def q_to_mrp(q):
+    q = q_normalize(q)
+    q = np.where((q[..., :1] < 0), -q, q)
+    return q[..., 1:] / (1 + q[..., :1])
+
+
+def mrp_to_q(p):
+    p = np.asarray(p, float)
+    n2 = np.sum(p * p, -1, keepdims=True)
+    with np.errstate(all="ignore"):
+        s = np.where(n2 > 1, -p / n2, p)  # the shadow set
+        s2 = np.sum(s * s, -1, keepdims=True)
+        q = np.concatenate([1 - s2, 2 * s], -1) / (1 + s2)
+    return q_canonical(q)
+
+
+def q_to_gibbs(q):
+    c = q_canonical(q)
+    with np.errstate(all="ignore"):
+        return np.where(c[..., 1:] == 0, 0.0, c[..., 1:] / c[..., :1])
+
+
+def gibbs_to_q(g):
+    g = np.asarray(g, float)
+    return q_normalize(np.concatenate([np.ones((*g.shape[:-1], 1)), g], -1))
+
+
+def _check_vec3_of(to_q):
+    def verify(inputs, res, tol):
+        np.testing.assert_allclose(q_to_m(to_q(res)), inputs[0], atol=tol)
+    return verify
+
 # ---------------------------------------------------------------------------
 # The table.
 
@@ -222,7 +357,7 @@ class Arg:
 
     name: str
     core: tuple[int, ...]
-    kind: str  # quat | vec | axis | angle | matrix | rotvec | angles
+    kind: str  # quat | vec | axis | angle | matrix | rotvec | angles | t
 
 
 @dataclass(frozen=True)
@@ -237,7 +372,7 @@ class Spec:
     before: tuple[Any, ...] = ()
     after: tuple[Any, ...] = ()
     kwargs: dict[str, Any] = field(default_factory=dict)
-    #: what the function must refuse: "zero_quat", "zero_axis", "not_rotation"
+    #: what the function must refuse: "zero_quat", "zero_axis", "not_rotation", "zero_vec"
     refuses: str | None = None
     #: numpy reference of the result (float64), or None
     ref: Callable[..., Any] | None = None
@@ -371,6 +506,32 @@ SPECS: list[Spec] = [
          kwargs={"gimbal": "ignore"}, scale_invariant=True),
     Spec("is_gimbal_lock", (M,), ((),), after=("xyz",), seq=True, takes_out=False,
          out_bool=True),
+    # algebra (issue 15, algebra1)
+    Spec("quat_slerp", (P, Q, Arg("t", (), "t")), ((4,),), refuses="zero_quat", ref=q_slerp,
+         scale_invariant=True),
+    Spec("quat_power", (Q, Arg("t", (), "t")), ((4,),), refuses="zero_quat", ref=q_pow),
+    Spec("quat_exp", (Q,), ((4,),), ref=q_exp),
+    Spec("quat_log", (Q,), ((4,),), refuses="zero_quat", ref=q_log),
+    Spec("quat_angle", (P, Q), ((),), refuses="zero_quat", ref=q_angle, scale_invariant=True),
+    Spec("matrix_angle", (Arg("A", (3, 3), "matrix"), Arg("B", (3, 3), "matrix")), ((),),
+         has_check=True, refuses="not_rotation",
+         ref=lambda a, b: m_angle(a, b)),
+    Spec("quat_between", (Arg("u", (3,), "axis"), Arg("v", (3,), "axis")), ((4,),),
+         refuses="zero_vec", verify=check_between, scale_invariant=True),
+    Spec("quat_canonical", (Q,), ((4,),), ref=q_canonical),
+    Spec("quat_continuous", (Q,), ((4,),), ref=q_continuous),
+    Spec("quat_to_mrp", (Q,), ((3,),), refuses="zero_quat", ref=q_to_mrp, scale_invariant=True),
+    Spec("mrp_to_quat", (Arg("mrp", (3,), "vec"),), ((4,),), ref=mrp_to_q, quat_out=True),
+    Spec("mrp_to_matrix", (Arg("mrp", (3,), "vec"),), ((3, 3),), ref=lambda p: q_to_m(mrp_to_q(p))),
+    Spec("matrix_to_mrp", (M,), ((3,),), has_check=True, refuses="not_rotation",
+         verify=_check_vec3_of(mrp_to_q)),
+    Spec("quat_to_gibbs", (Q,), ((3,),), refuses="zero_quat", ref=q_to_gibbs,
+         scale_invariant=True),
+    Spec("gibbs_to_quat", (Arg("gibbs", (3,), "vec"),), ((4,),), ref=gibbs_to_q, quat_out=True),
+    Spec("gibbs_to_matrix", (Arg("gibbs", (3,), "vec"),), ((3, 3),),
+         ref=lambda g: q_to_m(gibbs_to_q(g))),
+    Spec("matrix_to_gibbs", (M,), ((3,),), has_check=True, refuses="not_rotation",
+         verify=_check_vec3_of(gibbs_to_q)),
 ]
 
 ALL_NAMES = [s.name for s in SPECS]
@@ -409,6 +570,8 @@ def values(kind: str, shape: tuple[int, ...], rng) -> np.ndarray:
         return rng.normal(size=(*shape, 3)) + 0.1
     if kind == "angle":
         return rng.uniform(-4, 4, size=shape)
+    if kind == "t":  # algebra (issue 15, algebra1): interpolation parameters and exponents
+        return rng.uniform(-1.5, 2.5, size=shape)
     if kind == "matrix":
         return random_rotations(rng, shape)
     if kind == "angles":

@@ -103,7 +103,8 @@ def test_too_few_dimensions(spec, i, ndim, rng):
 
 @pytest.mark.parametrize("spec", param(pred=lambda s: len(s.args) > 1))
 def test_shapes_that_do_not_broadcast(spec, rng):
-    a = [inputs(spec, (3,), rng)[0], inputs(spec, (5,), rng)[1]]
+    # (further arguments, e.g. quat_slerp's t, as one element: they broadcast)
+    a = [inputs(spec, (3,), rng)[0], inputs(spec, (5,), rng)[1], *inputs(spec, (1,), rng)[2:]]
     with pytest.raises(ValueError) as e:
         call_checked(spec, *a)
     msg = str(e.value)
@@ -115,14 +116,14 @@ def test_shapes_that_do_not_broadcast(spec, rng):
 
 @pytest.mark.parametrize("spec", param(pred=lambda s: len(s.args) > 1))
 def test_broadcasting(spec, rng):
-    a = [inputs(spec, (3, 1), rng)[0], inputs(spec, (1, 4), rng)[1]]
+    a = [inputs(spec, (3, 1), rng)[0], inputs(spec, (1, 4), rng)[1], *inputs(spec, (1, 1), rng)[2:]]
     res = call_checked(spec, *a)
     full = [np.broadcast_to(x, (3, 4, *arg.core)) for x, arg in zip(a, spec.args)]
     for o, shp in zip(outputs(res, spec), expected_shapes(spec, (3, 4))):
         assert o.shape == shp
     assert_matches(spec, full, res, 1e-9)
     # and one element against many
-    b = [a[0][0, 0], a[1]]
+    b = [a[0][0, 0], a[1], *a[2:]]
     res = call_checked(spec, *b)
     for o, shp in zip(outputs(res, spec), expected_shapes(spec, (1, 4))):
         assert o.shape == shp
@@ -270,10 +271,10 @@ def test_float_dtypes(spec, dt, f32, rng):
 @pytest.mark.parametrize("spec", param(pred=lambda s: len(s.args) > 1))
 def test_mixed_precision(spec, rng):
     x = inputs(spec, (3,), rng)
-    a = [x[0].astype(np.float32), x[1]]
+    a = [x[0].astype(np.float32), x[1], *x[2:]]
     for o in outputs(call_checked(spec, *a), spec):
         assert o.dtype == result_dtype(spec, False)
-    b = [x[0].astype(np.float32), x[1].astype(np.float32)]
+    b = [v.astype(np.float32) for v in x]
     for o in outputs(call_checked(spec, *b), spec):
         assert o.dtype == result_dtype(spec, True)
 

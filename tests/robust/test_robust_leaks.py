@@ -53,7 +53,7 @@ def test_memory_flat(spec):
             spec.call(*xl)
             spec.call(*xb)
             if len(x) > 1:
-                spec.call(x[0][:, None], x[1][None, :4])  # broadcast copy path
+                spec.call(x[0][:, None], x[1][None, :4], *[v[:1] for v in x[2:]])  # broadcast copy
             if spec.takes_out:
                 spec.call(*x, out=out)
                 try:

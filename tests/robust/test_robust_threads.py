@@ -79,7 +79,7 @@ def test_threads_errors(spec):
         if spec.refuses == "zero_quat":
             i = [a.kind for a in spec.args].index("quat")
             x[i][k::N_THREADS + 1] = 0
-        elif spec.refuses == "zero_axis":
+        elif spec.refuses in ("zero_axis", "zero_vec"):
             x[0][k::N_THREADS + 1] = 0
             x[1][:] = 1.0
         else:

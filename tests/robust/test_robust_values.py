@@ -163,7 +163,7 @@ def test_zero_quaternion_refused(spec, zero, rng):
         call_checked(spec, *x)
     msg = str(e.value)
     assert msg.startswith(spec.name + ":"), msg
-    assert "zero" in msg and "'q'" in msg, msg
+    assert "zero" in msg and f"'{spec.args[i].name}'" in msg, msg
     assert "2 of 6" in msg and "first at index (0, 2)" in msg, msg
 
 
@@ -233,15 +233,17 @@ NOT_ROTATIONS = list(_not_rotations(np.random.default_rng(0)))
 def test_not_a_rotation(spec, which, rng):
     M = random_rotations(rng, (2, 2))
     M[1, 0] = _not_rotations(rng)[which]
+    rest = inputs(spec, (2, 2), rng)[1:]  # further arguments (matrix_angle's B): rotations
     with pytest.raises(ValueError) as e:
-        call_checked(spec, M)
+        call_checked(spec, M, *rest)
     msg = str(e.value)
     assert msg.startswith(spec.name + ":"), msg
-    assert "'M'" in msg and "not a rotation matrix" in msg and "check=False" in msg, msg
+    assert f"'{spec.args[0].name}'" in msg and "not a rotation matrix" in msg, msg
+    assert "check=False" in msg, msg
     assert "1 of 4" in msg and "first at index (1, 0)" in msg, msg
     # check=False converts it anyway, without crashing; the rotations are unaffected
-    res = call_checked(spec, M, check=False)
-    good = call_checked(spec, M[0])
+    res = call_checked(spec, M, *rest, check=False)
+    good = call_checked(spec, M[0], *[r[0] for r in rest])
     for o, g in zip(outputs(res, spec), outputs(good, spec)):
         np.testing.assert_array_equal(np.asarray(o)[0], g)
 
@@ -256,8 +258,9 @@ def test_rounding_level_accepted(spec, noise, rng):
         M = R.astype(np.float32)
     else:
         M = R + float(noise) * rng.uniform(-1, 1, size=R.shape)
-    res = call_checked(spec, M)
-    assert_matches(spec, [R], res, 1e-4)
+    rest = inputs(spec, (20,), rng)[1:]  # further arguments (matrix_angle's B)
+    res = call_checked(spec, M, *rest)
+    assert_matches(spec, [R, *rest], res, 1e-4)
 
 
 def test_is_rotation_matrix_not_rotations(rng):
@@ -394,11 +397,12 @@ def test_rotation_check_near_the_tolerance(spec, rng):
     M, dev = M[keep], dev[keep]
     bad = np.flatnonzero(dev > 1e-4)
     assert 0 < bad.size < M.shape[0]
+    rest = [eigrot.quat_to_matrix([1.0, 0, 0, 0])] * (len(spec.args) - 1)  # (matrix_angle's B)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         with pytest.raises(ValueError) as e:
-            spec.call(M)
-        spec.call(np.delete(M, bad, axis=0))  # all the others are accepted
+            spec.call(M, *rest)
+        spec.call(np.delete(M, bad, axis=0), *rest)  # all the others are accepted
     m = re.search(r"\((\d+) of (\d+), first at index \((\d+),\)\)", str(e.value))
     assert m, str(e.value)
     assert (int(m.group(1)), int(m.group(2)), int(m.group(3))) == (bad.size, M.shape[0], bad[0])
