@@ -736,11 +736,15 @@ def test_difference_nan_in_nan_out():
     assert np.all(np.isnan(E.from_matrix(m).as_quat()))
 
 
-def test_difference_representative_from_rotvec_beyond_pi():
+def test_difference_representative_from_rotvec_beyond_pi_and_mrp_beyond_1():
     # a rotation vector longer than pi: scipy's quaternion has w < 0, eigrot's
     # constructors other than from_quat return the canonical w >= 0 (same rotation)
     qs = S.from_rotvec([0, 0, 4.0]).as_quat()
     qe = E.from_rotvec([0, 0, 4.0]).as_quat()
+    assert qs[3] < 0 <= qe[3]
+    assert_same_rotation(qe, qs)
+    qs = S.from_mrp([0, 0, 2.0]).as_quat()
+    qe = E.from_mrp([0, 0, 2.0]).as_quat()
     assert qs[3] < 0 <= qe[3]
     assert_same_rotation(qe, qs)
     # from_quat keeps the sign given (as scipy)

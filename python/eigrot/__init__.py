@@ -36,11 +36,11 @@ from ._statistics import *  # noqa: F403, E402
 from ._statistics import __all__ as _stat_all  # noqa: E402
 
 # --- rotation objects (issue 17): scipy.spatial.transform drop-ins ---
+_rotation_all = ["Rotation", "Slerp", "RigidTransform"]
 from ._rigid_transform import RigidTransform  # noqa: E402, F401
 from ._rotation import Rotation  # noqa: E402, F401
 from ._slerp import Slerp  # noqa: E402, F401
 
-_rotation_all = ["Rotation", "Slerp", "RigidTransform"]
 # --- end rotation objects ---
 
 __version__: str = _core.__version__

@@ -11,7 +11,8 @@ eigrot's batched kernels: no Python loop over rotations.
 Deliberate differences from scipy (the README's table lists them, each has a
 ``test_difference_*`` test in ``tests/test_rotation_scipy.py``): float32 stays
 float32; NaN in gives NaN out instead of a "zero norm" error; ``from_rotvec``
-of a vector longer than pi gives the canonical quaternion (``w >= 0``); near
+of a vector longer than pi (``from_mrp``: longer than 1) gives the canonical
+quaternion (``w >= 0``); near
 gimbal lock ``as_euler`` returns the accurate split of the outer angles (scipy
 zeroes the third within its 1e-7 rad band); a tuple index ``r[i, j]`` and
 ``r[...]`` mean what they mean in numpy; composition is not renormalised.
@@ -59,6 +60,10 @@ _e2q = _core.euler_to_quat
 _q2e = _core.quat_to_euler
 _is_rot = _core.is_rotation_matrix
 _q2aa = _core.quat_to_axis_angle
+_canon = _core.quat_canonical  # algebra1
+_q2mrp = _core.quat_to_mrp
+_mrp2q = _core.mrp_to_quat
+_qangle = _core.quat_angle
 
 #: scipy's gimbal-lock band for ``as_euler`` (radians of the middle angle):
 #: ``Rotation.as_euler`` warns where scipy warns.
@@ -145,14 +150,6 @@ def _new(q: np.ndarray) -> Rotation:
     r = _object_new(Rotation)
     r._q = q
     return r
-
-
-def _canonical(q: np.ndarray) -> np.ndarray:
-    """``q`` or ``-q`` with ``w >= 0`` (at ``w == 0``: first non-zero of x, y, z
-    positive), scipy's and eigrot's canonical representative. Vectorised."""
-    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    flip = (w < 0) | ((w == 0) & ((x < 0) | ((x == 0) & ((y < 0) | ((y == 0) & (z < 0))))))
-    return np.where(flip[..., None], -q, q)
 
 
 def _shape_arg(fn: str, num: object, shape: object) -> tuple[int, ...] | None:
@@ -291,7 +288,8 @@ class Rotation:
     def from_mrp(mrp: ArrayLike) -> Rotation:
         """Initialise from modified Rodrigues parameters ``p = u tan(theta / 4)``.
 
-        ``q = [1 - |p|^2, 2 p] / (1 + |p|^2)`` (scalar first), shape ``(..., 3)``.
+        ``q = [1 - |p|^2, 2 p] / (1 + |p|^2)`` (scalar first; eigrot's
+        :func:`~eigrot.mrp_to_quat`, canonical sign), shape ``(..., 3)``.
 
         Examples
         --------
@@ -302,7 +300,7 @@ class Rotation:
         p = _as_float(mrp, "Rotation.from_mrp", "mrp")
         if p.ndim == 0 or p.shape[-1] != 3:
             raise _shape_error("Rotation.from_mrp", "mrp", "(..., 3)", p)
-        return _new(_mrp_to_quat(p))
+        return _new(_mrp2q(p, None))
 
     @staticmethod
     def from_euler(seq: str, angles: ArrayLike, degrees: bool = False) -> Rotation:
@@ -548,7 +546,7 @@ class Rotation:
         """
         q = self._q
         if canonical:
-            q = _canonical(q)
+            q = _canon(q, None)
             if scalar_first:
                 return q
         elif scalar_first:
@@ -591,7 +589,7 @@ class Rotation:
         >>> Rotation.from_rotvec([0, 0, 3.141592653589793]).as_mrp().round(12)
         array([0., 0., 1.])
         """
-        return _quat_to_mrp(self._q)
+        return _q2mrp(self._q, None)
 
     def as_euler(self, seq: str, degrees: bool = False, *, suppress_warnings: bool = False,
                  gimbal: str = "warn") -> np.ndarray:
@@ -799,14 +797,14 @@ class Rotation:
         elif degrees:
             atol = math.radians(atol)
         try:
-            d = _multiply(other._q, _conjugate(self._q, None), None)
+            ang = _qangle(self._q, other._q, None)  # geodesic angle, q ~ -q
         except ValueError:
             raise ValueError(
                 "Rotation.approx_equal: expected broadcastable shapes, got "
                 f"{self.shape} rotations in first and {other.shape} rotations in second object"
             ) from None
-        res = _magnitude(d) < atol
-        if d.ndim == 1:  # scipy 1.17 answers one comparison with a (1,) array
+        res = ang < atol
+        if ang.ndim == 0:  # scipy 1.17 answers one comparison with a (1,) array
             return res.reshape(1)
         return res
 
@@ -1022,21 +1020,6 @@ def _from_matrix_fix(m: np.ndarray, ok: np.ndarray) -> np.ndarray:
 def _magnitude(q: np.ndarray) -> np.ndarray:
     """``2 atan2(|v|, |w|)`` in ``[0, pi]`` (the angle of quat_to_axis_angle)."""
     return _q2aa(q)[1]
-
-
-def _mrp_to_quat(p: np.ndarray) -> np.ndarray:
-    """``[1 - |p|^2, 2 p] / (1 + |p|^2)``."""
-    n2 = np.einsum("...i,...i->...", p, p)[..., None]
-    q = np.concatenate([1.0 - n2, 2.0 * p], axis=-1)
-    q /= 1.0 + n2
-    return q
-
-
-def _quat_to_mrp(q: np.ndarray) -> np.ndarray:
-    """``sign(w) v / (1 + |w|)``, the shadow set with ``|p| <= 1``."""
-    w = q[..., :1]
-    sign = np.where(w < 0, -1.0, 1.0).astype(q.dtype)
-    return sign * q[..., 1:] / (1.0 + np.abs(w))
 
 
 def _gimbal_report(fn: str, gimbal: str, suppress: bool, count: int, angles: np.ndarray,
