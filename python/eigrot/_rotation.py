@@ -118,8 +118,8 @@ def _shape_error(fn: str, name: str, expected: str, a: np.ndarray) -> ValueError
 
 def _check_seq(fn: str, seq: object, max_axes: int = 3) -> str:
     """scipy's sequence rules (and its exception type, ValueError)."""
-    if not isinstance(seq, str):
-        raise ValueError(f"{fn}: argument 'seq' must be a string of axes, got {seq!r}")
+    if not isinstance(seq, str):  # scipy: TypeError (len() of a non-string)
+        raise TypeError(f"{fn}: argument 'seq' must be a string of axes, got {seq!r}")
     n = len(seq)
     if max_axes == 3 and n == 3 and seq in _SEQ3:
         return seq
