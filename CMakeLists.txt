@@ -99,7 +99,10 @@ if(EIGROT_BUILD_PYTHON)
     # statistics (algebra2)
     cpp/bindings/bind_statistics.cpp
     # photogrammetry
-    cpp/bindings/bind_photogrammetry.cpp)
+    cpp/bindings/bind_photogrammetry.cpp
+    # algebra (issue 15, algebra1)
+    cpp/bindings/bind_algebra.cpp
+    cpp/bindings/bind_rodrigues.cpp)
   target_link_libraries(_core PRIVATE eigrot::eigrot)
   target_compile_definitions(_core PRIVATE EIGEN_NO_DEBUG)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

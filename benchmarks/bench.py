@@ -440,6 +440,7 @@ def build_ops():
                        "(from_euler('z', gamma) * S * from_euler('ZYX', ypr) * S)"
                        ".as_euler('XYZ')"))
     # end photogrammetry
+    ops += algebra_ops()  # algebra (issue 15, algebra1)
     return ops
 
 
@@ -488,6 +489,135 @@ def _sp_compose(p, q):
     return (R.from_quat(p, scalar_first=True) * R.from_quat(q, scalar_first=True)).as_quat(
         scalar_first=True)
 
+
+
+# algebra (issue 15, algebra1): numpy forms of the algebra functions
+
+
+def _np_qmul(p, q):
+    return np_quat_multiply(p, q)
+
+
+def _np_unit_pow(r, t):
+    """(cos(t phi), sin(t phi) u) of unit r, phi = atan2(|v|, w)."""
+    n = np.sqrt(np.sum(r[..., 1:] ** 2, -1))
+    phi = np.arctan2(n, r[..., 0])
+    a = t * phi
+    with np.errstate(invalid="ignore", divide="ignore"):
+        f = np.where(n > 0, np.sin(a) / n, 0.0)
+    return np.concatenate([np.cos(a)[..., None], f[..., None] * r[..., 1:]], -1)
+
+
+def np_quat_slerp(p, q, t):
+    p = p / np.linalg.norm(p, axis=-1, keepdims=True)
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    q = np.where(np.sum(p * q, -1, keepdims=True) < 0, -q, q)
+    r = _np_qmul(p * np.array([1, -1, -1, -1], p.dtype), q)
+    return _np_qmul(p, _np_unit_pow(r, t))
+
+
+def np_quat_power(q, t):
+    n = np.linalg.norm(q, axis=-1)
+    return (n ** t)[..., None] * _np_unit_pow(q / n[..., None], t)
+
+
+def np_quat_angle(p, q):
+    r = _np_qmul(p * np.array([1, -1, -1, -1], p.dtype), q)
+    return 2 * np.arctan2(np.linalg.norm(r[..., 1:], axis=-1), np.abs(r[..., 0]))
+
+
+def np_quat_to_mrp(q):
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    q = np.where(q[..., :1] < 0, -q, q)
+    return q[..., 1:] / (1 + q[..., :1])
+
+
+def np_mrp_to_quat(p):
+    n2 = np.sum(p * p, -1, keepdims=True)
+    s = np.where(n2 > 1, -p / n2, p)
+    s2 = np.sum(s * s, -1, keepdims=True)
+    return np.concatenate([1 - s2, 2 * s], -1) / (1 + s2)
+
+
+def np_quat_to_gibbs(q):
+    return q[..., 1:] / q[..., :1]
+
+
+def np_gibbs_to_quat(g):
+    q = np.concatenate([np.ones(g.shape[:-1] + (1,), g.dtype), g], -1)
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+def _sp_slerp(p, q, t):
+    # what scipy's Slerp computes between two keys: p * Exp(t * Log(p^-1 q)), for N pairs
+    rp = R.from_quat(p, scalar_first=True)
+    rv = (rp.inv() * R.from_quat(q, scalar_first=True)).as_rotvec()
+    return (rp * R.from_rotvec(rv * np.asarray(t)[..., None])).as_quat(scalar_first=True)
+
+
+def _sp_gibbs(q):
+    x = R.from_quat(q, scalar_first=True).as_quat(canonical=True)
+    return x[..., :3] / x[..., 3:]
+
+
+def _canon_quats(n, dt, rng):
+    q = _unit_quats(n, dt, rng)
+    return np.where(q[..., :1] < 0, -q, q)
+
+
+def _mrps(n, dt, rng):
+    return np_quat_to_mrp(_unit_quats(n, np.float64, rng)).astype(dt)
+
+
+def _gibbs(n, dt, rng):
+    return np_quat_to_gibbs(_canon_quats(n, np.float64, rng)).astype(dt)
+
+
+def algebra_ops():
+    t037 = 0.37
+    return [
+        Op("quat_slerp", lambda n, dt, g: (_unit_quats(n, dt, g), _unit_quats(n, dt, g),
+                                           g.uniform(0, 1, n).astype(dt)),
+           _e("quat_slerp"), np_quat_slerp, _sp_slerp, (4,), cmp=_same_rotation_q,
+           note="scipy: p * from_rotvec(t * (p.inv() * q).as_rotvec()), what Slerp computes"),
+        Op("quat_power", lambda n, dt, g: (_canon_quats(n, dt, g),),
+           _e("quat_power", t037), lambda q: np_quat_power(q, t037),
+           lambda q: (R.from_quat(q, scalar_first=True) ** t037).as_quat(scalar_first=True),
+           (4,), cmp=_same_rotation_q, note="t = 0.37 (scipy's __pow__ takes one exponent)"),
+        Op("quat_angle", lambda n, dt, g: (_unit_quats(n, dt, g), _unit_quats(n, dt, g)),
+           _e("quat_angle"), np_quat_angle,
+           lambda p, q: (R.from_quat(p, scalar_first=True).inv()
+                         * R.from_quat(q, scalar_first=True)).magnitude(), (),
+           note="scipy: (from_quat(p).inv() * from_quat(q)).magnitude()"),
+        Op("quat_to_mrp", lambda n, dt, g: (_unit_quats(n, dt, g),), _e("quat_to_mrp"),
+           np_quat_to_mrp, lambda q: R.from_quat(q, scalar_first=True).as_mrp(), (3,)),
+        Op("mrp_to_quat", lambda n, dt, g: (_mrps(n, dt, g),), _e("mrp_to_quat"),
+           np_mrp_to_quat, lambda p: R.from_mrp(p).as_quat(scalar_first=True), (4,),
+           cmp=_same_rotation_q),
+        Op("matrix_to_mrp", lambda n, dt, g: (_matrices(n, dt, g),), _e("matrix_to_mrp"),
+           lambda M: np_quat_to_mrp(np_matrix_to_quat(M)), lambda M: R.from_matrix(M).as_mrp(),
+           (3,)),
+        Op("mrp_to_matrix", lambda n, dt, g: (_mrps(n, dt, g),), _e("mrp_to_matrix"),
+           lambda p: np_quat_to_matrix(np_mrp_to_quat(p)), lambda p: R.from_mrp(p).as_matrix(),
+           (3, 3)),
+        Op("quat_to_gibbs", lambda n, dt, g: (_unit_quats(n, dt, g),), _e("quat_to_gibbs"),
+           np_quat_to_gibbs, _sp_gibbs, (3,),
+           note="scipy: from_quat(q).as_quat(canonical=True), then v / w"),
+        Op("gibbs_to_quat", lambda n, dt, g: (_gibbs(n, dt, g),), _e("gibbs_to_quat"),
+           np_gibbs_to_quat,
+           lambda x: R.from_quat(np.concatenate([x, np.ones(x.shape[:-1] + (1,))], -1)
+                                 ).as_quat(scalar_first=True), (4,), cmp=_same_rotation_q,
+           note="scipy: from_quat([g, 1]).as_quat() (normalises)"),
+        Op("matrix_to_gibbs", lambda n, dt, g: (_matrices(n, dt, g),), _e("matrix_to_gibbs"),
+           lambda M: np_quat_to_gibbs(np_matrix_to_quat(M)),
+           lambda M: _sp_gibbs(R.from_matrix(M).as_quat(scalar_first=True)), (3,),
+           note="scipy: from_matrix(M).as_quat(canonical=True), then v / w"),
+        Op("gibbs_to_matrix", lambda n, dt, g: (_gibbs(n, dt, g),), _e("gibbs_to_matrix"),
+           lambda x: np_quat_to_matrix(np_gibbs_to_quat(x)),
+           lambda x: R.from_quat(np.concatenate([x, np.ones(x.shape[:-1] + (1,))], -1)
+                                 ).as_matrix(), (3, 3),
+           note="scipy: from_quat([g, 1]).as_matrix()"),
+    ]
 
 # ---------------------------------------------------------------------------
 # Timing
@@ -639,6 +769,9 @@ def main(argv=None):
     ap.add_argument("--dtypes", default="float64,float32")
     ap.add_argument("--repeats", type=int, default=0)
     ap.add_argument("--no-scipy", action="store_true")
+    ap.add_argument("--objects", choices=("yes", "no", "only"), default="yes",
+                    help="rows of the Rotation / RigidTransform objects (issue 17): with the "
+                         "other rows (yes), not at all (no), or alone (only)")
     ap.add_argument("--markdown", metavar="JSON", help="print README tables from a results file")
     ap.add_argument("--simd", choices=("default", "generic", "avx2"), default="default",
                     help="the instruction set of eigrot's kernels: the best this CPU has "
@@ -673,6 +806,23 @@ def main(argv=None):
     if not HAVE_EULER:
         print("# NOTE: this eigrot has no euler_to_matrix/matrix_to_euler/opk_to_matrix/"
               "matrix_to_opk yet: the Euler and omega-phi-kappa rows are skipped.")
+
+    if args.objects == "only":
+        obj_sizes = sorted({min(sizes), max(sizes)})
+        obj_records, obj_targets = run_objects(obj_sizes, dtypes, repeats, min_time, use_scipy)
+        print("\n## import time after numpy (fresh interpreters)")
+        imp = import_time(3 if args.quick else 7)
+        for k, v in imp.items():
+            if v:
+                print(f"  import {k:26s} {v['median'] * 1e3:8.1f} ms (min {v['min'] * 1e3:.1f})")
+        if args.json:
+            p = Path(args.json)
+            p.parent.mkdir(parents=True, exist_ok=True)
+            p.write_text(json.dumps({"machine": info, "objects": obj_records,
+                                     "object_targets": obj_targets, "import_time_s": imp,
+                                     "date": time.strftime("%Y-%m-%d %H:%M:%S %z")}, indent=1))
+            print(f"\nwrote {p}")
+        return None
 
     records = []
 
@@ -787,6 +937,11 @@ def main(argv=None):
           " when idle; the numpy-copy control shows what two threads get of the memory"
           " bandwidth, the limit of the kernels that run near memory speed)")
 
+    obj_records, obj_targets = [], []
+    if args.objects == "yes":
+        obj_records, obj_targets = run_objects(sorted({min(sizes), max(sizes)}), dtypes,
+                                               repeats, min_time, use_scipy)
+
     targets = check_targets(records, imp, thr)
     print("\n## targets (float64; issue #4)")
     for t in targets:
@@ -796,6 +951,7 @@ def main(argv=None):
               "have_euler": HAVE_EULER, "units": "N=1: microseconds per call; N>1: "
               "nanoseconds per rotation", "records": records, "import_time_s": imp,
               "threads": thr, "targets": targets,
+              "objects": obj_records, "object_targets": obj_targets,
               "date": time.strftime("%Y-%m-%d %H:%M:%S %z")}
     if args.json:
         p = Path(args.json)
@@ -803,6 +959,162 @@ def main(argv=None):
         p.write_text(json.dumps(result, indent=1))
         print(f"\nwrote {p}")
     return result
+
+
+# ---------------------------------------------------------------------------
+# Rotation objects (issue 17): eigrot.Rotation / RigidTransform vs scipy's
+# classes and vs eigrot's functional API doing the same work, side by side.
+
+#: (name, one-rotation speed class vs scipy: 10 = ">= 10x", 3 = ">= 3x", 0 = none)
+OBJECT_TARGETS = {"from_quat": 10, "from_euler": 10, "from_matrix": 10, "as_matrix": 3,
+                  "as_euler": 3, "apply": 10, "mul": 10, "inv": 10}
+
+
+def object_rows(n, dt, rng):
+    """(name, eigrot callable, scipy callable or None, functional callable) per method.
+
+    The functional column is the same work in eigrot's array API (what the
+    method costs over its kernels is the object's overhead)."""
+    from eigrot import RigidTransform as ET
+    from eigrot import Rotation as E
+
+    q = _unit_quats(n, dt, rng)
+    qx = eigrot.wxyz_to_xyzw(q)
+    a = _angles3(n, dt, rng)
+    M = eigrot.quat_to_matrix(q)
+    rv = _rotvecs(n, dt, rng)
+    v = _rotvecs(n, dt, rng)
+    t = _rotvecs(n, dt, rng)
+    if n == 1:
+        q, qx, a, M, rv, v, t = (x[0] for x in (q, qx, a, M, rv, v, t))
+    e1, e2 = E.from_quat(qx), E.from_quat(eigrot.wxyz_to_xyzw(_unit_quats(max(n, 1), dt, rng))
+                                          [0 if n == 1 else slice(None)])
+    te = ET.from_components(t, e1)
+    def f64(x):
+        return np.asarray(x, np.float64)
+
+    # scipy computes in float64: give it float64 arrays made beforehand
+    qx64, q64, a64, M64, rv64, v64 = (f64(x) for x in (qx, q, a, M, rv, v))
+    s1 = s2 = ts = None
+    if R is not None:
+        from scipy.spatial.transform import RigidTransform as ST
+
+        s1, s2 = R.from_quat(qx64), R.from_quat(f64(e2.as_quat()))
+        ts = ST.from_components(f64(t), s1)
+    qq, q2 = e1._q, e2._q
+    rows = [
+        ("from_quat", lambda: E.from_quat(qx), s1 and (lambda: R.from_quat(qx64)),
+         lambda: eigrot.quat_normalize(eigrot.xyzw_to_wxyz(qx))),
+        ("from_quat(scalar_first)", lambda: E.from_quat(q, scalar_first=True),
+         s1 and (lambda: R.from_quat(q64, scalar_first=True)), lambda: eigrot.quat_normalize(q)),
+        ("from_euler", lambda: E.from_euler("xyz", a), s1 and (lambda: R.from_euler("xyz", a64)),
+         lambda: eigrot.euler_to_quat(a, "xyz")),
+        ("from_matrix", lambda: E.from_matrix(M), s1 and (lambda: R.from_matrix(M64)),
+         lambda: (eigrot.is_rotation_matrix(M, atol=1e-12 if dt == np.float64 else 1e-6),
+                  eigrot._core.matrix_to_quat(M, False, None))),
+        ("from_matrix(assume_valid)", lambda: E.from_matrix(M, assume_valid=True),
+         s1 and (lambda: R.from_matrix(M64, assume_valid=True)),
+         lambda: eigrot.matrix_to_quat(M, check=False)),
+        ("from_rotvec", lambda: E.from_rotvec(rv), s1 and (lambda: R.from_rotvec(rv64)),
+         lambda: eigrot.rotvec_to_quat(rv)),
+        ("as_quat", lambda: e1.as_quat(), s1 and (lambda: s1.as_quat()),
+         lambda: eigrot.wxyz_to_xyzw(qq)),
+        ("as_matrix", lambda: e1.as_matrix(), s1 and (lambda: s1.as_matrix()),
+         lambda: eigrot.quat_to_matrix(qq)),
+        ("as_rotvec", lambda: e1.as_rotvec(), s1 and (lambda: s1.as_rotvec()),
+         lambda: eigrot.quat_to_rotvec(qq)),
+        ("as_euler", lambda: e1.as_euler("xyz"), s1 and (lambda: s1.as_euler("xyz")),
+         lambda: eigrot.quat_to_euler(qq, "xyz")),
+        ("apply", lambda: e1.apply(v), s1 and (lambda: s1.apply(v64)),
+         lambda: eigrot.quat_rotate(qq, v)),
+        ("apply(inverse)", lambda: e1.apply(v, inverse=True),
+         s1 and (lambda: s1.apply(v64, inverse=True)),
+         lambda: eigrot.quat_rotate(eigrot.quat_conjugate(qq), v)),
+        ("mul", lambda: e1 * e2, s1 and (lambda: s1 * s2), lambda: eigrot.quat_multiply(qq, q2)),
+        ("inv", lambda: e1.inv(), s1 and (lambda: s1.inv()), lambda: eigrot.quat_conjugate(qq)),
+        ("magnitude", lambda: e1.magnitude(), s1 and (lambda: s1.magnitude()),
+         lambda: eigrot.quat_to_axis_angle(qq)),
+        ("pow(0.5)", lambda: e1**0.5, s1 and (lambda: s1**0.5),
+         lambda: eigrot.rotvec_to_quat(eigrot.quat_to_rotvec(qq) * 0.5)),
+        ("RigidTransform.apply", lambda: te.apply(v), (lambda: ts.apply(v64)) if ts is not None else None,
+         lambda: eigrot.quat_rotate(qq, v) + t),
+        ("RigidTransform.mul", lambda: te * te, (lambda: ts * ts) if ts is not None else None,
+         lambda: (eigrot.quat_multiply(qq, qq), eigrot.quat_rotate(qq, t) + t)),
+        ("RigidTransform.inv", lambda: te.inv(), (lambda: ts.inv()) if ts is not None else None,
+         lambda: (lambda c: (c, -eigrot.quat_rotate(c, t)))(eigrot.quat_conjugate(qq))),
+    ]
+    return rows
+
+
+def _timeit_many_cpu(fs, repeats, min_time):
+    """timeit_many on this thread's CPU time (time.thread_time): on a shared
+    machine the wall clock also counts the time other processes hold the core,
+    which for microsecond calls swamps the differences being measured."""
+    loops = {k: _calibrate(f, min_time)[0] for k, f in fs.items()}
+    ts = {k: [] for k in fs}
+    for _ in range(repeats):
+        for k, f in fs.items():
+            n = loops[k]
+            t0 = time.thread_time()
+            for _ in range(n):
+                f()
+            ts[k].append((time.thread_time() - t0) / n)
+    return {k: (statistics.median(v), min(v)) for k, v in ts.items()}
+
+
+def run_objects(sizes, dtypes, repeats, min_time, use_scipy):
+    """Print and return the Rotation-object rows and their targets (issue 17).
+
+    N = 1 rows are CPU time per call (thread_time), N > 1 rows wall time."""
+    records = []
+    for dt in dtypes:
+        for n in sizes:
+            rng = np.random.default_rng(777)
+            print(f"\n## Rotation objects, {dt.name}, N = {n:g} (eigrot.Rotation vs scipy's "
+                  "Rotation vs eigrot's functional API for the same work; "
+                  f"{'CPU time per call' if n == 1 else 'wall time per rotation'})")
+            print(f"{'method':26s} {'eigrot obj':>15s} {'scipy obj':>15s} {'functional':>15s}"
+                  f" {'scipy/obj':>9s} {'obj/func':>9s}")
+            per = 1e6 if n == 1 else 1e9 / n
+            for name, fe, fs, ff in object_rows(n, dt, rng):
+                cands = {"eigrot": fe, "functional": ff}
+                if use_scipy and fs is not None:
+                    cands["scipy"] = fs
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")
+                    res = (_timeit_many_cpu if n == 1 else timeit_many)(cands, repeats, min_time)
+                row = {"op": name, "dtype": dt.name, "N": n,
+                       "clock": "thread CPU time" if n == 1 else "wall"}
+                for k, (med, lo) in res.items():
+                    row[k] = {"median": med * per, "min": lo * per}
+                records.append(row)
+                sp = row.get("scipy")
+                print(f"{name:26s} {_fmt(row['eigrot'], n == 1)} {_fmt(sp, n == 1)} "
+                      f"{_fmt(row['functional'], n == 1)} "
+                      f"{(sp['median'] / row['eigrot']['median']) if sp else float('nan'):9.1f} "
+                      f"{row['eigrot']['median'] / row['functional']['median']:9.2f}")
+    targets = []
+    for r in records:
+        if r["dtype"] != "float64":
+            continue
+        e, f = r["eigrot"]["median"], r["functional"]["median"]
+        if r["N"] == 1 and r["op"] in OBJECT_TARGETS:
+            targets.append({"what": f"objects N=1: {r['op']} <= 1.5 us", "met": e <= 1.5,
+                            "detail": f"{e:.2f} us"})
+            need = OBJECT_TARGETS[r["op"]]
+            if "scipy" in r:
+                ratio = r["scipy"]["median"] / e
+                targets.append({"what": f"objects N=1: {r['op']} >= {need}x faster than scipy",
+                                "met": ratio >= need, "detail": f"{ratio:.1f}x"})
+        if r["N"] > 1:
+            targets.append({"what": f"objects N={r['N']:g}: {r['op']} within 1.2x of the "
+                                    "functional API", "met": e <= 1.2 * f,
+                            "detail": f"{e / f:.2f}x ({e:.1f} vs {f:.1f} ns)"})
+    print("\n## targets (Rotation objects, float64; issue #17; timings on a shared machine)")
+    for t in targets:
+        print(f"  [{'met' if t['met'] else 'NOT MET'}] {t['what']}: {t['detail']}")
+    return records, targets
+# --- end rotation objects ---
 
 
 def _fmt(v, n1):

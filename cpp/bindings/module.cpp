@@ -300,6 +300,9 @@ PYBIND11_MODULE(_core, m, pybind11::mod_gil_not_used()) {
   eigrot_py::bind_statistics(m);
   // photogrammetry
   eigrot_py::bind_photogrammetry(m);
+  // algebra (issue 15, algebra1)
+  eigrot_py::bind_algebra(m);
+  eigrot_py::bind_rodrigues(m);
 
   // SIMD level of the kernels (simd.hpp): the best the CPU has, unless
   // EIGROT_SIMD=generic. Private: for the tests and the benchmark.

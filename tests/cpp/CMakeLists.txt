@@ -50,7 +50,8 @@ target_compile_options(eigrot_test_main PRIVATE ${_eigrot_test_warnings})
 foreach(t IN ITEMS
     quaternion axis_angle matrix batch euler
     detail/sincos detail/atan2 detail/half_angle
-    photogrammetry)
+    photogrammetry
+    algebra)  # algebra (issue 15, algebra1)
   get_filename_component(_dir "${t}" DIRECTORY)
   get_filename_component(_name "${t}" NAME)
   if(_dir)
