@@ -384,3 +384,23 @@ def test_rotvec_half_turn_beyond_pi_is_shortened():
     # 3 pi / 2 about z is the same rotation as pi / 2 about -z (canonical |r| <= pi)
     rv = eigrot.matrix_to_rotvec(eigrot.rotvec_to_matrix([0, 0, 1.5 * PI]))
     np.testing.assert_allclose(rv, [0, 0, -PI / 2], rtol=0, atol=ANGLE_TOL)
+
+
+@pytest.mark.parametrize("q", [[np.inf, 0, 0, 0], [-np.inf, 0, 0, 0], [1, np.inf, 0, 0],
+                               [0, 0, -np.inf, 0], [np.inf, np.inf, 0, 1]])
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_infinite_quaternion_components_give_nan(q, dtype):
+    """Issue #14: quat_to_axis_angle([inf, 0, 0, 0]) was the identity and
+    [1, inf, 0, 0] gave angle pi; quat_to_rotvec([inf, 0, 0, 0]) zeros. Like
+    every other conversion (and NaN), infinite input now gives a non-finite result,
+    one rotation or a batch."""
+    qa = np.array(q, dtype)
+    axis, angle = eigrot.quat_to_axis_angle(qa)
+    assert np.isnan(angle) and np.all(np.isnan(axis))
+    assert np.all(np.isnan(eigrot.quat_to_rotvec(qa)))
+    batch = np.tile(qa, (40, 1))
+    batch[::3] = [0.5, 0.5, 0.5, 0.5]
+    axis, angle = eigrot.quat_to_axis_angle(batch)
+    assert np.all(np.isnan(angle[1::3])) and np.all(np.isfinite(angle[::3]))
+    rv = eigrot.quat_to_rotvec(batch)
+    assert np.all(np.isnan(rv[1::3])) and np.all(np.isfinite(rv[::3]))

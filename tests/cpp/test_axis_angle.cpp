@@ -390,3 +390,34 @@ TEST_CASE_TEMPLATE("batch quat_to_axis_angle / quat_to_rotvec (blocked atan2): t
   MESSAGE("quat_to_axis_angle: worst angle error " << double(worst) << " ulp");
   CHECK(worst < (std::is_same_v<T, double> ? 3.0L : 2.0L));
 }
+
+// ---------------------------------------------------------------------------
+// Non-finite input (issue #14): an infinite component gives NaN, as NaN does,
+// in the single functions and in the batch kernels (which fall back to them).
+
+TEST_CASE_TEMPLATE("quat_to_axis_angle / quat_to_rotvec: infinite components give NaN", T,
+                   EIGROT_SCALARS) {
+  const T inf = std::numeric_limits<T>::infinity();
+  const Quat<T> cases[] = {Quat<T>(inf, 0, 0, 0), Quat<T>(-inf, 0, 0, 0),
+                           Quat<T>(1, inf, 0, 0), Quat<T>(0, 0, -inf, 0),
+                           Quat<T>(inf, inf, 0, 1)};
+  std::vector<T> flat;
+  for (const Quat<T>& q : cases) {
+    Vec3<T> axis;
+    T angle;
+    eigrot::quat_to_axis_angle(q, axis, angle);
+    CHECK(std::isnan(angle));
+    CHECK(std::isnan(axis[0]));
+    CHECK(std::isnan(eigrot::quat_to_rotvec(q)[0]));
+    flat.insert(flat.end(), {q.w(), q.x(), q.y(), q.z()});
+  }
+  const auto n = static_cast<eigrot::index_t>(std::size(cases));
+  std::vector<T> ax(3 * std::size(cases)), an(std::size(cases)), rv(3 * std::size(cases));
+  eigrot::batch::quat_to_axis_angle(flat.data(), ax.data(), an.data(), n);
+  eigrot::batch::quat_to_rotvec(flat.data(), rv.data(), n);
+  for (std::size_t i = 0; i < std::size(cases); ++i) {
+    CHECK(std::isnan(an[i]));
+    CHECK(std::isnan(ax[3 * i]));
+    CHECK(std::isnan(rv[3 * i]));
+  }
+}

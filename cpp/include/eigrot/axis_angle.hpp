@@ -154,7 +154,10 @@ inline void quat_axis_parts(const Quat<T>& q_in, Vec3<T>& v, T& nv, T& w) noexce
 /// Axis and angle from quat_axis_parts and a = atan2(nv, w).
 template <class T>
 inline void quat_axis_finish(const Vec3<T>& v, T nv, T w, T a, Vec3<T>& axis, T& angle) noexcept {
-  if (!(w == w)) {  // NaN scalar part: NaN out (else nv == 0 gave angle 0)
+  if (!(std::isfinite(w) && std::isfinite(nv))) {
+    // NaN or infinite input: NaN out, as every other conversion gives a
+    // non-finite result for it (an infinite scalar part with v = 0 gave the
+    // identity, an infinite vector part the axis inf / inf = NaN with angle pi)
     axis = Vec3<T>::Constant(nan_v<T>);
     angle = nan_v<T>;
   } else if (nv > T(0)) {
