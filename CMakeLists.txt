@@ -93,7 +93,8 @@ if(EIGROT_BUILD_PYTHON)
     cpp/bindings/bind_matrix.cpp
     cpp/bindings/bind_euler.cpp
     # statistics (algebra2)
-    cpp/bindings/bind_statistics.cpp)
+    cpp/bindings/bind_statistics.cpp
+    cpp/bindings/bind_davenport.cpp)
   target_link_libraries(_core PRIVATE eigrot::eigrot)
   target_compile_definitions(_core PRIVATE EIGEN_NO_DEBUG)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

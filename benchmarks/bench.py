@@ -373,6 +373,58 @@ def _e(name, *fixed, **kw):
     return call
 
 
+# --- statistics (algebra2): reductions over all N rotations / vector pairs ---
+
+
+def np_quat_mean(q):
+    """Markley's mean in numpy: eigenvector of the largest eigenvalue of sum q q^T / |q|^2."""
+    q = np.asarray(q, np.float64).reshape(-1, 4)
+    qn = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    _, v = np.linalg.eigh(qn.T @ qn)
+    m = v[:, -1]
+    return m if m[0] >= 0 else -m
+
+
+def np_align_vectors(a, b):
+    """Kabsch in numpy (the shortest arc for a single pair), rssd from the vectors."""
+    a = np.asarray(a, np.float64)
+    b = np.asarray(b, np.float64)
+    if a.ndim == 1:  # one pair: the shortest rotation (not anti-parallel here)
+        an, bn = a / np.linalg.norm(a), b / np.linalg.norm(b)
+        q = np.concatenate([[1 + an @ bn], np.cross(bn, an)])
+        q /= np.linalg.norm(q)
+        Rm = np_quat_to_matrix(q)
+        return q, np.sqrt(np.sum((a - Rm @ b) ** 2))
+    U, _, Vt = np.linalg.svd(a.T @ b)
+    d = np.sign(np.linalg.det(U @ Vt))
+    Rm = U @ np.diag([1.0, 1.0, d]) @ Vt
+    return np_matrix_to_quat(Rm), np.sqrt(np.sum((a - b @ Rm.T) ** 2))
+
+
+def _align_close(a, b, tol):
+    _same_rotation_q(a[0][None], b[0][None], tol)
+    np.testing.assert_allclose(float(a[1]), float(b[1]), rtol=tol * 100, atol=tol)
+
+
+def _sp_align(a, b):
+    r, rssd = R.align_vectors(a, b)
+    return r.as_quat(scalar_first=True), rssd
+
+
+def _stat_ops():
+    return [
+        Op("quat_mean",
+           lambda n, dt, g: ((_unit_quats(n, np.float64, g) * 0.3 + [1, 0, 0, 0]).astype(dt),),
+           _e("quat_mean"), np_quat_mean,
+           lambda q: R.from_quat(q, scalar_first=True).mean().as_quat(scalar_first=True), (4,),
+           cmp=lambda a, b, tol: _same_rotation_q(np.asarray(a)[None], np.asarray(b)[None], tol),
+           note="reduction: all N -> 1; scipy: from_quat(q).mean().as_quat()"),
+        Op("align_vectors", lambda n, dt, g: (_rotvecs(n, dt, g), _rotvecs(n, dt, g)),
+           _e("align_vectors"), np_align_vectors, _sp_align, None, cmp=_align_close,
+           note="reduction: N pairs -> (q, rssd); scipy: Rotation.align_vectors(a, b)"),
+    ]
+
+
 def build_ops():
     ops = [
         Op("quat_to_matrix", lambda n, dt, g: (_unit_quats(n, dt, g),), _e("quat_to_matrix"),
@@ -432,6 +484,7 @@ def build_ops():
            lambda q: R.from_quat(q, scalar_first=True).inv().as_quat(scalar_first=True), (4,),
            cmp=_same_rotation_q, memory_bound=True, note="scipy: from_quat(q).inv().as_quat()"),
     ]
+    ops += _stat_ops()  # statistics (algebra2)
     return ops
 
 

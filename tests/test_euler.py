@@ -26,7 +26,9 @@ from scipy.spatial.transform import Rotation
 ALL = refe.ALL_SEQUENCES
 TB = [s for s in ALL if not refe.is_proper(s)]
 PROPER = [s for s in ALL if refe.is_proper(s)]
-BAD_SEQUENCES = ["xxz", "xyzw", "XyZ", "", "abc", "xyy", "xy", "x y", "XYz", "ZZY"]
+# ("xy" is no longer bad for euler_to_*: scipy's 2-axis sequences, issue #15; it still is
+# for the conversions to angles, tested in test_davenport.py's short-sequence tests)
+BAD_SEQUENCES = ["xxz", "xyzw", "XyZ", "", "abc", "xyy", "xYy", "x y", "XYz", "ZZY"]
 
 F64_TOL = 1e-15
 GIMBAL_TOL = 1e-14

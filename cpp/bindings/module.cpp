@@ -19,6 +19,7 @@
 // --- statistics (algebra2): registered below; declared here, not in batching.hpp
 namespace eigrot_py {
 void bind_statistics(py::module_& m);
+void bind_davenport(py::module_& m);  // Davenport angles, unwrap_euler (algebra2)
 }
 
 namespace eigrot_py {
@@ -284,6 +285,7 @@ PYBIND11_MODULE(_core, m, pybind11::mod_gil_not_used()) {
   eigrot_py::bind_euler(m);
   // --- statistics (algebra2)
   eigrot_py::bind_statistics(m);
+  eigrot_py::bind_davenport(m);
 
   // SIMD level of the kernels (simd.hpp): the best the CPU has, unless
   // EIGROT_SIMD=generic. Private: for the tests and the benchmark.

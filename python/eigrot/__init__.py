@@ -27,7 +27,12 @@ from ._paths import get_cmake_dir, get_include  # noqa: F401
 from ._quaternion import *  # noqa: F403
 from ._quaternion import __all__ as _q_all
 
-# --- statistics (algebra2)
+# isort: split
+# --- statistics, Davenport angles, Euler time series (algebra2)
+from ._davenport import *  # noqa: F403, E402
+from ._davenport import __all__ as _dav_all  # noqa: E402
+from ._euler_series import *  # noqa: F403, E402
+from ._euler_series import __all__ as _es_all  # noqa: E402
 from ._statistics import *  # noqa: F403, E402
 from ._statistics import __all__ as _stat_all  # noqa: E402
 
@@ -36,5 +41,5 @@ __version__: str = _core.__version__
 __all__ = sorted(
     [*_q_all, *_aa_all, *_m_all, *_e_all, "GimbalLockError", "GimbalLockWarning", "get_cmake_dir",
      "get_include", "__version__"]
-    + _stat_all  # statistics (algebra2)
+    + _stat_all + _dav_all + _es_all  # statistics, Davenport, Euler series (algebra2)
 )

@@ -109,6 +109,47 @@ def _angles_out(fn: str, res: tuple, gimbal: str, degrees: bool, seq: str | None
     return angles
 
 
+# --- 1- and 2-axis sequences (algebra2) -------------------------------------
+
+
+def _pad_short_sequence(fn: str, angles, seq: str):
+    """scipy's 1- and 2-axis sequences ("z", "XY") as 3-axis ones with zero
+    angles appended: R_a(t) = R_a(t) R_b(0) R_c(0) in either order, so
+    ("XY", [a, b]) is ("XYZ", [a, b, 0]) and ("z", t) is ("zxy", [t, 0, 0]).
+    Angles have shape (..., k) for k axes; one axis also takes a scalar
+    (scipy's rule). Invalid strings go on unchanged for _core's error."""
+    low = seq.lower()
+    if not (all(c in "xyz" for c in low) and (seq.islower() or seq.isupper())
+            and (len(seq) == 1 or low[0] != low[1])):
+        return angles, seq  # _core raises its error about 'seq'
+    k = len(seq)
+    if isinstance(angles, (int, float)) and not isinstance(angles, np.generic):
+        a = np.asarray([angles], np.float64)
+    else:
+        try:
+            a = np.asarray(angles)
+        except (TypeError, ValueError):
+            return angles, "xyz"  # _core reports the unreadable argument
+        if a.dtype.kind not in "biuf":
+            return angles, "xyz"  # _core reports the dtype
+        if a.ndim == 0 and k == 1:
+            a = a[None]
+    if a.ndim == 0 or a.shape[-1] != k:
+        raise ValueError(f"{fn}: argument 'angles' must have shape (..., {k}) for the "
+                         f"{k}-axis sequence {seq!r}{' (or be a scalar)' if k == 1 else ''}, "
+                         f"got shape {a.shape}")
+    rest = [c for c in "xyz" if c != low[-1]]
+    third = rest[0] if k == 2 else rest[0] + [c for c in "xyz" if c not in (low[0], rest[0])][0]
+    full = low + third
+    full = full.upper() if seq.isupper() else full
+    if a.dtype.kind != "f":
+        a = a.astype(np.float64)
+    elif a.dtype.itemsize < 4:
+        a = a.astype(np.float32)
+    pad = np.zeros((*a.shape[:-1], 3 - k), a.dtype)
+    return np.concatenate([a, pad], axis=-1), full
+
+
 def euler_to_matrix(
     angles: ArrayLike,
     seq: str,
@@ -127,6 +168,8 @@ def euler_to_matrix(
     seq : str
         Axis sequence, e.g. ``"xyz"`` (extrinsic, lower case) or ``"ZYX"``
         (intrinsic, upper case); any of the 12 sequences in either case.
+        Also scipy's 1- and 2-axis sequences (``"z"``, ``"XY"``): ``angles``
+        then has shape ``(..., 1)`` or ``(..., 2)`` (a scalar for one axis).
     passive : bool, optional
         Return the passive form, the transpose of the active matrix.
     degrees : bool, optional
@@ -159,6 +202,9 @@ def euler_to_matrix(
     """
     if degrees is not False:
         _flag("euler_to_matrix", "degrees", degrees)
+    if isinstance(seq, str) and len(seq) in (1, 2):  # 1- and 2-axis sequences (algebra2)
+        angles, seq = _pad_short_sequence("euler_to_matrix", radians_in(angles, degrees), seq)
+        return _core.euler_to_matrix(angles, seq, passive, out)
     return _core.euler_to_matrix(radians_in(angles, degrees), seq, passive, out)
 
 
@@ -276,6 +322,9 @@ def euler_to_quat(
     """
     if degrees is not False:
         _flag("euler_to_quat", "degrees", degrees)
+    if isinstance(seq, str) and len(seq) in (1, 2):  # 1- and 2-axis sequences (algebra2)
+        angles, seq = _pad_short_sequence("euler_to_quat", radians_in(angles, degrees), seq)
+        return _core.euler_to_quat(angles, seq, passive, out)
     return _core.euler_to_quat(radians_in(angles, degrees), seq, passive, out)
 
 

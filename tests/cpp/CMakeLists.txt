@@ -29,7 +29,9 @@ target_link_libraries(eigrot_test_main PUBLIC eigrot::eigrot doctest::doctest)
 target_compile_options(eigrot_test_main PRIVATE ${_eigrot_test_warnings})
 
 # One executable per header.
-foreach(t IN ITEMS quaternion axis_angle matrix batch euler sincos atan2 half_angle)
+# statistics, davenport (algebra2): test_statistics, test_davenport
+foreach(t IN ITEMS quaternion axis_angle matrix batch euler sincos atan2 half_angle statistics
+                davenport)
   add_executable(test_${t} test_${t}.cpp)
   target_link_libraries(test_${t} PRIVATE eigrot_test_main eigrot::eigrot doctest::doctest)
   target_compile_options(test_${t} PRIVATE ${_eigrot_test_warnings})

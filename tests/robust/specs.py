@@ -246,6 +246,27 @@ def _check_align(inputs, res, tol):
     np.testing.assert_allclose(rssd**2, loss, rtol=10 * tol, atol=10 * tol * size.max(initial=1))
 
 
+# --- Davenport angles, unwrap_euler (algebra2) --------------------------------
+# The axes are a fixed argument (not one of the arrays the battery varies):
+# a set that is no Euler sequence (the third axis oblique).
+DAV_AXES = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 0.6, 0.8]])
+
+
+def davenport_m(angles, intrinsic=False):
+    a = np.asarray(angles, float)
+    R = [aa_to_m(np.broadcast_to(DAV_AXES[k], (*a.shape[:-1], 3)), a[..., k]) for k in range(3)]
+    return R[0] @ R[1] @ R[2] if intrinsic else R[2] @ R[1] @ R[0]
+
+
+def _check_unwrap(inputs, res, tol):
+    """Each output triple is the same rotation as its input; the first is unchanged."""
+    a = np.asarray(inputs[0], float)
+    r = np.asarray(res, float)
+    np.testing.assert_allclose(euler_to_m(r, "xyz"), euler_to_m(a, "xyz"), atol=tol)
+    if a.ndim > 1 and a.shape[0] > 0:
+        np.testing.assert_allclose(r[0], a[0], atol=tol)
+
+
 # ---------------------------------------------------------------------------
 # The table.
 
@@ -411,6 +432,21 @@ SPECS: list[Spec] = [
          quat_out=True, scale_invariant=True),
     Spec("align_vectors", (Arg("a", (5, 3), "vecs"), Arg("b", (5, 3), "vecs")), ((4,), ()),
          takes_out=False, verify=_check_align),
+    # --- Davenport angles, unwrap_euler (algebra2); see DAV_AXES
+    Spec("davenport_to_matrix", (EA,), ((3, 3),), before=(DAV_AXES,), ref=davenport_m),
+    Spec("davenport_to_quat", (EA,), ((4,),), before=(DAV_AXES,), quat_out=True,
+         verify=lambda inp, res, tol: np.testing.assert_allclose(
+             q_to_m(res), davenport_m(inp[0]), atol=tol)),
+    Spec("matrix_to_davenport", (M,), ((3,),), after=(DAV_AXES,), has_check=True,
+         refuses="not_rotation", kwargs={"gimbal": "ignore"},
+         verify=lambda inp, res, tol: np.testing.assert_allclose(
+             davenport_m(res), inp[0], atol=tol)),
+    Spec("quat_to_davenport", (Q,), ((3,),), after=(DAV_AXES,), refuses="zero_quat",
+         kwargs={"gimbal": "ignore"}, scale_invariant=True,
+         verify=lambda inp, res, tol: np.testing.assert_allclose(
+             davenport_m(res), q_to_m(inp[0]), atol=tol)),
+    Spec("unwrap_euler", (EA,), ((3,),), after=("xyz",), seq=True, takes_out=False,
+         verify=_check_unwrap),
 ]
 
 ALL_NAMES = [s.name for s in SPECS]

@@ -22,6 +22,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 #include "../statistics.hpp"
@@ -42,17 +43,17 @@ inline constexpr double kMeanHigh = 0x1p900;
 /// HasW) to the partial sums acc (10 x L) and the negative-weight counts.
 /// Returns whether some element's squared norm is outside [kMeanLow,
 /// kMeanHigh] (those are masked out here, to be redone one by one).
-template <bool HasW, class T, index_t L>
+template <bool HasW, class T, std::size_t L>
 inline bool quat_mean_block(const T* q, const T* w, double (&acc)[10][L],
                            double (&neg)[L]) noexcept {
   double qw[L], qx[L], qy[L], qz[L], wt[L];
-  for (index_t j = 0; j < L; ++j) {
+  for (std::size_t j = 0; j < L; ++j) {
     qw[j] = double(q[4 * j]), qx[j] = double(q[4 * j + 1]);
     qy[j] = double(q[4 * j + 2]), qz[j] = double(q[4 * j + 3]);
     wt[j] = HasW ? double(w[j]) : 1.0;
   }
   double n2s[L], f[L];
-  for (index_t j = 0; j < L; ++j) {  // mask out the elements with unsafe |q|^2
+  for (std::size_t j = 0; j < L; ++j) {  // mask out the elements with unsafe |q|^2
     const double n2 = (qw[j] * qw[j] + qx[j] * qx[j]) + (qy[j] * qy[j] + qz[j] * qz[j]);
     const bool ok = (n2 >= kMeanLow) & (n2 <= kMeanHigh);  // not &&: no branch
     n2s[j] = n2;
@@ -61,7 +62,7 @@ inline bool quat_mean_block(const T* q, const T* w, double (&acc)[10][L],
     qw[j] = ok ? qw[j] : 0.0, qx[j] = ok ? qx[j] : 0.0;
     qy[j] = ok ? qy[j] : 0.0, qz[j] = ok ? qz[j] : 0.0;
   }
-  for (index_t j = 0; j < L; ++j) {
+  for (std::size_t j = 0; j < L; ++j) {
     const double a = qw[j], b = qx[j], c = qy[j], d = qz[j];
     const double fa = f[j] * a, fb = f[j] * b, fc = f[j] * c, fd = f[j] * d;
     acc[0][j] += fa * a, acc[1][j] += fa * b, acc[2][j] += fa * c, acc[3][j] += fa * d;
@@ -71,7 +72,7 @@ inline bool quat_mean_block(const T* q, const T* w, double (&acc)[10][L],
     neg[j] += wt[j] < 0.0 ? 1.0 : 0.0;
   }
   bool bad = false;
-  for (index_t j = 0; j < L; ++j) bad |= !((n2s[j] >= kMeanLow) & (n2s[j] <= kMeanHigh));
+  for (std::size_t j = 0; j < L; ++j) bad |= !((n2s[j] >= kMeanLow) & (n2s[j] <= kMeanHigh));
   return bad;
 }
 
@@ -79,7 +80,8 @@ inline bool quat_mean_block(const T* q, const T* w, double (&acc)[10][L],
 /// Returns false if one of them is zero.
 template <bool HasW, class T>
 inline bool quat_mean_group(const T* q, const T* w, index_t m, double* s) noexcept {
-  constexpr index_t L = kStatBlock;
+  constexpr std::size_t L = std::size_t(kStatBlock);
+  constexpr index_t Li = kStatBlock;
   double acc[10][L] = {};
   double neg[L] = {};
   bool zero = false;
@@ -101,11 +103,12 @@ inline bool quat_mean_group(const T* q, const T* w, index_t m, double* s) noexce
     }
   };
   index_t i = 0;
-  for (; i + L <= m; i += L)
-    if (quat_mean_block<HasW, T, L>(q + 4 * i, HasW ? w + i : nullptr, acc, neg)) redo_block(i, L);
+  for (; i + Li <= m; i += Li)
+    if (quat_mean_block<HasW, T, L>(q + 4 * i, HasW ? w + i : nullptr, acc, neg))
+      redo_block(i, Li);
   if (i < m) {  // the tail, padded with identities of weight 0
     T tq[4 * L] = {}, tw[L] = {};
-    for (index_t j = 0; j < L; ++j) tq[4 * j] = T(1);
+    for (std::size_t j = 0; j < L; ++j) tq[4 * j] = T(1);
     for (index_t j = 0; j < m - i; ++j) {
       for (int k = 0; k < 4; ++k) tq[4 * j + k] = q[4 * (i + j) + k];
       tw[j] = HasW ? w[i + j] : T(1);
@@ -114,11 +117,11 @@ inline bool quat_mean_group(const T* q, const T* w, index_t m, double* s) noexce
   }
   for (int k = 0; k < 10; ++k) {
     double t = 0.0;
-    for (index_t j = 0; j < L; ++j) t += acc[k][j];
+    for (std::size_t j = 0; j < L; ++j) t += acc[k][j];
     s[k] = t + redo.s[k];
   }
   double nn = 0.0;
-  for (index_t j = 0; j < L; ++j) nn += neg[j];
+  for (std::size_t j = 0; j < L; ++j) nn += neg[j];
   s[10] = nn;
   return !zero;
 }
@@ -128,17 +131,17 @@ inline constexpr int kAlignLanes = kAlignSums;
 
 /// Add one full block of L pairs to the partial sums acc (kAlignSums x L;
 /// entry 11, N, is left to the caller).
-template <bool HasW, class T, index_t L>
+template <bool HasW, class T, std::size_t L>
 inline void align_block(const T* a, const T* b, const T* w,
                         double (&acc)[kAlignLanes][L]) noexcept {
   constexpr double inf = std::numeric_limits<double>::infinity();
   double a0[L], a1[L], a2[L], b0[L], b1[L], b2[L], wt[L];
-  for (index_t j = 0; j < L; ++j) {
+  for (std::size_t j = 0; j < L; ++j) {
     a0[j] = double(a[3 * j]), a1[j] = double(a[3 * j + 1]), a2[j] = double(a[3 * j + 2]);
     b0[j] = double(b[3 * j]), b1[j] = double(b[3 * j + 1]), b2[j] = double(b[3 * j + 2]);
     wt[j] = HasW ? double(w[j]) : 1.0;
   }
-  for (index_t j = 0; j < L; ++j) {
+  for (std::size_t j = 0; j < L; ++j) {
     const double wf = wt[j] == inf ? 0.0 : wt[j];
     const double wa0 = wf * a0[j], wa1 = wf * a1[j], wa2 = wf * a2[j];
     acc[0][j] += wa0 * b0[j], acc[1][j] += wa0 * b1[j], acc[2][j] += wa0 * b2[j];
@@ -151,7 +154,7 @@ inline void align_block(const T* a, const T* b, const T* w,
     acc[23][j] += b0[j], acc[24][j] += b1[j], acc[25][j] += b2[j];
   }
   if (HasW) {
-    for (index_t j = 0; j < L; ++j) {
+    for (std::size_t j = 0; j < L; ++j) {
       const bool isinf = wt[j] == inf;
       acc[12][j] += isinf ? 1.0 : 0.0;
       acc[13][j] += wt[j] < 0.0 ? 1.0 : 0.0;
@@ -165,10 +168,11 @@ inline void align_block(const T* a, const T* b, const T* w,
 /// Accumulate the m pairs (a_i, b_i) (weights w, nullptr = 1) into s[0..25].
 template <bool HasW, class T>
 inline void align_group(const T* a, const T* b, const T* w, index_t m, double* s) noexcept {
-  constexpr index_t L = kStatBlock;
+  constexpr std::size_t L = std::size_t(kStatBlock);
+  constexpr index_t Li = kStatBlock;
   double acc[kAlignLanes][L] = {};
   index_t i = 0;
-  for (; i + L <= m; i += L)
+  for (; i + Li <= m; i += Li)
     align_block<HasW, T, L>(a + 3 * i, b + 3 * i, HasW ? w + i : nullptr, acc);
   if (i < m) {  // the tail, padded with zero vectors of weight 0
     T ta[3 * L] = {}, tb[3 * L] = {}, tw[L] = {};
@@ -178,7 +182,7 @@ inline void align_group(const T* a, const T* b, const T* w, index_t m, double* s
   }
   for (int k = 0; k < kAlignSums; ++k) {
     double t = 0.0;
-    for (index_t j = 0; j < L; ++j) t += acc[k][j];
+    for (std::size_t j = 0; j < L; ++j) t += acc[k][j];
     s[k] = t;
   }
   s[11] = double(m);
@@ -255,18 +259,19 @@ inline void align_vectors_rssd(const T* a, index_t a_step, const T* b, index_t b
                                const T* w, index_t w_step, const T* q, index_t q_step,
                                index_t groups, index_t m, T* out) noexcept {
   constexpr double inf = std::numeric_limits<double>::infinity();
-  constexpr index_t L = kStatBlock;
+  constexpr std::size_t L = std::size_t(kStatBlock);
+  constexpr index_t Li = kStatBlock;
   for (index_t g = 0; g < groups; ++g) {
     const Eigen::Matrix3d R = eigrot::quat_to_matrix(load_quat(q + g * q_step)).template cast<double>();
     const T* ag = a + g * a_step;
     const T* bg = b + g * b_step;
     const T* wg = w ? w + g * w_step : nullptr;
     double acc[L] = {};
-    for (index_t i0 = 0; i0 < m; i0 += L) {
-      const index_t cnt = m - i0 < L ? m - i0 : L;
-      for (index_t j = 0; j < L; ++j) {
-        const bool in = j < cnt;
-        const index_t e = i0 + (in ? j : 0);
+    for (index_t i0 = 0; i0 < m; i0 += Li) {
+      const index_t cnt = m - i0 < Li ? m - i0 : Li;
+      for (std::size_t j = 0; j < L; ++j) {
+        const bool in = index_t(j) < cnt;
+        const index_t e = i0 + (in ? index_t(j) : 0);
         const double b0 = double(bg[3 * e]), b1 = double(bg[3 * e + 1]), b2 = double(bg[3 * e + 2]);
         const double d0 = double(ag[3 * e]) - (R(0, 0) * b0 + R(0, 1) * b1 + R(0, 2) * b2);
         const double d1 = double(ag[3 * e + 1]) - (R(1, 0) * b0 + R(1, 1) * b1 + R(1, 2) * b2);
@@ -277,7 +282,7 @@ inline void align_vectors_rssd(const T* a, index_t a_step, const T* b, index_t b
       }
     }
     double t = 0.0;
-    for (index_t j = 0; j < L; ++j) t += acc[j];
+    for (std::size_t j = 0; j < L; ++j) t += acc[j];
     out[g] = T(std::sqrt(t));
   }
 }

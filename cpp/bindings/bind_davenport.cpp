@@ -1,0 +1,166 @@
+// bind_davenport.cpp - Davenport angles and unwrap_euler.
+//
+// Conversions to angles return (angles, n_gimbal, first_gimbal_index) like
+// bind_euler.cpp; the Python wrappers turn the count into a warning, an error
+// or nothing (gimbal="warn" / "raise" / "ignore").
+#include <string>
+
+#include "batching.hpp"
+#include "eigrot/batch/davenport.hpp"
+#include "eigrot/batch/euler_series.hpp"
+#include "eigrot/euler.hpp"
+
+namespace eigrot_py {
+
+namespace {
+using eigrot::BatchStatus;
+using eigrot::index_t;
+namespace kb = eigrot::batch;
+
+template <class T>
+using scalar_t = std::remove_const_t<std::remove_pointer_t<std::decay_t<T>>>;
+
+constexpr const char* kBadAxes =
+    "argument 'axes' must hold three non-zero axes (rows) with the second perpendicular to the "
+    "first and to the third (|n1 . n2| and |n2 . n3| of the unit axes at most 1e-7)";
+
+bool parse_order(const char* fn, py::handle order) {
+  if (py::isinstance<py::str>(order)) {
+    const std::string s = py::str(order);
+    if (s == "e" || s == "extrinsic") return false;
+    if (s == "i" || s == "intrinsic") return true;
+  }
+  throw py::value_error(std::string(fn) +
+                        ": argument 'order' must be 'e' / 'extrinsic' or 'i' / 'intrinsic', got " +
+                        std::string(py::repr(order)));
+}
+
+/// Raise ValueError unless every set of axes is valid (checked on its own,
+/// before the conversion, with the GIL held).
+void require_axes(const char* fn, py::handle axes) {
+  Batch<1> ba(fn, {{{axes, "axes", {3, 3}}}});
+  const py::object r = ba.run_bool(py::none(), {}, [](bool* o, const auto& in, const auto& st,
+                                                      index_t n) {
+    for (index_t i = 0; i < n; ++i)
+      o[i] = eigrot::davenport_axes_valid(eigrot::load_mat(in[0] + i * st[0]));
+  });
+  const py::array ok = py::array::ensure(r);
+  const bool* p = static_cast<const bool*>(ok.data());
+  BatchStatus st;
+  for (py::ssize_t i = 0; i < ok.size(); ++i)
+    if (!p[i]) st.flag(i);
+  if (st) ba.fail(st, kBadAxes);
+}
+
+py::object davenport_to_matrix(py::handle axes, py::handle angles, py::handle order,
+                               py::handle out) {
+  const char* fn = "davenport_to_matrix";
+  const bool intrinsic = parse_order(fn, order);
+  Batch<2> b(fn, {{{axes, "axes", {3, 3}}, {angles, "angles", {3}}}});
+  require_axes(fn, axes);
+  return b.run(out, {3, 3}, "", [intrinsic](auto* o, const auto& in, const auto& st, index_t n) {
+    kb::davenport_to_matrix(in[0], st[0], in[1], st[1], o, n, intrinsic);
+    return BatchStatus{};
+  });
+}
+
+py::object davenport_to_quat(py::handle axes, py::handle angles, py::handle order,
+                             py::handle out) {
+  const char* fn = "davenport_to_quat";
+  const bool intrinsic = parse_order(fn, order);
+  Batch<2> b(fn, {{{axes, "axes", {3, 3}}, {angles, "angles", {3}}}});
+  require_axes(fn, axes);
+  return b.run(out, {4}, "", [intrinsic](auto* o, const auto& in, const auto& st, index_t n) {
+    kb::davenport_to_quat(in[0], st[0], in[1], st[1], o, n, intrinsic);
+    return BatchStatus{};
+  });
+}
+
+py::tuple with_gimbal(const shape_t& batch, py::object angles, const BatchStatus& g) {
+  return py::make_tuple(std::move(angles), g.count,
+                        g.count ? index_str(g.first, batch) : std::string());
+}
+
+py::tuple matrix_to_davenport(py::handle M, py::handle axes, py::handle order,
+                              py::handle check_arg, double atol, py::handle out) {
+  const char* fn = "matrix_to_davenport";
+  const bool intrinsic = parse_order(fn, order);
+  const bool check = flag_arg(check_arg, fn, "check");
+  Batch<2> b(fn, {{{M, "M", {3, 3}}, {axes, "axes", {3, 3}}}});
+  require_axes(fn, axes);
+  BatchStatus g;
+  py::object r = b.run(out, {3}, kNotRotation,
+                       [&g, intrinsic, check, atol](auto* o, const auto& in, const auto& st,
+                                                    index_t n) {
+                         using T = scalar_t<decltype(in[0])>;
+                         return kb::matrix_to_davenport(in[0], st[0], in[1], st[1], o, n,
+                                                        intrinsic, check, static_cast<T>(atol),
+                                                        g);
+                       });
+  return with_gimbal(b.batch_shape(), std::move(r), g);
+}
+
+py::tuple quat_to_davenport(py::handle q, py::handle axes, py::handle order, double atol,
+                            py::handle out) {
+  const char* fn = "quat_to_davenport";
+  const bool intrinsic = parse_order(fn, order);
+  Batch<2> b(fn, {{{q, "q", {4}}, {axes, "axes", {3, 3}}}});
+  require_axes(fn, axes);
+  BatchStatus g;
+  py::object r = b.run(out, {3}, "zero-norm quaternion in argument 'q' (it is no rotation)",
+                       [&g, intrinsic, atol](auto* o, const auto& in, const auto& st,
+                                             index_t n) {
+                         using T = scalar_t<decltype(in[0])>;
+                         return kb::quat_to_davenport(in[0], st[0], in[1], st[1], o, n, intrinsic,
+                                                      static_cast<T>(atol), g);
+                       });
+  return with_gimbal(b.batch_shape(), std::move(r), g);
+}
+
+/// unwrap_euler over the second-to-last axis of `angles` (the Python side
+/// moves the time axis there): shape (..., m, 3).
+py::object unwrap_euler(py::handle angles, py::handle seq) {
+  const char* fn = "unwrap_euler";
+  bool proper = false;
+  if (py::isinstance<py::str>(seq)) {
+    const auto s = eigrot::parse_sequence(std::string(py::str(seq)));
+    if (!s)
+      throw py::value_error(std::string(fn) + ": argument 'seq' must be an Euler sequence of "
+                            "three letters from x, y, z with no two neighbours equal, all lower "
+                            "or all upper case, got " + std::string(py::repr(seq)));
+    proper = s->proper();
+  } else {
+    throw py::value_error(std::string(fn) + ": argument 'seq' must be a string (an Euler "
+                          "sequence such as 'xyz' or 'ZYX'), got " + std::string(py::repr(seq)));
+  }
+  Precision p;
+  const py::array a = to_array(angles, fn, "angles", p);
+  if (a.ndim() < 2 || a.shape(a.ndim() - 1) != 3)
+    throw py::value_error(std::string(fn) + ": argument 'angles' must have shape (..., m, 3), "
+                          "got shape " + shape_str(shape_t(a.shape(), a.shape() + a.ndim())));
+  const py::ssize_t m = a.shape(a.ndim() - 2);
+  Batch<1> b(fn, {{{a, "angles", {m, 3}}}});
+  return b.run(py::none(), {m, 3}, "",
+               [m, proper](auto* o, const auto& in, const auto& st, index_t n) {
+                 kb::unwrap_euler(in[0], st[0], o, n, index_t(m), proper);
+                 return BatchStatus{};
+               });
+}
+
+}  // namespace
+
+void bind_davenport(py::module_& m) {
+  using py::arg;
+  const auto none = py::none();
+  m.def("davenport_to_matrix", &davenport_to_matrix, arg("axes"), arg("angles"),
+        arg("order") = "e", arg("out") = none);
+  m.def("davenport_to_quat", &davenport_to_quat, arg("axes"), arg("angles"), arg("order") = "e",
+        arg("out") = none);
+  m.def("matrix_to_davenport", &matrix_to_davenport, arg("M"), arg("axes"), arg("order") = "e",
+        arg("check") = true, arg("atol") = eigrot::gimbal_atol<double>, arg("out") = none);
+  m.def("quat_to_davenport", &quat_to_davenport, arg("q"), arg("axes"), arg("order") = "e",
+        arg("atol") = eigrot::gimbal_atol<double>, arg("out") = none);
+  m.def("_unwrap_euler", &unwrap_euler, arg("angles"), arg("seq"));
+}
+
+}  // namespace eigrot_py

@@ -1,0 +1,195 @@
+"""Davenport angles: rotations about three arbitrary axes.
+
+The meaning of scipy's ``Rotation.from_davenport`` / ``as_davenport`` (1.17):
+three unit axes ``n1, n2, n3`` (the rows of ``axes``, normalised here) with
+the middle one perpendicular to the other two; extrinsic (``order="e"``,
+about the fixed axes) ``M = R_n3(t3) R_n2(t2) R_n1(t1)``, intrinsic
+(``order="i"``, about the moving axes) ``M = R_n1(t1) R_n2(t2) R_n3(t3)``.
+Euler angles are the case of coordinate axes.
+
+Returned angles: ``t1, t3`` in ``(-pi, pi]``, ``t2`` in ``[-l, pi - l]`` with
+``l = atan2(n3 . (n1 x n2), n3 . n1)`` (scipy's choice of the sign of ``n2``
+makes ``l >= 0``); at the ends of that range (gimbal lock) only a combination
+of ``t1`` and ``t3`` is determined, ``t3`` is 0 and ``gimbal=`` reports it as
+for Euler angles.
+
+The axes do not decide the precision (they are parameters, like an Euler
+sequence): float32 data gives float32 results with float64 axes too.
+
+Argument order: scipy's is ``from_davenport(axes, order, angles)``; the
+functional API here puts the arrays first, ``davenport_to_quat(axes, angles,
+order="e")`` (design.md), and ``eigrot.Rotation`` keeps scipy's.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from . import _core
+from ._errors import GimbalLockError, GimbalLockWarning
+from ._euler import GIMBAL_ATOL, Gimbal, _check_gimbal
+from ._util import flag as _flag
+from ._util import radians_in
+
+__all__ = [
+    "davenport_to_matrix",
+    "davenport_to_quat",
+    "matrix_to_davenport",
+    "quat_to_davenport",
+]
+
+
+def _axes_for(axes: ArrayLike, data: object) -> ArrayLike:
+    """The axes are parameters, like an Euler sequence: they do not decide the
+    precision. With float32 (or float16) data they are used in float32, so
+    that float32 in gives float32 out whatever the dtype of the axes."""
+    dt = getattr(data, "dtype", None)
+    if isinstance(dt, np.dtype) and dt.kind == "f" and dt.itemsize <= 4:
+        try:
+            a = np.asarray(axes)
+        except (TypeError, ValueError):
+            return axes  # _core reports it
+        if a.dtype.kind in "biuf":
+            return a.astype(np.float32)
+    return axes
+
+
+def _angles_out(fn: str, res: tuple, gimbal: str, degrees: bool) -> np.ndarray:
+    angles, count, first = res
+    if count and gimbal != "ignore":
+        total = angles.size // 3
+        msg = (f"{fn}: {count} of {total} rotation{'s' if total != 1 else ''} within "
+               f"{GIMBAL_ATOL:g} rad of gimbal lock for these Davenport axes (first at index "
+               f"{first}); only a combination of the first and third angle is well determined "
+               "there (the angles returned still reproduce the rotation; the third is 0)")
+        if gimbal == "raise":
+            raise GimbalLockError(msg)
+        warnings.warn(msg, GimbalLockWarning, stacklevel=3)
+    if degrees:
+        np.rad2deg(angles, out=angles)
+    return angles
+
+
+def davenport_to_matrix(axes: ArrayLike, angles: ArrayLike, order: str = "e", *,
+                        degrees: bool = False, out: np.ndarray | None = None) -> np.ndarray:
+    """Rotation matrices of Davenport angles.
+
+    Parameters
+    ----------
+    axes : array_like, shape (..., 3, 3)
+        The rotation axes ``n1, n2, n3`` as rows (any length; ``n2``
+        perpendicular to ``n1`` and ``n3`` to 1e-7 after normalising, else
+        ``ValueError``). Batch shapes broadcast with those of ``angles``.
+    angles : array_like, shape (..., 3)
+        ``[t1, t2, t3]`` in radians (degrees if ``degrees=True``).
+    order : {"e", "extrinsic", "i", "intrinsic"}, optional
+        About the fixed axes (``R_n3(t3) R_n2(t2) R_n1(t1)``, default) or the
+        moving ones (``R_n1(t1) R_n2(t2) R_n3(t3)``).
+    degrees : bool, optional
+    out : ndarray, shape (..., 3, 3), optional
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        The same as scipy's ``Rotation.from_davenport(axes, order, angles).as_matrix()``.
+
+    Examples
+    --------
+    >>> import numpy as np, eigrot
+    >>> axes = np.eye(3)  # x, y, z: the Euler sequence "xyz"
+    >>> M = eigrot.davenport_to_matrix(axes, [0.1, 0.2, 0.3])
+    >>> bool(np.allclose(M, eigrot.euler_to_matrix([0.1, 0.2, 0.3], "xyz")))
+    True
+    """
+    if degrees is not False:
+        _flag("davenport_to_matrix", "degrees", degrees)
+    return _core.davenport_to_matrix(_axes_for(axes, angles), radians_in(angles, degrees), order,
+                                     out)
+
+
+def davenport_to_quat(axes: ArrayLike, angles: ArrayLike, order: str = "e", *,
+                      degrees: bool = False, out: np.ndarray | None = None) -> np.ndarray:
+    """Unit quaternions (canonical sign) of Davenport angles.
+
+    The Hamilton product of ``q_k = (cos t_k/2, sin t_k/2 n_k)`` in the order
+    of the matrices (see :func:`davenport_to_matrix` for the arguments).
+
+    Examples
+    --------
+    >>> import numpy as np, eigrot
+    >>> axes = [[1, 0, 0], [0, 1, 0], [1, 0, 1]]  # the third axis: no coordinate axis
+    >>> q = eigrot.davenport_to_quat(axes, [0.1, 0.2, 0.3], "i")
+    >>> M = eigrot.davenport_to_matrix(axes, [0.1, 0.2, 0.3], "i")
+    >>> bool(np.allclose(eigrot.quat_to_matrix(q), M))
+    True
+    """
+    if degrees is not False:
+        _flag("davenport_to_quat", "degrees", degrees)
+    return _core.davenport_to_quat(_axes_for(axes, angles), radians_in(angles, degrees), order,
+                                   out)
+
+
+def matrix_to_davenport(M: ArrayLike, axes: ArrayLike, order: str = "e", *,
+                        degrees: bool = False, gimbal: Gimbal = "warn", check: bool = True,
+                        out: np.ndarray | None = None) -> np.ndarray:
+    """Davenport angles of rotation matrices (scipy's ``as_davenport``).
+
+    Parameters
+    ----------
+    M : array_like, shape (..., 3, 3)
+        Rotation matrices; with ``check=True`` (default) matrices that are
+        clearly no rotation (deviation beyond 1e-4) are a ``ValueError``.
+    axes, order
+        As for :func:`davenport_to_matrix`.
+    degrees : bool, optional
+    gimbal : {"warn", "raise", "ignore"}, optional
+        As for :func:`~eigrot.matrix_to_euler`.
+    check : bool, optional
+    out : ndarray, shape (..., 3), optional
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        ``t1, t3`` in ``(-pi, pi]``, ``t2`` in ``[-l, pi - l]`` (module docstring).
+
+    Examples
+    --------
+    >>> import numpy as np, eigrot
+    >>> axes = [[0, 0, 1], [1, 0, 0], [0, 0.6, 0.8]]
+    >>> M = eigrot.davenport_to_matrix(axes, [0.3, -0.2, 0.5])
+    >>> np.round(eigrot.matrix_to_davenport(M, axes), 12) + 0.0
+    array([ 0.3, -0.2,  0.5])
+    """
+    if degrees is not False:
+        _flag("matrix_to_davenport", "degrees", degrees)
+    if gimbal != "warn":
+        _check_gimbal("matrix_to_davenport", gimbal)
+    res = _core.matrix_to_davenport(M, _axes_for(axes, M), order, check, GIMBAL_ATOL, out)
+    if not res[1] and not degrees:
+        return res[0]
+    return _angles_out("matrix_to_davenport", res, gimbal, degrees)
+
+
+def quat_to_davenport(q: ArrayLike, axes: ArrayLike, order: str = "e", *, degrees: bool = False,
+                      gimbal: Gimbal = "warn", out: np.ndarray | None = None) -> np.ndarray:
+    """Davenport angles of quaternions (any non-zero q; see :func:`matrix_to_davenport`).
+
+    Examples
+    --------
+    >>> import numpy as np, eigrot
+    >>> axes = [[1, 0, 0], [0, 0, 1], [1, 0, 0]]  # "xzx"
+    >>> q = eigrot.euler_to_quat([0.4, 1.0, -0.7], "xzx")
+    >>> np.round(eigrot.quat_to_davenport(q, axes), 12) + 0.0
+    array([ 0.4,  1. , -0.7])
+    """
+    if degrees is not False:
+        _flag("quat_to_davenport", "degrees", degrees)
+    if gimbal != "warn":
+        _check_gimbal("quat_to_davenport", gimbal)
+    res = _core.quat_to_davenport(q, _axes_for(axes, q), order, GIMBAL_ATOL, out)
+    if not res[1] and not degrees:
+        return res[0]
+    return _angles_out("quat_to_davenport", res, gimbal, degrees)
