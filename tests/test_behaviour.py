@@ -611,6 +611,15 @@ FLAG_CALLS = {
     "quat_to_rotvec": lambda **kw: eigrot.quat_to_rotvec([1, 2, 3, 4], **kw),
     "rotvec_to_matrix": lambda **kw: eigrot.rotvec_to_matrix([0.1, 0.2, 0.3], **kw),
     "rotvec_to_quat": lambda **kw: eigrot.rotvec_to_quat([0.1, 0.2, 0.3], **kw),
+    # --- statistics, Davenport angles, Euler series (algebra2)
+    "align_vectors": lambda **kw: eigrot.align_vectors([[1, 0, 0], [0, 1, 0]],
+                                                       [[0, 1, 0], [1, 0, 0.1]], **kw),
+    "davenport_to_matrix": lambda **kw: eigrot.davenport_to_matrix(np.eye(3), [0.1, 0.2, 0.3],
+                                                                   **kw),
+    "davenport_to_quat": lambda **kw: eigrot.davenport_to_quat(np.eye(3), [0.1, 0.2, 0.3], **kw),
+    "matrix_to_davenport": lambda **kw: eigrot.matrix_to_davenport(_R, np.eye(3), **kw),
+    "quat_to_davenport": lambda **kw: eigrot.quat_to_davenport([1, 2, 3, 4], np.eye(3), **kw),
+    "unwrap_euler": lambda **kw: eigrot.unwrap_euler([[0.1, 0.2, 0.3], [3.1, 0, 0]], "xyz", **kw),
 }
 
 
