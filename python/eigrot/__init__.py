@@ -31,7 +31,12 @@ from ._quaternion import __all__ as _q_all
 from ._rodrigues import *  # noqa: F403
 from ._rodrigues import __all__ as _rod_all
 
-# --- statistics (algebra2)
+# isort: split
+# --- statistics, Davenport angles, Euler time series (algebra2)
+from ._davenport import *  # noqa: F403, E402
+from ._davenport import __all__ as _dav_all  # noqa: E402
+from ._euler_series import *  # noqa: F403, E402
+from ._euler_series import __all__ as _es_all  # noqa: E402
 from ._statistics import *  # noqa: F403, E402
 from ._statistics import __all__ as _stat_all  # noqa: E402
 
@@ -50,7 +55,7 @@ __all__ = sorted(
      "get_include", "__version__",
      # algebra (issue 15, algebra1)
      *_alg_all, *_rod_all]
-    + _stat_all  # statistics (algebra2)
+    + _stat_all + _dav_all + _es_all  # statistics, Davenport, Euler series (algebra2)
     + _rotation_all  # rotation objects (issue 17)
 )
 

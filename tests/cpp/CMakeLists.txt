@@ -51,7 +51,8 @@ foreach(t IN ITEMS
     quaternion axis_angle matrix batch euler
     detail/sincos detail/atan2 detail/half_angle
     photogrammetry
-    algebra)  # algebra (issue 15, algebra1)
+    algebra  # algebra (issue 15, algebra1)
+    statistics davenport)  # algebra2
   get_filename_component(_dir "${t}" DIRECTORY)
   get_filename_component(_name "${t}" NAME)
   if(_dir)
