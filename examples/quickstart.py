@@ -9,7 +9,7 @@ import numpy as np
 np.set_printoptions(precision=6, suppress=True)
 
 
-def show(title, value):
+def show(title: str, value: object) -> None:
     print(f"{title}\n{value}\n")
 
 

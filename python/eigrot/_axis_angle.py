@@ -88,7 +88,7 @@ def axis_angle_to_quat(axis: ArrayLike, angle: ArrayLike, *, degrees: bool = Fal
 
 
 def matrix_to_axis_angle(M: ArrayLike, *, degrees: bool = False, check: bool = True
-                         ) -> tuple[NDArray[np.floating], NDArray[np.floating]]:
+                         ) -> tuple[NDArray[np.floating], NDArray[np.floating] | np.floating]:
     """Axis and angle of rotation matrices.
 
     The angle is ``2 atan2(|v|, w)`` of Shepperd's quaternion: accurate near 0
@@ -128,7 +128,7 @@ def matrix_to_axis_angle(M: ArrayLike, *, degrees: bool = False, check: bool = T
 
 
 def quat_to_axis_angle(q: ArrayLike, *, degrees: bool = False
-                       ) -> tuple[NDArray[np.floating], NDArray[np.floating]]:
+                       ) -> tuple[NDArray[np.floating], NDArray[np.floating] | np.floating]:
     """Axis and angle of quaternions (any non-zero ``q``; ``q`` and ``-q`` agree).
 
     Returns ``(axis, angle)`` with ``angle = 2 atan2(|v|, |w|)`` in ``[0, pi]``.

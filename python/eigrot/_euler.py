@@ -84,7 +84,8 @@ def _check_gimbal(fn: str, gimbal: object) -> None:
         )
 
 
-def _angles_out(fn: str, res: tuple, gimbal: str, degrees: bool, seq: str | None) -> np.ndarray:
+def _angles_out(fn: str, res: tuple[np.ndarray, int, str], gimbal: str, degrees: bool,
+                seq: str | None) -> np.ndarray:
     """Turn the kernel's (angles, n_gimbal, first_index) into the result (the
     callers return the angles themselves when there is nothing to do: a call on
     one rotation costs a few hundred nanoseconds, this function a fifth of it).
@@ -497,7 +498,7 @@ def quat_to_opk(
 
 def is_gimbal_lock(
     M: ArrayLike, seq: str, *, passive: bool = False, atol: float = GIMBAL_ATOL
-) -> np.ndarray:
+) -> np.ndarray | np.bool_:
     """Whether the middle Euler angle of M is within ``atol`` of gimbal lock.
 
     The singular values are +-pi/2 for Tait-Bryan and 0 or pi for proper Euler

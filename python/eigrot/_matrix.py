@@ -70,7 +70,7 @@ def elementary_matrix(axis: str, angle: ArrayLike, *, passive: bool = False,
 
 
 def is_rotation_matrix(M: ArrayLike, *, atol: float = ROTATION_ATOL,
-                       out: NDArray[np.bool_] | None = None) -> NDArray[np.bool_]:
+                       out: NDArray[np.bool_] | None = None) -> NDArray[np.bool_] | np.bool_:
     """Which matrices are rotations, to ``atol``.
 
     True where rows and columns are orthonormal and each element equals its

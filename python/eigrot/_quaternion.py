@@ -91,7 +91,8 @@ def quat_inverse(q: ArrayLike, *, out: NDArray[np.floating] | None = None
     return _core.quat_inverse(q, out)
 
 
-def quat_norm(q: ArrayLike, *, out: NDArray[np.floating] | None = None) -> NDArray[np.floating]:
+def quat_norm(q: ArrayLike, *, out: NDArray[np.floating] | None = None
+              ) -> NDArray[np.floating] | np.floating:
     """Norm ``|q| = sqrt(w^2 + x^2 + y^2 + z^2)``, shape ``(...)``.
 
     Examples
@@ -117,7 +118,7 @@ def quat_normalize(q: ArrayLike, *, out: NDArray[np.floating] | None = None
 
 
 def quat_dot(p: ArrayLike, q: ArrayLike, *, out: NDArray[np.floating] | None = None
-             ) -> NDArray[np.floating]:
+             ) -> NDArray[np.floating] | np.floating:
     """Four-dimensional dot product ``p . q``, shape ``(...)``.
 
     For unit quaternions, ``|p . q| = cos(d/2)`` where ``d`` is the angle of
