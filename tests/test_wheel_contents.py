@@ -1,5 +1,5 @@
-"""What the wheel contains: the extension, the Python package with py.typed, the
-C++ headers and the CMake package config with its version file.
+"""What the wheel contains: the extension and its type stub, the Python package
+with py.typed, the C++ headers and the CMake package config with its version file.
 
 The wheel is built once per session (``pip wheel --no-build-isolation``, about
 20 s; the build requirements must be installed), or taken from the environment
@@ -74,6 +74,14 @@ def test_extension(names):
 def test_python_package(names):
     for f in ("__init__.py", "__main__.py", "_paths.py", "py.typed"):
         assert f"eigrot/{f}" in names
+
+
+def test_type_stub_of_the_extension(wheel, names):
+    """The extension's stub ships next to it (py.typed: type checkers read it)."""
+    assert "eigrot/_core.pyi" in names
+    with zipfile.ZipFile(wheel) as z:
+        shipped = z.read("eigrot/_core.pyi")
+    assert shipped == (REPO / "python" / "eigrot" / "_core.pyi").read_bytes()
 
 
 def test_headers_are_the_sources(wheel, names):
