@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from . import _core
+from ._lazy import core_signature, defer, scan_call
 
 if TYPE_CHECKING:
     import numpy as np
@@ -30,6 +31,7 @@ __all__ = [
 ]
 
 
+@core_signature("(4),(4),()->(4)")
 def quat_slerp(p: ArrayLike, q: ArrayLike, t: ArrayLike, *,
                out: NDArray[np.floating] | None = None) -> NDArray[np.floating]:
     """Spherical linear interpolation along the shortest path.
@@ -72,9 +74,13 @@ def quat_slerp(p: ArrayLike, q: ArrayLike, t: ArrayLike, *,
     >>> np.round(np.degrees(eigrot.quat_to_axis_angle(s)[1]), 9)
     array([  0.,  45., 180.])
     """
-    return _core.quat_slerp(p, q, t, out)
+    try:
+        return _core.quat_slerp(p, q, t, out)
+    except _core.LazyArrayInput:
+        return defer(quat_slerp, locals())
 
 
+@core_signature("(4),()->(4)")
 def quat_power(q: ArrayLike, t: ArrayLike, *, out: NDArray[np.floating] | None = None
                ) -> NDArray[np.floating]:
     """Principal power ``q^t = exp(t log q) = |q|^t (cos(t phi), sin(t phi) u)``.
@@ -112,9 +118,13 @@ def quat_power(q: ArrayLike, t: ArrayLike, *, out: NDArray[np.floating] | None =
     >>> np.allclose(eigrot.quat_multiply(h, h), q)
     True
     """
-    return _core.quat_power(q, t, out)
+    try:
+        return _core.quat_power(q, t, out)
+    except _core.LazyArrayInput:
+        return defer(quat_power, locals())
 
 
+@core_signature("(4)->(4)")
 def quat_exp(q: ArrayLike, *, out: NDArray[np.floating] | None = None) -> NDArray[np.floating]:
     """Exponential ``exp(q) = e^w (cos|v|, sin(|v|) v / |v|)`` of general quaternions.
 
@@ -127,9 +137,13 @@ def quat_exp(q: ArrayLike, *, out: NDArray[np.floating] | None = None) -> NDArra
     >>> np.round(eigrot.quat_exp([0.0, np.pi / 2, 0, 0]), 12) + 0.0
     array([0., 1., 0., 0.])
     """
-    return _core.quat_exp(q, out)
+    try:
+        return _core.quat_exp(q, out)
+    except _core.LazyArrayInput:
+        return defer(quat_exp, locals())
 
 
+@core_signature("(4)->(4)")
 def quat_log(q: ArrayLike, *, out: NDArray[np.floating] | None = None) -> NDArray[np.floating]:
     """Principal logarithm ``log(q) = (ln|q|, phi u)``, ``phi = atan2(|v|, w)`` in [0, pi].
 
@@ -148,9 +162,13 @@ def quat_log(q: ArrayLike, *, out: NDArray[np.floating] | None = None) -> NDArra
     >>> np.round(eigrot.quat_log([0.0, 0.0, 2.0, 0.0]), 6)  # (ln 2, pi/2 about y)
     array([0.693147, 0.      , 1.570796, 0.      ])
     """
-    return _core.quat_log(q, out)
+    try:
+        return _core.quat_log(q, out)
+    except _core.LazyArrayInput:
+        return defer(quat_log, locals())
 
 
+@core_signature("(4),(4)->()")
 def quat_angle(p: ArrayLike, q: ArrayLike, *, out: NDArray[np.floating] | None = None
                ) -> NDArray[np.floating]:
     """Angle in [0, pi] of the rotation between the rotations of ``p`` and ``q``.
@@ -176,9 +194,13 @@ def quat_angle(p: ArrayLike, q: ArrayLike, *, out: NDArray[np.floating] | None =
     >>> float(eigrot.quat_angle([1.0, 0, 0, 0], q))
     1e-12
     """
-    return _core.quat_angle(p, q, out)
+    try:
+        return _core.quat_angle(p, q, out)
+    except _core.LazyArrayInput:
+        return defer(quat_angle, locals())
 
 
+@core_signature("(3,3),(3,3)->()")
 def matrix_angle(A: ArrayLike, B: ArrayLike, *, check: bool = True,
                  out: NDArray[np.floating] | None = None) -> NDArray[np.floating]:
     """Angle in [0, pi] of the rotation ``A^T B`` between two rotation matrices.
@@ -207,9 +229,13 @@ def matrix_angle(A: ArrayLike, B: ArrayLike, *, check: bool = True,
     >>> round(float(eigrot.matrix_angle(A, B)), 12)
     0.75
     """
-    return _core.matrix_angle(A, B, check, out)
+    try:
+        return _core.matrix_angle(A, B, check, out)
+    except _core.LazyArrayInput:
+        return defer(matrix_angle, locals())
 
 
+@core_signature("(3),(3)->(4)")
 def quat_between(u: ArrayLike, v: ArrayLike, *, out: NDArray[np.floating] | None = None
                  ) -> NDArray[np.floating]:
     """Shortest rotation taking the direction of ``u`` to that of ``v``.
@@ -246,9 +272,13 @@ def quat_between(u: ArrayLike, v: ArrayLike, *, out: NDArray[np.floating] | None
     >>> eigrot.quat_between([1.0, 0, 0], [-1.0, 0, 0])
     array([0., 0., 0., 1.])
     """
-    return _core.quat_between(u, v, out)
+    try:
+        return _core.quat_between(u, v, out)
+    except _core.LazyArrayInput:
+        return defer(quat_between, locals())
 
 
+@core_signature("(4)->(4)")
 def quat_canonical(q: ArrayLike, *, out: NDArray[np.floating] | None = None
                    ) -> NDArray[np.floating]:
     """The canonical sign of the conversions: ``w >= 0``, else the first non-zero of x, y, z > 0.
@@ -264,7 +294,10 @@ def quat_canonical(q: ArrayLike, *, out: NDArray[np.floating] | None = None
     >>> eigrot.quat_canonical([0.0, 0.0, -1.0, 0.0])
     array([0., 0., 1., 0.])
     """
-    return _core.quat_canonical(q, out)
+    try:
+        return _core.quat_canonical(q, out)
+    except _core.LazyArrayInput:
+        return defer(quat_canonical, locals())
 
 
 def quat_continuous(q: ArrayLike, *, axis: int = 0, out: NDArray[np.floating] | None = None
@@ -299,4 +332,7 @@ def quat_continuous(q: ArrayLike, *, axis: int = 0, out: NDArray[np.floating] | 
            [ 0.9, -0.1, -0. , -0. ],
            [ 0.8, -0.2,  0. ,  0. ]])
     """
-    return _core.quat_continuous(q, axis, out)
+    try:
+        return _core.quat_continuous(q, axis, out)
+    except _core.LazyArrayInput:  # dask: a scan, chunk after chunk along the axis
+        return scan_call(quat_continuous, "quat_continuous", q, axis, out, 1, nonzero=True)

@@ -23,14 +23,13 @@ order="e")`` (design.md), and ``eigrot.Rotation`` keeps scipy's.
 
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
 from numpy.typing import ArrayLike
 
 from . import _core
-from ._errors import GimbalLockError, GimbalLockWarning
 from ._euler import GIMBAL_ATOL, Gimbal, _check_gimbal
+from ._euler import _angles_out as _euler_angles_out
+from ._lazy import core_signature, defer
 from ._util import flag as _flag
 from ._util import radians_in
 
@@ -40,6 +39,9 @@ __all__ = [
     "matrix_to_davenport",
     "quat_to_davenport",
 ]
+
+
+_WHAT = "these Davenport axes"
 
 
 def _axes_for(axes: ArrayLike, data: object) -> ArrayLike:
@@ -58,21 +60,11 @@ def _axes_for(axes: ArrayLike, data: object) -> ArrayLike:
 
 
 def _angles_out(fn: str, res: tuple, gimbal: str, degrees: bool) -> np.ndarray:
-    angles, count, first = res
-    if count and gimbal != "ignore":
-        total = angles.size // 3
-        msg = (f"{fn}: {count} of {total} rotation{'s' if total != 1 else ''} within "
-               f"{GIMBAL_ATOL:g} rad of gimbal lock for these Davenport axes (first at index "
-               f"{first}); only a combination of the first and third angle is well determined "
-               "there (the angles returned still reproduce the rotation; the third is 0)")
-        if gimbal == "raise":
-            raise GimbalLockError(msg)
-        warnings.warn(msg, GimbalLockWarning, stacklevel=3)
-    if degrees:
-        np.rad2deg(angles, out=angles)
-    return angles
+    """eigrot's one gimbal policy (warn / raise / ignore; once per lazy compute)."""
+    return _euler_angles_out(fn, res, gimbal, degrees, None, _WHAT)
 
 
+@core_signature("(3)->(3,3)", args=('angles',))
 def davenport_to_matrix(axes: ArrayLike, angles: ArrayLike, order: str = "e", *,
                         degrees: bool = False, out: np.ndarray | None = None) -> np.ndarray:
     """Rotation matrices of Davenport angles.
@@ -104,12 +96,16 @@ def davenport_to_matrix(axes: ArrayLike, angles: ArrayLike, order: str = "e", *,
     >>> bool(np.allclose(M, eigrot.euler_to_matrix([0.1, 0.2, 0.3], "xyz")))
     True
     """
-    if degrees is not False:
-        _flag("davenport_to_matrix", "degrees", degrees)
-    return _core.davenport_to_matrix(_axes_for(axes, angles), radians_in(angles, degrees), order,
-                                     out)
+    try:
+        if degrees is not False:
+            _flag("davenport_to_matrix", "degrees", degrees)
+        return _core.davenport_to_matrix(_axes_for(axes, angles), radians_in(angles, degrees),
+                                         order, out)
+    except _core.LazyArrayInput:
+        return defer(davenport_to_matrix, locals())
 
 
+@core_signature("(3)->(4)", args=('angles',))
 def davenport_to_quat(axes: ArrayLike, angles: ArrayLike, order: str = "e", *,
                       degrees: bool = False, out: np.ndarray | None = None) -> np.ndarray:
     """Unit quaternions (canonical sign) of Davenport angles.
@@ -126,12 +122,16 @@ def davenport_to_quat(axes: ArrayLike, angles: ArrayLike, order: str = "e", *,
     >>> bool(np.allclose(eigrot.quat_to_matrix(q), M))
     True
     """
-    if degrees is not False:
-        _flag("davenport_to_quat", "degrees", degrees)
-    return _core.davenport_to_quat(_axes_for(axes, angles), radians_in(angles, degrees), order,
-                                   out)
+    try:
+        if degrees is not False:
+            _flag("davenport_to_quat", "degrees", degrees)
+        return _core.davenport_to_quat(_axes_for(axes, angles), radians_in(angles, degrees), order,
+                                       out)
+    except _core.LazyArrayInput:
+        return defer(davenport_to_quat, locals())
 
 
+@core_signature("(3,3)->(3)", args=('M',), what=_WHAT)
 def matrix_to_davenport(M: ArrayLike, axes: ArrayLike, order: str = "e", *,
                         degrees: bool = False, gimbal: Gimbal = "warn", check: bool = True,
                         out: np.ndarray | None = None) -> np.ndarray:
@@ -163,16 +163,20 @@ def matrix_to_davenport(M: ArrayLike, axes: ArrayLike, order: str = "e", *,
     >>> np.round(eigrot.matrix_to_davenport(M, axes), 12) + 0.0
     array([ 0.3, -0.2,  0.5])
     """
-    if degrees is not False:
-        _flag("matrix_to_davenport", "degrees", degrees)
-    if gimbal != "warn":
-        _check_gimbal("matrix_to_davenport", gimbal)
-    res = _core.matrix_to_davenport(M, _axes_for(axes, M), order, check, GIMBAL_ATOL, out)
-    if not res[1] and not degrees:
-        return res[0]
-    return _angles_out("matrix_to_davenport", res, gimbal, degrees)
+    try:
+        if degrees is not False:
+            _flag("matrix_to_davenport", "degrees", degrees)
+        if gimbal != "warn":
+            _check_gimbal("matrix_to_davenport", gimbal)
+        res = _core.matrix_to_davenport(M, _axes_for(axes, M), order, check, GIMBAL_ATOL, out)
+        if not res[1] and not degrees:
+            return res[0]
+        return _angles_out("matrix_to_davenport", res, gimbal, degrees)
+    except _core.LazyArrayInput:
+        return defer(matrix_to_davenport, locals())
 
 
+@core_signature("(4)->(3)", args=('q',), what=_WHAT)
 def quat_to_davenport(q: ArrayLike, axes: ArrayLike, order: str = "e", *, degrees: bool = False,
                       gimbal: Gimbal = "warn", out: np.ndarray | None = None) -> np.ndarray:
     """Davenport angles of quaternions (any non-zero q; see :func:`matrix_to_davenport`).
@@ -185,11 +189,14 @@ def quat_to_davenport(q: ArrayLike, axes: ArrayLike, order: str = "e", *, degree
     >>> np.round(eigrot.quat_to_davenport(q, axes), 12) + 0.0
     array([ 0.4,  1. , -0.7])
     """
-    if degrees is not False:
-        _flag("quat_to_davenport", "degrees", degrees)
-    if gimbal != "warn":
-        _check_gimbal("quat_to_davenport", gimbal)
-    res = _core.quat_to_davenport(q, _axes_for(axes, q), order, GIMBAL_ATOL, out)
-    if not res[1] and not degrees:
-        return res[0]
-    return _angles_out("quat_to_davenport", res, gimbal, degrees)
+    try:
+        if degrees is not False:
+            _flag("quat_to_davenport", "degrees", degrees)
+        if gimbal != "warn":
+            _check_gimbal("quat_to_davenport", gimbal)
+        res = _core.quat_to_davenport(q, _axes_for(axes, q), order, GIMBAL_ATOL, out)
+        if not res[1] and not degrees:
+            return res[0]
+        return _angles_out("quat_to_davenport", res, gimbal, degrees)
+    except _core.LazyArrayInput:
+        return defer(quat_to_davenport, locals())

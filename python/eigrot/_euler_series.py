@@ -8,6 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import _core
+from ._lazy import any_lazy, scan_call
 from ._util import flag as _flag
 from ._util import radians_in
 
@@ -55,6 +56,9 @@ def unwrap_euler(angles: ArrayLike, seq: str, *, axis: int = 0, degrees: bool = 
     fn = "unwrap_euler"
     if degrees is not False:
         _flag(fn, "degrees", degrees)
+    if any_lazy(angles):  # dask: a scan, chunk after chunk along the axis
+        return scan_call(unwrap_euler, fn, angles, axis, None, 1, nonzero=False, seq=seq,
+                         degrees=degrees)
     from ._statistics import _asarray
 
     a = _asarray(fn, "angles", radians_in(angles, degrees))

@@ -517,3 +517,22 @@ def scan(fn: Callable[..., Any], x: Any, axis: int, ncore: int, *, nonzero: bool
         dsk[(carry, *idx)] = (_scan_carry, axis, ncore, nonzero, (name, *idx), prev)
     graph = HighLevelGraph.from_collections(name, dsk, dependencies=[x])
     return da.Array(graph, name, chunks=x.chunks, dtype=probe.dtype)
+
+
+def scan_call(fn: Callable[..., Any], name: str, x: Any, axis: Any, out: Any, ncore: int,
+              nonzero: bool, **kwargs: Any) -> Any:
+    """The lazy path of a public scan function (quat_continuous, unwrap_euler):
+    ``out=`` refused, the axis checked on an empty stand-in of the same batch
+    rank (the eager error), then :func:`scan`."""
+    import numpy as np
+
+    if out is not None:
+        raise ValueError(f"{name}: out= cannot be used with dask arrays; use the returned "
+                         "lazy array")
+    nb = x.ndim - ncore
+    fn(np.empty((0,) * nb + tuple(x.shape[nb:]), dtype=x.dtype) if nb >= 0 else
+       np.empty(x.shape, x.dtype), axis=axis, **kwargs)  # eager errors: shape, axis
+    if nb <= 0:
+        return x.map_blocks(lambda b: fn(b, axis=axis, **kwargs), dtype=x.dtype)
+    ax = axis + nb if axis < 0 else axis
+    return scan(fn, x, ax, ncore, nonzero=nonzero, **kwargs)

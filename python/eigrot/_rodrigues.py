@@ -23,6 +23,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from . import _core
+from ._lazy import core_signature, defer
 
 if TYPE_CHECKING:
     import numpy as np
@@ -40,6 +41,7 @@ __all__ = [
 ]
 
 
+@core_signature("(4)->(3)")
 def quat_to_mrp(q: ArrayLike, *, out: NDArray[np.floating] | None = None
                 ) -> NDArray[np.floating]:
     """Modified Rodrigues parameters ``v / (1 + w)`` (shadow set, ``|p| <= 1``).
@@ -62,9 +64,13 @@ def quat_to_mrp(q: ArrayLike, *, out: NDArray[np.floating] | None = None
     >>> np.round(eigrot.quat_to_mrp(q), 12) + 0.0
     array([0., 0., 1.])
     """
-    return _core.quat_to_mrp(q, out)
+    try:
+        return _core.quat_to_mrp(q, out)
+    except _core.LazyArrayInput:
+        return defer(quat_to_mrp, locals())
 
 
+@core_signature("(3)->(4)")
 def mrp_to_quat(mrp: ArrayLike, *, out: NDArray[np.floating] | None = None
                 ) -> NDArray[np.floating]:
     """Unit quaternion ``(1 - |p|^2, 2 p) / (1 + |p|^2)`` of MRP ``p``, canonical sign.
@@ -78,9 +84,13 @@ def mrp_to_quat(mrp: ArrayLike, *, out: NDArray[np.floating] | None = None
     >>> np.round(eigrot.mrp_to_quat([0.0, 0, 1]), 12) + 0.0
     array([0., 0., 0., 1.])
     """
-    return _core.mrp_to_quat(mrp, out)
+    try:
+        return _core.mrp_to_quat(mrp, out)
+    except _core.LazyArrayInput:
+        return defer(mrp_to_quat, locals())
 
 
+@core_signature("(3,3)->(3)")
 def matrix_to_mrp(M: ArrayLike, *, check: bool = True,
                   out: NDArray[np.floating] | None = None) -> NDArray[np.floating]:
     """MRP (shadow set, ``|p| <= 1``) of rotation matrices.
@@ -94,9 +104,13 @@ def matrix_to_mrp(M: ArrayLike, *, check: bool = True,
     >>> np.round(p, 6) + 0.0  # tan(pi/8) about x
     array([0.414214, 0.      , 0.      ])
     """
-    return _core.matrix_to_mrp(M, check, out)
+    try:
+        return _core.matrix_to_mrp(M, check, out)
+    except _core.LazyArrayInput:
+        return defer(matrix_to_mrp, locals())
 
 
+@core_signature("(3)->(3,3)")
 def mrp_to_matrix(mrp: ArrayLike, *, out: NDArray[np.floating] | None = None
                   ) -> NDArray[np.floating]:
     """Rotation matrices of MRP ``p`` (any ``p``, as :func:`mrp_to_quat`).
@@ -108,9 +122,13 @@ def mrp_to_matrix(mrp: ArrayLike, *, out: NDArray[np.floating] | None = None
     >>> np.allclose(M, eigrot.elementary_matrix("x", np.pi / 2))
     True
     """
-    return _core.mrp_to_matrix(mrp, out)
+    try:
+        return _core.mrp_to_matrix(mrp, out)
+    except _core.LazyArrayInput:
+        return defer(mrp_to_matrix, locals())
 
 
+@core_signature("(4)->(3)")
 def quat_to_gibbs(q: ArrayLike, *, out: NDArray[np.floating] | None = None
                   ) -> NDArray[np.floating]:
     """Gibbs vector ``v / w = tan(theta/2) n`` of any non-zero quaternion.
@@ -127,9 +145,13 @@ def quat_to_gibbs(q: ArrayLike, *, out: NDArray[np.floating] | None = None
     >>> eigrot.quat_to_gibbs([0.0, 0, 0, -1.0])  # half turn about z
     array([ 0.,  0., inf])
     """
-    return _core.quat_to_gibbs(q, out)
+    try:
+        return _core.quat_to_gibbs(q, out)
+    except _core.LazyArrayInput:
+        return defer(quat_to_gibbs, locals())
 
 
+@core_signature("(3)->(4)")
 def gibbs_to_quat(gibbs: ArrayLike, *, out: NDArray[np.floating] | None = None
                   ) -> NDArray[np.floating]:
     """Unit quaternion ``(1, g) / sqrt(1 + |g|^2)`` of Gibbs vector ``g`` (``w > 0``).
@@ -145,9 +167,13 @@ def gibbs_to_quat(gibbs: ArrayLike, *, out: NDArray[np.floating] | None = None
     >>> eigrot.gibbs_to_quat([0.0, 0.0, -np.inf])
     array([0., 0., 0., 1.])
     """
-    return _core.gibbs_to_quat(gibbs, out)
+    try:
+        return _core.gibbs_to_quat(gibbs, out)
+    except _core.LazyArrayInput:
+        return defer(gibbs_to_quat, locals())
 
 
+@core_signature("(3,3)->(3)")
 def matrix_to_gibbs(M: ArrayLike, *, check: bool = True,
                     out: NDArray[np.floating] | None = None) -> NDArray[np.floating]:
     """Gibbs vectors of rotation matrices (through :func:`matrix_to_quat`; ``check`` as there).
@@ -159,9 +185,13 @@ def matrix_to_gibbs(M: ArrayLike, *, check: bool = True,
     >>> np.round(g, 12) + 0.0
     array([0., 0., 1.])
     """
-    return _core.matrix_to_gibbs(M, check, out)
+    try:
+        return _core.matrix_to_gibbs(M, check, out)
+    except _core.LazyArrayInput:
+        return defer(matrix_to_gibbs, locals())
 
 
+@core_signature("(3)->(3,3)")
 def gibbs_to_matrix(gibbs: ArrayLike, *, out: NDArray[np.floating] | None = None
                     ) -> NDArray[np.floating]:
     """Rotation matrices of Gibbs vectors (infinite components: half turns).
@@ -172,4 +202,7 @@ def gibbs_to_matrix(gibbs: ArrayLike, *, out: NDArray[np.floating] | None = None
     >>> np.allclose(eigrot.gibbs_to_matrix([0, 0, 1.0]), eigrot.elementary_matrix("z", np.pi / 2))
     True
     """
-    return _core.gibbs_to_matrix(gibbs, out)
+    try:
+        return _core.gibbs_to_matrix(gibbs, out)
+    except _core.LazyArrayInput:
+        return defer(gibbs_to_matrix, locals())

@@ -48,12 +48,18 @@
 // Large outputs are written with streaming stores (BlockWriter; see Streaming).
 #pragma once
 
+#include "batch/algebra.hpp"
 #include "batch/axis_angle.hpp"
 #include "batch/block.hpp"
+#include "batch/davenport.hpp"
 #include "batch/elements.hpp"
 #include "batch/euler.hpp"
+#include "batch/euler_series.hpp"
 #include "batch/matrix.hpp"
+#include "batch/photogrammetry.hpp"
 #include "batch/quaternion.hpp"
+#include "batch/rodrigues.hpp"
+#include "batch/statistics.hpp"
 #include "types.hpp"
 
 #define EIGROT_BATCH_LAYER 1

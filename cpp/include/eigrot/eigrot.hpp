@@ -8,10 +8,17 @@
 //  * angles in radians.
 #pragma once
 
+#include "algebra.hpp"
 #include "axis_angle.hpp"
 #include "batch.hpp"
+#include "camera.hpp"
+#include "davenport.hpp"
 #include "euler.hpp"
+#include "euler_series.hpp"
 #include "matrix.hpp"
+#include "photogrammetry.hpp"
 #include "quaternion.hpp"
+#include "rodrigues.hpp"
+#include "statistics.hpp"
 #include "types.hpp"
 #include "version.hpp"

@@ -28,8 +28,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _core
-from .._lazy import core_signature, defer
 from .._euler import GIMBAL_ATOL, _check_gimbal
+from .._lazy import core_signature, defer
 from .._util import flag as _flag
 from .._util import radians_in
 from ._chain import _OPK, _angles_out

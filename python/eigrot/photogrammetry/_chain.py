@@ -8,9 +8,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _core
-from .._lazy import any_lazy, core_signature, defer
 from .._euler import GIMBAL_ATOL, _check_gimbal
 from .._euler import _angles_out as _euler_angles_out
+from .._lazy import any_lazy, core_signature, defer
 from .._util import flag as _flag
 from .._util import radians_in
 
@@ -127,7 +127,8 @@ def ypr_to_opk(
             _flag(fn, "degrees", degrees)
         _check_gimbal(fn, gimbal)
         conv = _convergence(fn, convergence, lon, lat, crs, degrees)
-        res = _core._photo_ypr_to_opk(radians_in(ypr, degrees), conv, camera_to_body, GIMBAL_ATOL, out)
+        res = _core._photo_ypr_to_opk(radians_in(ypr, degrees), conv, camera_to_body,
+                                       GIMBAL_ATOL, out)
         if res[1] or degrees:
             return _angles_out(fn, res, gimbal, degrees, _OPK)
         return res[0]
@@ -186,7 +187,8 @@ def opk_to_ypr(
             _flag(fn, "degrees", degrees)
         _check_gimbal(fn, gimbal)
         conv = _convergence(fn, convergence, lon, lat, crs, degrees)
-        res = _core._photo_opk_to_ypr(radians_in(opk, degrees), conv, camera_to_body, GIMBAL_ATOL, out)
+        res = _core._photo_opk_to_ypr(radians_in(opk, degrees), conv, camera_to_body,
+                                       GIMBAL_ATOL, out)
         if res[1] or degrees:
             return _angles_out(fn, res, gimbal, degrees, _YPR)
         return res[0]

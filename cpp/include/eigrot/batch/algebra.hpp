@@ -15,6 +15,10 @@
 // extension runs the same IEEE operations).
 #pragma once
 
+// Marks the batch layer (tests/cpp/CMakeLists.txt: no single-rotation header
+// may pull it in).
+#define EIGROT_BATCH_LAYER 1
+
 #include <algorithm>
 #include <cmath>
 

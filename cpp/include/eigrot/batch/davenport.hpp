@@ -4,6 +4,10 @@
 // (0: one set of axes for the whole batch).
 #pragma once
 
+// Marks the batch layer (tests/cpp/CMakeLists.txt: no single-rotation header
+// may pull it in).
+#define EIGROT_BATCH_LAYER 1
+
 #include <cmath>
 
 #include "../davenport.hpp"

@@ -2,6 +2,10 @@
 // `groups` series of m triples each, stored back to back, unwrapped into out.
 #pragma once
 
+// Marks the batch layer (tests/cpp/CMakeLists.txt: no single-rotation header
+// may pull it in).
+#define EIGROT_BATCH_LAYER 1
+
 #include "../euler_series.hpp"
 #include "../types.hpp"
 

@@ -6,6 +6,10 @@
 // in the BatchStatus with NaN outputs.
 #pragma once
 
+// Marks the batch layer (tests/cpp/CMakeLists.txt: no single-rotation header
+// may pull it in).
+#define EIGROT_BATCH_LAYER 1
+
 #include <algorithm>
 #include <cstddef>
 

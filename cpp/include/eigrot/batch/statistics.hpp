@@ -21,6 +21,10 @@
 // bit for bit.
 #pragma once
 
+// Marks the batch layer (tests/cpp/CMakeLists.txt: no single-rotation header
+// may pull it in).
+#define EIGROT_BATCH_LAYER 1
+
 #include <cmath>
 #include <cstddef>
 #include <limits>
