@@ -5,7 +5,11 @@
 #      installed into its own venv (build/asan-venv, or $ASAN_VENV);
 #   2. the Python suite (tests/, leak tests excluded: ASan's allocator makes RSS
 #      meaningless; the wheel, CMake and consumer builds too: they run no
-#      extension code) and a short hypothesis-driven fuzz run of the bindings,
+#      extension code; the pure-Python layers too - eigrot.io, the docs, dask and
+#      the scipy-compatible objects - whose kernel calls the robustness battery
+#      and the function tests already drive through every binding, and whose
+#      optional dependencies this venv does not install) and a short
+#      hypothesis-driven fuzz run of the bindings,
 #      with libasan preloaded into the uninstrumented interpreter;
 #   3. the C++ unit tests (ctest) under the same flags, if tests/cpp exists.
 # Python leaks by design at exit, so detect_leaks=0; any UB report is fatal.
@@ -68,7 +72,11 @@ LD_PRELOAD="$PRELOAD" "$PY" -m pytest "$ROOT/tests" -q -p no:cacheprovider \
   --rootdir="$ROOT" -c "$ROOT/pyproject.toml" \
   -o addopts="" -rfE --ignore="$ROOT/tests/robust/test_robust_leaks.py" \
   --ignore="$ROOT/tests/test_wheel_contents.py" --ignore="$ROOT/tests/test_cmake_install.py" \
-  --ignore="$ROOT/tests/test_cpp_consumer.py" -x
+  --ignore="$ROOT/tests/test_cpp_consumer.py" \
+  --ignore="$ROOT/tests/test_io.py" --ignore="$ROOT/tests/test_io_cli.py" \
+  --ignore="$ROOT/tests/test_docs_site.py" --ignore="$ROOT/tests/test_dask.py" \
+  --ignore="$ROOT/tests/test_rotation_scipy.py" \
+  --ignore="$ROOT/tests/test_rigid_transform_scipy.py" -x
 t2=$(date +%s)
 echo "sanitize.sh: Python suite clean under ASan/UBSan in $((t2 - t1)) s"
 LD_PRELOAD="$PRELOAD" "$PY" "$ROOT/tests/robust/fuzz_bindings.py" --hypothesis "${FUZZ_SECONDS:-30}"
