@@ -386,6 +386,9 @@ class Spec:
     #: result depends on the rotation only, so scaling input quaternions/axes
     #: by any positive factor leaves it unchanged
     scale_invariant: bool = False
+    #: each element's result depends on that element only (not so for a scan along an
+    #: axis such as quat_continuous: computing it on chunks gives another result)
+    elementwise: bool = True
 
     @property
     def func(self):
@@ -515,11 +518,14 @@ SPECS: list[Spec] = [
     Spec("quat_angle", (P, Q), ((),), refuses="zero_quat", ref=q_angle, scale_invariant=True),
     Spec("matrix_angle", (Arg("A", (3, 3), "matrix"), Arg("B", (3, 3), "matrix")), ((),),
          has_check=True, refuses="not_rotation",
-         ref=lambda a, b: m_angle(a, b)),
+         # verify, not ref: for inputs that are rotations only up to rounding (float16) the
+         # kernel's nearest-rotation quaternions and this trace formula differ at that level
+         verify=lambda inp, res, tol: np.testing.assert_allclose(res, m_angle(*inp[:2]),
+                                                                 atol=tol)),
     Spec("quat_between", (Arg("u", (3,), "axis"), Arg("v", (3,), "axis")), ((4,),),
          refuses="zero_vec", verify=check_between, scale_invariant=True),
     Spec("quat_canonical", (Q,), ((4,),), ref=q_canonical),
-    Spec("quat_continuous", (Q,), ((4,),), ref=q_continuous),
+    Spec("quat_continuous", (Q,), ((4,),), ref=q_continuous, elementwise=False),
     Spec("quat_to_mrp", (Q,), ((3,),), refuses="zero_quat", ref=q_to_mrp, scale_invariant=True),
     Spec("mrp_to_quat", (Arg("mrp", (3,), "vec"),), ((4,),), ref=mrp_to_q, quat_out=True),
     Spec("mrp_to_matrix", (Arg("mrp", (3,), "vec"),), ((3, 3),), ref=lambda p: q_to_m(mrp_to_q(p))),

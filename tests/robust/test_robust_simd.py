@@ -155,7 +155,8 @@ def test_avx2_is_the_default_where_available():
 
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
-@pytest.mark.parametrize("spec", param(pred=lambda s: s.takes_out and not s.out_bool))
+@pytest.mark.parametrize("spec", param(pred=lambda s: s.takes_out and not s.out_bool and
+                                       s.elementwise))
 def test_streamed_out_equals_plain(spec, dtype):
     itemsize = np.dtype(dtype).itemsize
     per = int(np.prod(spec.out[0], dtype=int)) * itemsize
