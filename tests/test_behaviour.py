@@ -611,6 +611,10 @@ FLAG_CALLS = {
     "quat_to_rotvec": lambda **kw: eigrot.quat_to_rotvec([1, 2, 3, 4], **kw),
     "rotvec_to_matrix": lambda **kw: eigrot.rotvec_to_matrix([0.1, 0.2, 0.3], **kw),
     "rotvec_to_quat": lambda **kw: eigrot.rotvec_to_quat([0.1, 0.2, 0.3], **kw),
+    # algebra (issue 15, algebra1)
+    "matrix_angle": lambda **kw: eigrot.matrix_angle(_R, np.eye(3), **kw),
+    "matrix_to_mrp": lambda **kw: eigrot.matrix_to_mrp(_R, **kw),
+    "matrix_to_gibbs": lambda **kw: eigrot.matrix_to_gibbs(_R, **kw),
 }
 
 

@@ -8,10 +8,12 @@
 //  * angles in radians.
 #pragma once
 
+#include "algebra.hpp"  // algebra (issue 15, algebra1)
 #include "axis_angle.hpp"
 #include "batch.hpp"
 #include "euler.hpp"
 #include "matrix.hpp"
 #include "quaternion.hpp"
+#include "rodrigues.hpp"  // algebra (issue 15, algebra1)
 #include "types.hpp"
 #include "version.hpp"

@@ -45,17 +45,17 @@ inline constexpr T rod_hi = std::is_same_v<T, float> ? T(0x1p120f) : T(0x1p960);
 // 0. The single-rotation functions are `fast, else careful`, so the blocked
 // kernels give their results bit for bit.
 
-/// quat_to_mrp for a well-scaled non-zero q: normalise, take w >= 0, v / (1 + w).
+/// quat_to_mrp for a well-scaled non-zero q: with w >= 0 after the sign
+/// choice, (v / |q|) / (1 + w / |q|) = v / (|q| + w), one reciprocal (no
+/// cancellation: both terms are >= 0).
 template <class T>
 inline T quat_to_mrp_fast(T w, T x, T y, T z, T& px, T& py, T& pz) noexcept {
   const T n2 = (w * w + x * x) + (y * y + z * z);
   const T n = std::sqrt(n2);
-  const T aw = w / n, ax = x / n, ay = y / n, az = z / n;
-  const bool neg = aw < T(0);
-  const T d = T(1) + (neg ? -aw : aw);
-  px = (neg ? -ax : ax) / d;
-  py = (neg ? -ay : ay) / d;
-  pz = (neg ? -az : az) / d;
+  const T f = (w < T(0) ? T(-1) : T(1)) / (n + std::abs(w));
+  px = f * x;
+  py = f * y;
+  pz = f * z;
   return ((n2 >= rod_lo<T>) & (n2 <= rod_hi<T>)) ? T(0) : T(1);
 }
 
