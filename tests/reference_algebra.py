@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import math
 
-import mpmath
 import numpy as np
 
 
@@ -80,6 +79,8 @@ def slerp(p, q, t):
 
 def angle_mp(p, q, dps=50):
     """Angle between the rotations of p and q from their exact binary values."""
+    import mpmath  # (only this function needs it)
+
     with mpmath.workdps(dps):
         P = [mpmath.mpf(float(a)) for a in p]
         Q = [mpmath.mpf(float(a)) for a in q]

@@ -273,6 +273,7 @@ def test_quat_angle_accurate_small_and_large(angle, rng):
     """Against mpmath on the exact float inputs: absolute error below 1.5e-16 rad
     (~0.7 eps; the rounding of p* q's vector part), so 1e-15 rad is resolved to 15 %
     and 1e-12 to 0.015 %, where 2 acos(|p . q|) returns 0 (or 2.1e-8)."""
+    pytest.importorskip("mpmath")
     p = rq(rng, 30)
     q = eigrot.quat_multiply(p, eigrot.axis_angle_to_quat(rng.normal(size=(30, 3)), angle))
     got = eigrot.quat_angle(p, q)
