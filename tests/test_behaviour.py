@@ -620,6 +620,10 @@ FLAG_CALLS = {
     "matrix_to_davenport": lambda **kw: eigrot.matrix_to_davenport(_R, np.eye(3), **kw),
     "quat_to_davenport": lambda **kw: eigrot.quat_to_davenport([1, 2, 3, 4], np.eye(3), **kw),
     "unwrap_euler": lambda **kw: eigrot.unwrap_euler([[0.1, 0.2, 0.3], [3.1, 0, 0]], "xyz", **kw),
+    # algebra (issue 15, algebra1)
+    "matrix_angle": lambda **kw: eigrot.matrix_angle(_R, np.eye(3), **kw),
+    "matrix_to_mrp": lambda **kw: eigrot.matrix_to_mrp(_R, **kw),
+    "matrix_to_gibbs": lambda **kw: eigrot.matrix_to_gibbs(_R, **kw),
 }
 
 

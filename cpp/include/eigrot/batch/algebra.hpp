@@ -23,7 +23,9 @@
 #include <cmath>
 
 #include "../algebra.hpp"
-#include "../batch.hpp"
+#include "block.hpp"
+#include "elements.hpp"
+#include "quaternion.hpp"  // batch::matrix_to_quat
 #include "../types.hpp"
 
 namespace eigrot::batch {

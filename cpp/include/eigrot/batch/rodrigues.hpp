@@ -13,7 +13,9 @@
 #include <algorithm>
 #include <cstddef>
 
-#include "../batch.hpp"
+#include "block.hpp"
+#include "elements.hpp"
+#include "quaternion.hpp"  // batch::matrix_to_quat
 #include "../rodrigues.hpp"
 #include "../types.hpp"
 
