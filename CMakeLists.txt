@@ -91,7 +91,9 @@ if(EIGROT_BUILD_PYTHON)
     cpp/bindings/bind_quaternion.cpp
     cpp/bindings/bind_axis_angle.cpp
     cpp/bindings/bind_matrix.cpp
-    cpp/bindings/bind_euler.cpp)
+    cpp/bindings/bind_euler.cpp
+    # derivatives (issue #16)
+    cpp/bindings/bind_derivatives.cpp)
   target_link_libraries(_core PRIVATE eigrot::eigrot)
   target_compile_definitions(_core PRIVATE EIGEN_NO_DEBUG)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

@@ -268,6 +268,9 @@ bool overlaps(const py::array& a, const py::array& b) {
   return a0 < b0 + b.nbytes() && b0 < a0 + a.nbytes();
 }
 
+// --- derivatives (issue #16): bind_derivatives.cpp
+void bind_derivatives(py::module_& m);
+
 }  // namespace eigrot_py
 
 PYBIND11_MODULE(_core, m, pybind11::mod_gil_not_used()) {
@@ -277,6 +280,7 @@ PYBIND11_MODULE(_core, m, pybind11::mod_gil_not_used()) {
   eigrot_py::bind_axis_angle(m);
   eigrot_py::bind_matrix(m);
   eigrot_py::bind_euler(m);
+  eigrot_py::bind_derivatives(m);  // derivatives (issue #16)
 
   // SIMD level of the kernels (simd.hpp): the best the CPU has, unless
   // EIGROT_SIMD=generic. Private: for the tests and the benchmark.
