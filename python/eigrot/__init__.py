@@ -18,6 +18,10 @@ from __future__ import annotations
 from . import _core
 from ._axis_angle import *  # noqa: F403
 from ._axis_angle import __all__ as _aa_all
+
+# derivatives (issue #16)
+from ._derivatives import *  # noqa: F403
+from ._derivatives import __all__ as _d_all
 from ._errors import GimbalLockError, GimbalLockWarning  # noqa: F401
 from ._euler import *  # noqa: F403
 from ._euler import __all__ as _e_all
@@ -31,5 +35,6 @@ __version__: str = _core.__version__
 
 __all__ = sorted(
     [*_q_all, *_aa_all, *_m_all, *_e_all, "GimbalLockError", "GimbalLockWarning", "get_cmake_dir",
-     "get_include", "__version__"]
+     "get_include", "__version__",
+     *_d_all]  # derivatives (issue #16)
 )
