@@ -114,7 +114,7 @@ def so3_hat(v: ArrayLike, *, out: np.ndarray | None = None) -> np.ndarray:
 def so3_vee(S: ArrayLike, *, out: np.ndarray | None = None) -> np.ndarray:
     """The vector of the antisymmetric part of ``S``: the inverse of :func:`so3_hat`.
 
-    ``[(S21 - S12) / 2, (S02 - S20) / 2, (S10 - S01) / 2]``, so
+    ``[(S21 - S12) / 2, (S02 - S20) / 2, (S10 - S01) / 2]`` (NaN if any entry is NaN), so
     ``so3_vee(so3_hat(v)) == v`` exactly, and for any ``S`` the result is the
     ``v`` whose ``so3_hat(v)`` is nearest to ``S`` (Frobenius norm).
 

@@ -267,6 +267,73 @@ class Spec:
         return dataclasses.replace(self, **changes)
 
 
+# ---------------------------------------------------------------------------
+# derivatives (issue #16): numpy references (tests/reference_derivatives.py,
+# which never calls eigrot, and straightforward closed forms)
+
+
+def _rd():
+    import reference_derivatives
+
+    return reference_derivatives
+
+
+def d_vee(S):
+    S = np.asarray(S, float)
+    return 0.5 * np.stack([S[..., 2, 1] - S[..., 1, 2], S[..., 0, 2] - S[..., 2, 0],
+                           S[..., 1, 0] - S[..., 0, 1]], -1)
+
+
+def d_so3(r, which):
+    """Closed forms of Sola et al. (eqs. 143-146), with two series terms below 1e-4."""
+    r = np.asarray(r, float)
+    t = np.linalg.norm(r, axis=-1)[..., None, None]
+    small = t < 1e-4
+    ts = np.where(small, 1.0, t)
+    K = skew(r)
+    with np.errstate(all="ignore"):
+        if which.endswith("inverse"):
+            a = np.full_like(t, 0.5)
+            b = np.where(small, 1 / 12 + t**2 / 720,
+                         1 / ts**2 - (1 + np.cos(ts)) / (2 * ts * np.sin(ts)))
+        else:
+            a = np.where(small, 0.5 - t**2 / 24, (1 - np.cos(ts)) / ts**2)
+            b = np.where(small, 1 / 6 - t**2 / 120, (ts - np.sin(ts)) / ts**3)
+    sign = -1.0 if which in ("right", "left_inverse") else 1.0
+    return np.eye(3) + sign * a * K + b * (K @ K)
+
+
+def d_euler_rates(a, w):
+    E = _rd().euler_rate_matrix(a, "xyz")
+    return np.linalg.solve(E, np.asarray(w, float)[..., None])[..., 0]
+
+
+def d_angular_velocity(q, qd):
+    q = np.asarray(q, float)
+    p = q_mul(q_conj(q), qd) / (q_norm(q) ** 2)[..., None]
+    return 2 * p[..., 1:]
+
+
+def d_quat_integrate(q, w):
+    r = q_mul(q, rv_to_q(np.asarray(w, float) * 0.25))
+    m = np.max(np.abs(r), axis=-1, keepdims=True)
+    r = r / np.where(m > 0, m, 1.0)
+    return r / q_norm(r)[..., None]
+
+
+def _check_pair(ref):
+    """verify() for two-output Jacobians: each output against ref(*inputs)."""
+    def verify(inputs, res, tol):
+        for o, e in zip(res, ref(*inputs)):
+            np.testing.assert_allclose(o, e, rtol=tol, atol=tol)
+
+    return verify
+
+
+TR = Arg("r", (3,), "tangent")
+EAD = Arg("angles", (3,), "angles_d")
+W = Arg("omega", (3,), "vec")
+
 Q = Arg("q", (4,), "quat")
 P = Arg("p", (4,), "quat")
 V = Arg("v", (3,), "vec")
@@ -371,6 +438,34 @@ SPECS: list[Spec] = [
          kwargs={"gimbal": "ignore"}, scale_invariant=True),
     Spec("is_gimbal_lock", (M,), ((),), after=("xyz",), seq=True, takes_out=False,
          out_bool=True),
+    # --- derivatives (issue #16)
+    Spec("so3_hat", (V,), ((3, 3),), ref=skew),
+    Spec("so3_vee", (Arg("S", (3, 3), "matrix"),), ((3,),), ref=d_vee),
+    Spec("so3_right_jacobian", (TR,), ((3, 3),), ref=lambda r: d_so3(r, "right")),
+    Spec("so3_left_jacobian", (TR,), ((3, 3),), ref=lambda r: d_so3(r, "left")),
+    Spec("so3_right_jacobian_inverse", (TR,), ((3, 3),),
+         ref=lambda r: d_so3(r, "right_inverse")),
+    Spec("so3_left_jacobian_inverse", (TR,), ((3, 3),),
+         ref=lambda r: d_so3(r, "left_inverse")),
+    Spec("euler_jacobian", (EAD,), ((3, 3, 3),), after=("zyx",), seq=True,
+         ref=lambda a: _rd().euler_jacobian(a, "zyx")),
+    Spec("opk_jacobian", (Arg("opk", (3,), "angles_d"),), ((3, 3, 3),),
+         ref=lambda a: _rd().opk_jacobian_wolf(a)),
+    Spec("quat_to_matrix_jacobian", (Q,), ((3, 3, 4),), refuses="zero_quat",
+         ref=lambda q: _rd().quat_to_matrix_jacobian(q)),
+    Spec("quat_rotate_jacobian", (Q, V), ((3, 4), (3, 3)), takes_out=False,
+         refuses="zero_quat", verify=_check_pair(lambda q, v: _rd().quat_rotate_jacobian(q, v))),
+    Spec("quat_multiply_jacobian", (P, Q), ((4, 4), (4, 4)), takes_out=False,
+         verify=_check_pair(lambda p, q: _rd().quat_multiply_jacobian(p, q))),
+    Spec("euler_rate_matrix", (EAD,), ((3, 3),), after=("ZXZ",), seq=True,
+         ref=lambda a: _rd().euler_rate_matrix(a, "ZXZ")),
+    Spec("euler_rates", (EAD, W), ((3,),), after=("xyz",), seq=True,
+         kwargs={"gimbal": "ignore"}, ref=d_euler_rates),
+    Spec("quat_rate", (Q, W), ((4,),), ref=lambda q, w: _rd().quat_rate(q, w)),
+    Spec("angular_velocity", (Q, Arg("q_dot", (4,), "quat")), ((3,),), refuses="zero_quat",
+         ref=d_angular_velocity),
+    Spec("quat_integrate", (Q, W), ((4,),), after=(0.25,), refuses="zero_quat",
+         ref=d_quat_integrate, scale_invariant=True),
 ]
 
 ALL_NAMES = [s.name for s in SPECS]
@@ -412,6 +507,13 @@ def values(kind: str, shape: tuple[int, ...], rng) -> np.ndarray:
     if kind == "matrix":
         return random_rotations(rng, shape)
     if kind == "angles":
+        return rng.uniform(-1.4, 1.4, size=(*shape, 3))
+    # derivatives (issue #16): inputs like rotation vectors / Euler angles whose
+    # outputs are Jacobians or rates, not rotations (own kinds, so that the
+    # rotation checks of the "rotvec" / "angles" kinds do not apply)
+    if kind == "tangent":
+        return rng.uniform(-3, 3, size=(*shape, 3))
+    if kind == "angles_d":
         return rng.uniform(-1.4, 1.4, size=(*shape, 3))
     raise ValueError(kind)
 

@@ -200,10 +200,12 @@ inline EulerJacobian<T> opk_jacobian(const Vec3<T>& opk) noexcept {
 /// dM/dt = M [omega]_x; space: dM/dt = [omega]_x M) for the active
 /// M = euler_to_matrix(angles, seq). Columns: the rotation axes of the three
 /// angles in that frame (file comment). det E = +-cos t2 (Tait-Bryan) or
-/// +-sin t2 (proper Euler): singular at gimbal lock.
+/// +-sin t2 (proper Euler): singular at gimbal lock. A NaN angle gives a NaN
+/// matrix (some columns do not depend on every angle).
 template <class T>
 inline Mat3<T> euler_rate_matrix(const Vec3<T>& angles, const EulerSequence& seq,
                                  Frame frame = Frame::body) noexcept {
+  if (angles.hasNaN()) return Mat3<T>::Constant(nan_v<T>);
   T c[3], s[3];
   for (int k = 0; k < 3; ++k) detail::sincos(angles[k], s[k], c[k]);
   Mat3<T> m;
@@ -223,23 +225,30 @@ inline Mat3<T> euler_rate_matrix(const Vec3<T>& angles, const EulerSequence& seq
 /// working precision, e.g. t2 = pi/2 rounded) rate_1 and rate_3 are NaN
 /// rather than huge: only their sum or difference is determined. If
 /// `distance` is given it is set to the distance (radians) of t2 from its
-/// singular value (NaN for NaN input).
+/// singular value (NaN for NaN input). float: the angles' sines and cosines
+/// are float's (so the singular band is float's), the rest in double.
 template <class T>
-inline Vec3<T> euler_rates(const Vec3<T>& angles, const Vec3<T>& omega, const EulerSequence& seq,
-                           Frame frame = Frame::body, T* distance = nullptr) noexcept {
-  T c[3], s[3];
-  for (int k = 0; k < 3; ++k) detail::sincos(angles[k], s[k], c[k]);
-  Mat3<T> m;
-  Vec3<T> ax[3];
+inline Vec3<T> euler_rates(const Vec3<T>& angles, const Vec3<T>& omega_in,
+                           const EulerSequence& seq, Frame frame = Frame::body,
+                           T* distance = nullptr) noexcept {
+  using W = detail::so3_work_t<T>;
+  T ct[3], st[3];
+  for (int k = 0; k < 3; ++k) detail::sincos(angles[k], st[k], ct[k]);
+  const W c[3] = {W(ct[0]), W(ct[1]), W(ct[2])}, s[3] = {W(st[0]), W(st[1]), W(st[2])};
+  const Vec3<W> omega = omega_in.template cast<W>();
+  Mat3<W> m;
+  Vec3<W> ax[3];
   detail::euler_axes(c, s, seq, frame, m, ax);
   T d;
-  const T det = detail::euler_rate_det(seq, c[1], s[1], d);
+  const T det_t = detail::euler_rate_det(seq, ct[1], st[1], d);
   if (distance) *distance = d;
-  const T mid = ax[1].dot(omega);
-  if (!(std::abs(det) > T(4) * std::numeric_limits<T>::epsilon()))
-    return Vec3<T>(nan_v<T>, mid, nan_v<T>);
-  const T inv = T(1) / det;
-  return Vec3<T>(ax[1].cross(ax[2]).dot(omega) * inv, mid, ax[0].cross(ax[1]).dot(omega) * inv);
+  const W det = W(det_t);
+  const W mid = ax[1].dot(omega);
+  if (!(std::abs(det_t) > T(4) * std::numeric_limits<T>::epsilon()))
+    return Vec3<W>(nan_v<W>, mid, nan_v<W>).template cast<T>();
+  const W inv = W(1) / det;
+  return Vec3<W>(ax[1].cross(ax[2]).dot(omega) * inv, mid, ax[0].cross(ax[1]).dot(omega) * inv)
+      .template cast<T>();
 }
 
 // --------------------------------------------------------------------------
@@ -249,41 +258,56 @@ inline Vec3<T> euler_rates(const Vec3<T>& angles, const Vec3<T>& omega, const Eu
 ///   dR/dq_k = 2 (G_k - q_k R) / |q|^2,
 /// G_k = (1/2) dF/dq_k for the unnormalised F = |q|^2 R (so dR/dq . q = 0:
 /// scaling q does not change R). Any q != 0 (huge and tiny q are rescaled
-/// exactly by a power of two first). Precondition: q != 0.
+/// exactly by a power of two first; derivatives beyond the largest finite
+/// number, |q| < ~1e-308, overflow to inf). float: computed in double and
+/// rounded (the subtraction can cancel). Precondition: q != 0.
 template <class T>
 inline QuatMatrixJacobian<T> quat_to_matrix_jacobian(const Quat<T>& q_in) noexcept {
-  const int e = detail::quat_scale_exponent(q_in);
-  const Quat<T> q = detail::quat_scaled(q_in, e);
-  T ent[9];
-  const T n2 = detail::quat_to_matrix_entries(q.w(), q.x(), q.y(), q.z(), ent);
-  Mat3<T> r;
+  using W = detail::so3_work_t<T>;
+  const Quat<W> qw = q_in.template cast<W>();
+  const int e = detail::quat_scale_exponent(qw);
+  const Quat<W> q = detail::quat_scaled(qw, e);
+  W ent[9];
+  const W n2 = detail::quat_to_matrix_entries(q.w(), q.x(), q.y(), q.z(), ent);
+  Mat3<W> r;
   r << ent[0], ent[1], ent[2], ent[3], ent[4], ent[5], ent[6], ent[7], ent[8];
-  Mat3<T> g[4];
+  Mat3<W> g[4];
   detail::quat_matrix_generators(q.w(), q.x(), q.y(), q.z(), g);
-  const T f = std::scalbn(T(2) / n2, -e);
-  const T qk[4] = {q.w(), q.x(), q.y(), q.z()};
+  const W f = std::scalbn(W(2) / n2, -e);
+  const W qk[4] = {q.w(), q.x(), q.y(), q.z()};
   QuatMatrixJacobian<T> j;
-  for (std::size_t k = 0; k < 4; ++k) j[k] = (g[k] - qk[k] * r) * f;
+  for (std::size_t k = 0; k < 4; ++k) j[k] = ((g[k] - qk[k] * r) * f).template cast<T>();
   return j;
 }
 
 /// Derivatives of quat_rotate(q, v) = R(q) v: d/dv = R(q) (3x3) and d/dq
 /// (3x4, columns over [w, x, y, z]) = dR/dq_k v (quat_to_matrix_jacobian).
-/// Precondition: q != 0.
+/// A NaN in q or v gives NaN in both (the point is undefined). float:
+/// computed in double and rounded. Precondition: q != 0.
 template <class T>
-inline void quat_rotate_jacobian(const Quat<T>& q_in, const Vec3<T>& v, Mat34<T>& d_q,
+inline void quat_rotate_jacobian(const Quat<T>& q_in, const Vec3<T>& v_in, Mat34<T>& d_q,
                                  Mat3<T>& d_v) noexcept {
-  const int e = detail::quat_scale_exponent(q_in);
-  const Quat<T> q = detail::quat_scaled(q_in, e);
-  T ent[9];
-  const T n2 = detail::quat_to_matrix_entries(q.w(), q.x(), q.y(), q.z(), ent);
-  d_v << ent[0], ent[1], ent[2], ent[3], ent[4], ent[5], ent[6], ent[7], ent[8];
-  Mat3<T> g[4];
+  using W = detail::so3_work_t<T>;
+  if (q_in.coeffs().hasNaN() || v_in.hasNaN()) {
+    d_q.setConstant(nan_v<T>);
+    d_v.setConstant(nan_v<T>);
+    return;
+  }
+  const Quat<W> qw = q_in.template cast<W>();
+  const Vec3<W> v = v_in.template cast<W>();
+  const int e = detail::quat_scale_exponent(qw);
+  const Quat<W> q = detail::quat_scaled(qw, e);
+  W ent[9];
+  const W n2 = detail::quat_to_matrix_entries(q.w(), q.x(), q.y(), q.z(), ent);
+  Mat3<W> r;
+  r << ent[0], ent[1], ent[2], ent[3], ent[4], ent[5], ent[6], ent[7], ent[8];
+  Mat3<W> g[4];
   detail::quat_matrix_generators(q.w(), q.x(), q.y(), q.z(), g);
-  const T f = std::scalbn(T(2) / n2, -e);
-  const Vec3<T> rv = d_v * v;
-  const T qk[4] = {q.w(), q.x(), q.y(), q.z()};
-  for (int k = 0; k < 4; ++k) d_q.col(k) = (g[k] * v - qk[k] * rv) * f;
+  const W f = std::scalbn(W(2) / n2, -e);
+  const Vec3<W> rv = r * v;
+  const W qk[4] = {q.w(), q.x(), q.y(), q.z()};
+  for (int k = 0; k < 4; ++k) d_q.col(k) = ((g[k] * v - qk[k] * rv) * f).template cast<T>();
+  d_v = r.template cast<T>();
 }
 
 /// Derivatives of the Hamilton product p q (4x4 each, rows and columns over
@@ -291,9 +315,15 @@ inline void quat_rotate_jacobian(const Quat<T>& q_in, const Vec3<T>& v, Mat34<T>
 /// d(pq)/dp = R(q), the right-multiplication matrix of q (pq = L(p) q = R(q) p):
 ///   L(p) = [[pw,-px,-py,-pz],[px,pw,-pz,py],[py,pz,pw,-px],[pz,-py,px,pw]]
 ///   R(q) = [[qw,-qx,-qy,-qz],[qx,qw,qz,-qy],[qy,-qz,qw,qx],[qz,qy,-qx,qw]].
+/// A NaN in p or q gives NaN in both (the point is undefined).
 template <class T>
 inline void quat_multiply_jacobian(const Quat<T>& p, const Quat<T>& q, Mat4<T>& d_p,
                                    Mat4<T>& d_q) noexcept {
+  if (p.coeffs().hasNaN() || q.coeffs().hasNaN()) {
+    d_p.setConstant(nan_v<T>);
+    d_q.setConstant(nan_v<T>);
+    return;
+  }
   const T pw = p.w(), px = p.x(), py = p.y(), pz = p.z();
   const T qw = q.w(), qx = q.x(), qy = q.y(), qz = q.z();
   d_q << pw, -px, -py, -pz, px, pw, -pz, py, py, pz, pw, -px, pz, -py, px, pw;
@@ -313,16 +343,19 @@ inline Quat<T> quat_rate(const Quat<T>& q, const Vec3<T>& omega,
 /// omega = 2 vec(q^-1 q'), space frame omega = 2 vec(q' q^-1). For any
 /// q != 0 this is the angular velocity of the rotation q / |q| (the scalar
 /// part, d log|q| / dt, is dropped); quat_rate is its inverse for unit q.
-/// Precondition: q != 0.
+/// float: computed in double and rounded. Precondition: q != 0.
 template <class T>
-inline Vec3<T> angular_velocity(const Quat<T>& q_in, const Quat<T>& q_dot,
+inline Vec3<T> angular_velocity(const Quat<T>& q_in, const Quat<T>& q_dot_in,
                                 Frame frame = Frame::body) noexcept {
-  const int e = detail::quat_scale_exponent(q_in);
-  const Quat<T> q = detail::quat_scaled(q_in, e);
-  const Quat<T> p = frame == Frame::body ? Quat<T>(q.conjugate() * q_dot)
-                                         : Quat<T>(q_dot * q.conjugate());
-  const T f = std::scalbn(T(2) / quat_squared_norm(q), -e);
-  return Vec3<T>(p.x() * f, p.y() * f, p.z() * f);
+  using W = detail::so3_work_t<T>;
+  const Quat<W> qw = q_in.template cast<W>();
+  const Quat<W> q_dot = q_dot_in.template cast<W>();
+  const int e = detail::quat_scale_exponent(qw);
+  const Quat<W> q = detail::quat_scaled(qw, e);
+  const Quat<W> p = frame == Frame::body ? Quat<W>(q.conjugate() * q_dot)
+                                         : Quat<W>(q_dot * q.conjugate());
+  const W f = std::scalbn(W(2) / quat_squared_norm(q), -e);
+  return Vec3<W>(p.x() * f, p.y() * f, p.z() * f).template cast<T>();
 }
 
 /// q advanced by dt under the constant angular velocity omega, normalised:

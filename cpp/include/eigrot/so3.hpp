@@ -64,8 +64,10 @@ inline Mat3<T> so3_hat(const Vec3<T>& v) noexcept {
 /// The vector of the antisymmetric part of S: vee((S - S^T) / 2), i.e.
 /// [(S21 - S12)/2, (S02 - S20)/2, (S10 - S01)/2]. so3_vee(so3_hat(v)) == v
 /// exactly; for any S it is the v whose [v]_x is nearest to S (Frobenius).
+/// A NaN anywhere in S (the diagonal included) gives NaN.
 template <class T>
 inline Vec3<T> so3_vee(const Mat3<T>& s) noexcept {
+  if (s.hasNaN()) return Vec3<T>::Constant(nan_v<T>);
   const T h = T(0.5);
   return Vec3<T>(h * (s(2, 1) - s(1, 2)), h * (s(0, 2) - s(2, 0)), h * (s(1, 0) - s(0, 1)));
 }
