@@ -432,6 +432,7 @@ def build_ops():
            lambda q: R.from_quat(q, scalar_first=True).inv().as_quat(scalar_first=True), (4,),
            cmp=_same_rotation_q, memory_bound=True, note="scipy: from_quat(q).inv().as_quat()"),
     ]
+    ops += deriv_ops()  # derivatives (issue #16)
     return ops
 
 
@@ -450,6 +451,115 @@ def _sp_axis_angle(M):
 def _sp_compose(p, q):
     return (R.from_quat(p, scalar_first=True) * R.from_quat(q, scalar_first=True)).as_quat(
         scalar_first=True)
+
+
+# ---------------------------------------------------------------------------
+# derivatives (issue #16): vectorised numpy versions of the same closed forms,
+# the rows, and their targets (N = 1e6: >= 10x faster than numpy and within
+# 2x of the bound for moving their bytes).
+
+
+def np_hat(v):
+    x, y, z = v[..., 0], v[..., 1], v[..., 2]
+    o = np.zeros_like(x)
+    return np.stack([np.stack([o, -z, y], -1), np.stack([z, o, -x], -1),
+                     np.stack([-y, x, o], -1)], -2)
+
+
+def np_euler_jacobian_zyx(a):
+    """dM/dt_k = [s_k]_x M, intrinsic Z-Y-X: s_1 = e_z, s_2 = R_z(t1) e_y, s_3 = M e_x."""
+    M = np_euler_zyx_to_matrix(a[..., 0], a[..., 1], a[..., 2])
+    s1 = np.zeros_like(a)
+    s1[..., 2] = 1
+    s2 = np.zeros_like(a)
+    s2[..., 0] = -np.sin(a[..., 0])
+    s2[..., 1] = np.cos(a[..., 0])
+    s3 = M[..., :, 0]
+    return np.stack([np_hat(s) @ M for s in (s1, s2, s3)], -1)
+
+
+def np_opk_jacobian(opk):
+    """Wolf's partial derivatives of M = M_z(kappa) M_y(phi) M_x(omega)."""
+    so, co = np.sin(opk[..., 0]), np.cos(opk[..., 0])
+    sp, cp = np.sin(opk[..., 1]), np.cos(opk[..., 1])
+    sk, ck = np.sin(opk[..., 2]), np.cos(opk[..., 2])
+    M = np_opk_to_matrix(opk)
+    J = np.zeros(opk.shape[:-1] + (3, 3, 3), opk.dtype)
+    J[..., :, 1, 0] = -M[..., :, 2]
+    J[..., :, 2, 0] = M[..., :, 1]
+    J[..., 0, 0, 1] = -sp * ck
+    J[..., 0, 1, 1] = so * cp * ck
+    J[..., 0, 2, 1] = -co * cp * ck
+    J[..., 1, 0, 1] = sp * sk
+    J[..., 1, 1, 1] = -so * cp * sk
+    J[..., 1, 2, 1] = co * cp * sk
+    J[..., 2, 0, 1] = cp
+    J[..., 2, 1, 1] = so * sp
+    J[..., 2, 2, 1] = -co * sp
+    J[..., 0, :, 2] = M[..., 1, :]
+    J[..., 1, :, 2] = -M[..., 0, :]
+    return J
+
+
+def np_quat_to_matrix_jacobian(q):
+    """dR/dq_k = 2 (G_k - q_k R) / |q|^2 (G_k = dF/dq_k / 2, F = |q|^2 R)."""
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    n = w * w + x * x + y * y + z * z
+    R = np_quat_to_matrix(q)
+    G = [np.stack([np.stack(r, -1) for r in rows], -2) for rows in (
+        [[w, -z, y], [z, w, -x], [-y, x, w]], [[x, y, z], [y, -x, -w], [z, w, -x]],
+        [[-y, x, w], [x, y, z], [-w, z, -y]], [[-z, -w, x], [w, -z, y], [x, y, z]])]
+    f = (2 / n)[..., None, None]
+    return np.stack([(G[k] - q[..., k, None, None] * R) * f for k in range(4)], -1)
+
+
+def np_so3_right_jacobian(r):
+    """I - (1 - cos t)/t^2 K + (t - sin t)/t^3 K^2 (series below t = 1e-4)."""
+    t = np.sqrt(np.einsum("...i,...i->...", r, r))[..., None, None]
+    small = t < 1e-4
+    ts = np.where(small, 1.0, t)
+    a = np.where(small, 0.5 - t * t / 24, (1 - np.cos(ts)) / (ts * ts))
+    b = np.where(small, 1 / 6 - t * t / 120, (ts - np.sin(ts)) / (ts * ts * ts))
+    K = np_hat(r)
+    return (np.eye(3) - a * K + b * (K @ K)).astype(r.dtype, copy=False)
+
+
+DERIV_OPS = ("euler_jacobian[ZYX]", "opk_jacobian", "quat_to_matrix_jacobian",
+             "so3_right_jacobian")
+
+
+def deriv_ops():
+    return [
+        Op("euler_jacobian[ZYX]", lambda n, dt, g: (_angles3(n, dt, g),),
+           _e("euler_jacobian", "ZYX"), np_euler_jacobian_zyx, None, (3, 3, 3),
+           note="27 values per rotation"),
+        Op("opk_jacobian", lambda n, dt, g: (_angles3(n, dt, g),), _e("opk_jacobian"),
+           np_opk_jacobian, None, (3, 3, 3), note="27 values per rotation; numpy: Wolf's partials"),
+        Op("quat_to_matrix_jacobian", lambda n, dt, g: (_unit_quats(n, dt, g),),
+           _e("quat_to_matrix_jacobian"), np_quat_to_matrix_jacobian, None, (3, 3, 4),
+           note="36 values per rotation"),
+        Op("so3_right_jacobian", lambda n, dt, g: (_rotvecs(n, dt, g),), _e("so3_right_jacobian"),
+           np_so3_right_jacobian, None, (3, 3), note="9 values per rotation"),
+    ]
+
+
+def check_deriv_targets(records):
+    t = []
+    big_n = max((r["N"] for r in records if r["dtype"] == "float64"), default=0)
+    for r in records:
+        if r["op"] not in DERIV_OPS or r["dtype"] != "float64" or r["N"] != big_n or big_n < 2:
+            continue
+        e, npy = r["eigrot"]["median"], r["numpy"]["median"]
+        fb, b = r["bound_fresh"]["median"], r["bound"]["median"]
+        t.append({"what": f"N={big_n:g}: {r['op']} >= 10x faster than numpy", "met": npy >= 10 * e,
+                  "detail": f"numpy/e {npy / e:.1f}x ({e:.1f} vs {npy:.1f} ns)"})
+        t.append({"what": f"N={big_n:g}: {r['op']} <= 2x fresh bound (no out=)",
+                  "met": e <= 2 * fb, "detail": f"{e:.1f} vs {fb:.1f} ns: {e / fb:.2f}x"})
+        if "eigrot_out" in r:
+            eo = r["eigrot_out"]["median"]
+            t.append({"what": f"N={big_n:g}: {r['op']} out= <= 2x copy bound", "met": eo <= 2 * b,
+                      "detail": f"{eo:.1f} vs {b:.1f} ns: {eo / b:.2f}x"})
+    return t
 
 
 # ---------------------------------------------------------------------------
@@ -845,6 +955,7 @@ def check_targets(records, imp, thr):
                         t.append({"what": f"N={big_n:g}: {r['op']}{' out=' if k != 'eigrot' else ''}"
                                           " float32 >= 1.5x faster than float64",
                                   "met": s >= 1.5, "detail": f"{s:.2f}x"})
+    t += check_deriv_targets(records)  # derivatives (issue #16)
     if imp.get("eigrot"):
         ms = imp["eigrot"]["median"] * 1e3
         t.append({"what": "import eigrot <= 20 ms after numpy", "met": ms <= 20,

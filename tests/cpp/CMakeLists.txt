@@ -35,3 +35,11 @@ foreach(t IN ITEMS quaternion axis_angle matrix batch euler sincos atan2 half_an
   target_compile_options(test_${t} PRIVATE ${_eigrot_test_warnings})
   doctest_discover_tests(test_${t} TEST_PREFIX "${t}: ")
 endforeach()
+
+# derivatives (issue #16)
+foreach(t IN ITEMS derivatives)
+  add_executable(test_${t} test_${t}.cpp)
+  target_link_libraries(test_${t} PRIVATE eigrot_test_main eigrot::eigrot doctest::doctest)
+  target_compile_options(test_${t} PRIVATE ${_eigrot_test_warnings})
+  doctest_discover_tests(test_${t} TEST_PREFIX "${t}: ")
+endforeach()
