@@ -162,24 +162,97 @@ inline void quat_matrix_generators(T w, T x, T y, T z, Mat3<T> (&g)[4]) noexcept
 // --------------------------------------------------------------------------
 // Euler angles and omega-phi-kappa
 
+namespace detail {
+/// The derivatives D_k = dA/dx_k of the relabelled intrinsic matrix A =
+/// R_x(x1) R_y(x2) R_z(x3) (Tait-Bryan) or R_x(x1) R_y(x2) R_x(x3) (proper)
+/// from c_k = cos x_k, s_k = sin x_k, times sg: d[9 k + 3 r + c] = sg D_k(r, c).
+/// D_1 = [e_x]_x A, D_2 = [(0, c1, s1)]_x A, D_3 = A [e_z]_x (proper: A [e_x]_x)
+/// (the file comment's s_k and b_k for A). Branch-free (shared with the
+/// blocked batch kernel, whose loop over it vectorises).
+template <bool Proper, class T>
+inline void euler_jacobian_entries(T c1, T s1, T c2, T s2, T c3, T s3, T sg,
+                                   T (&d)[27]) noexcept {
+  T a[9];
+  if constexpr (Proper)
+    xyx_entries(c1, s1, c2, s2, c3, s3, a);
+  else
+    xyz_entries(c1, s1, c2, s2, c3, s3, a);
+  for (int c = 0; c < 3; ++c) {
+    const T a0 = a[c], a1 = a[3 + c], a2 = a[6 + c];
+    d[c] = T(0);  // D_1 = [e_x]_x A: rows 0, -A_2, A_1
+    d[3 + c] = -(sg * a2);
+    d[6 + c] = sg * a1;
+    d[9 + c] = sg * (c1 * a2 - s1 * a1);  // D_2 = [(0, c1, s1)]_x A
+    d[12 + c] = sg * (s1 * a0);
+    d[15 + c] = -(sg * (c1 * a0));
+  }
+  for (int r = 0; r < 3; ++r) {
+    const T ar0 = a[3 * r], ar1 = a[3 * r + 1], ar2 = a[3 * r + 2];
+    if constexpr (Proper) {  // D_3 = A [e_x]_x: columns 0, A_.2, -A_.1
+      d[18 + 3 * r] = T(0);
+      d[19 + 3 * r] = sg * ar2;
+      d[20 + 3 * r] = -(sg * ar1);
+    } else {  // D_3 = A [e_z]_x: columns A_.1, -A_.0, 0
+      d[18 + 3 * r] = sg * ar1;
+      d[19 + 3 * r] = -(sg * ar0);
+      d[20 + 3 * r] = T(0);
+    }
+  }
+}
+
+/// Where euler_jacobian_entries' d[m] goes in the (3, 3, 3) row-major output
+/// J[i][j][k] = dM_ij / d angle_k of the sequence (relabelling, angle order,
+/// passive transpose): dst[m].
+inline void euler_jacobian_targets(const EulerSequence& seq, bool passive, int (&dst)[27]) noexcept {
+  const AngleForm f = angle_form(seq);
+  const int src[3] = {f.k1, 1, f.k3};
+  for (int k = 0; k < 3; ++k)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        const int row = passive ? f.r.p[c] : f.r.p[r], col = passive ? f.r.p[r] : f.r.p[c];
+        dst[9 * k + 3 * r + c] = 9 * row + 3 * col + src[k];
+      }
+}
+
+/// euler_jacobian's entries from the angles' cos and sin (in the order
+/// given), stored as J[i][j][k] at out[0..27).
+template <class T>
+inline void euler_jacobian_cs(const T* c, const T* s, const EulerSequence& seq, bool passive,
+                              T* out) noexcept {
+  const AngleForm f = angle_form(seq);
+  const T sg = T(f.r.s);
+  T d[27];
+  if (f.r.proper)
+    euler_jacobian_entries<true>(c[f.k1], sg * s[f.k1], c[1], sg * s[1], c[f.k3], sg * s[f.k3],
+                                 sg, d);
+  else
+    euler_jacobian_entries<false>(c[f.k1], sg * s[f.k1], c[1], sg * s[1], c[f.k3], sg * s[f.k3],
+                                  sg, d);
+  int dst[27];
+  euler_jacobian_targets(seq, passive, dst);
+  for (int m = 0; m < 27; ++m) out[dst[m]] = d[m];
+}
+}  // namespace detail
+
 /// dM/d angle_k of M = euler_to_matrix(angles, seq, passive), k = 0, 1, 2.
 ///
 /// dM/dt_k = [s_k]_x M with the space-frame rotation axes s_k of the file
-/// comment (passive: the transposes). All 24 forms (12 sequences, intrinsic
-/// and extrinsic; passive or not).
+/// comment (passive: the transposes), evaluated on the relabelled XYZ / XYX
+/// form of euler.hpp: for A = R_x(x1) R_y(x2) R_z(x3) (or R_x(x3)),
+/// dA/dx1 = [e_x]_x A, dA/dx2 = [(0, cos x1, sin x1)]_x A, dA/dx3 = A [e_z]_x
+/// (A [e_x]_x), then dM/dt = s P (dA/dx) P^T. All 24 forms (12 sequences,
+/// intrinsic and extrinsic; passive or not).
 template <class T>
 inline EulerJacobian<T> euler_jacobian(const Vec3<T>& angles, const EulerSequence& seq,
                                        bool passive = false) noexcept {
   T c[3], s[3];
   for (int k = 0; k < 3; ++k) detail::sincos(angles[k], s[k], c[k]);
-  Mat3<T> m;
-  Vec3<T> ax[3];
-  detail::euler_axes(c, s, seq, Frame::space, m, ax);
+  T o[27];
+  detail::euler_jacobian_cs(c, s, seq, passive, o);
   EulerJacobian<T> j;
-  for (int k = 0; k < 3; ++k) {
-    j[static_cast<std::size_t>(k)] = detail::cross_times(ax[k], m);
-    if (passive) j[static_cast<std::size_t>(k)].transposeInPlace();
-  }
+  for (int r = 0; r < 3; ++r)
+    for (int col = 0; col < 3; ++col)
+      for (std::size_t k = 0; k < 3; ++k) j[k](r, col) = o[9 * r + 3 * col + static_cast<int>(k)];
   return j;
 }
 

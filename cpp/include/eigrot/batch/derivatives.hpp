@@ -16,12 +16,18 @@
 // bit); the bindings run them from an AVX2 copy where the CPU has it.
 #pragma once
 
+#include <algorithm>
+
+#include "../batch.hpp"
 #include "../derivatives.hpp"
+#include "../euler.hpp"
 #include "../types.hpp"
 
 namespace eigrot::batch {
 
 namespace deriv_detail {
+// (the blocked kernels use batch.hpp's kBlock, BlockWriter and load_quat_block
+// and euler.hpp's for_each_sincos_block)
 template <class T>
 inline bool is_zero_quat(const T* p) noexcept {
   return p[0] == T(0) && p[1] == T(0) && p[2] == T(0) && p[3] == T(0);
@@ -30,20 +36,48 @@ template <class T>
 inline void fill_nan(T* p, index_t k) noexcept {
   for (index_t i = 0; i < k; ++i) p[i] = nan_v<T>;
 }
-/// Store dM/d angle_k (k = 0..2) as J[i][j][k].
-template <class T>
-inline void store_euler_jacobian(const EulerJacobian<T>& j, T* o) noexcept {
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < 3; ++k) o[9 * r + 3 * c + k] = j[static_cast<std::size_t>(k)](r, c);
-}
 }  // namespace deriv_detail
 
+/// Blocked (batch.hpp's file comment): one vectorised sincos per block of
+/// angles (euler.hpp's for_each_sincos_block), the 27 entries of the
+/// relabelled derivatives in one vectorised loop (euler_jacobian_entries),
+/// stored through the relabelling's index table by a BlockWriter (streaming
+/// for large outputs). Per element exactly eigrot::euler_jacobian.
 template <class T>
 void euler_jacobian(const T* angles, T* out, index_t n, EulerSequence seq, bool passive) noexcept {
-  for (index_t i = 0; i < n; ++i)
-    deriv_detail::store_euler_jacobian(eigrot::euler_jacobian(load_vec(angles + 3 * i), seq, passive),
-                                       out + 27 * i);
+  constexpr index_t B = detail::kBlock;
+  const eigrot::detail::AngleForm f = eigrot::detail::angle_form(seq);
+  const T sg = T(f.r.s);
+  int dst[27];
+  eigrot::detail::euler_jacobian_targets(seq, passive, dst);
+  detail::BlockWriter<T> wr(out, 27 * n);
+  euler_detail::for_each_sincos_block(angles, n, T(1), [&](index_t i0, index_t cnt, const T* c,
+                                                           const T* s) {
+    const T *c1 = c + f.k1 * B, *s1 = s + f.k1 * B, *c2 = c + B, *s2 = s + B;
+    const T *c3 = c + f.k3 * B, *s3 = s + f.k3 * B;
+    T d[27][B];
+    if (f.r.proper) {
+      for (index_t j = 0; j < B; ++j) {
+        T e[27];
+        eigrot::detail::euler_jacobian_entries<true>(c1[j], sg * s1[j], c2[j], sg * s2[j], c3[j],
+                                                     sg * s3[j], sg, e);
+        for (int m = 0; m < 27; ++m) d[m][j] = e[m];
+      }
+    } else {
+      for (index_t j = 0; j < B; ++j) {
+        T e[27];
+        eigrot::detail::euler_jacobian_entries<false>(c1[j], sg * s1[j], c2[j], sg * s2[j], c3[j],
+                                                      sg * s3[j], sg, e);
+        for (int m = 0; m < 27; ++m) d[m][j] = e[m];
+      }
+    }
+    const T* src[27];
+    for (int m = 0; m < 27; ++m) src[dst[m]] = d[m];
+    wr.template write<27>(i0, cnt, [&](T* o) {
+      for (index_t j = 0; j < cnt; ++j)
+        for (int m = 0; m < 27; ++m) o[27 * j + m] = src[m][j];
+    });
+  });
 }
 
 template <class T>
@@ -72,20 +106,57 @@ void euler_rates(const T* angles, index_t a_step, const T* omega, index_t w_step
   }
 }
 
+/// Blocked: a block of quaternions loaded (in double for float, as the
+/// single-rotation function computes), the 36 entries 2 (G_k - q_k R) / |q|^2
+/// in one vectorised loop (the arithmetic of eigrot::quat_to_matrix_jacobian),
+/// stored by a BlockWriter; quaternions with |q|^2 outside [sq_low, sq_high]
+/// of the working type (to be rescaled; zero, inf and NaN too) are redone by
+/// the single-rotation function, zero ones reported. Per element exactly
+/// eigrot::quat_to_matrix_jacobian.
 template <class T>
 BatchStatus quat_to_matrix_jacobian(const T* q, T* out, index_t n) noexcept {
+  using W = eigrot::detail::so3_work_t<T>;
   BatchStatus st;
-  for (index_t i = 0; i < n; ++i) {
-    T* o = out + 36 * i;
-    if (deriv_detail::is_zero_quat(q + 4 * i)) {
-      st.flag(i);
-      deriv_detail::fill_nan(o, 36);
-      continue;
+  constexpr index_t B = detail::kBlock;
+  detail::BlockWriter<T> wr(out, 36 * n);
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    T tw[B], tx[B], ty[B], tz[B];
+    detail::load_quat_block(q + 4 * i0, cnt, tw, tx, ty, tz);
+    T o[36][B];
+    W slow[B];
+    for (index_t j = 0; j < B; ++j) {
+      const W w = W(tw[j]), x = W(tx[j]), y = W(ty[j]), z = W(tz[j]);
+      W e[9];
+      const W n2 = eigrot::detail::quat_to_matrix_entries(w, x, y, z, e);
+      slow[j] = ((n2 >= detail::sq_low<W>) & (n2 <= detail::sq_high<W>)) ? W(0) : W(1);
+      const W f = W(2) / n2;
+      const W g[4][9] = {{w, -z, y, z, w, -x, -y, x, w},
+                         {x, y, z, y, -x, -w, z, w, -x},
+                         {-y, x, w, x, y, z, -w, z, -y},
+                         {-z, -w, x, w, -z, y, x, y, z}};
+      const W qk[4] = {w, x, y, z};
+      for (int m = 0; m < 9; ++m)
+        for (int k = 0; k < 4; ++k) o[4 * m + k][j] = T((g[k][m] - qk[k] * e[m]) * f);
     }
-    const QuatMatrixJacobian<T> j = eigrot::quat_to_matrix_jacobian(load_quat(q + 4 * i));
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c)
-        for (int k = 0; k < 4; ++k) o[12 * r + 4 * c + k] = j[static_cast<std::size_t>(k)](r, c);
+    if (eigrot::detail::any_flag(slow)) {
+      for (index_t j = 0; j < cnt; ++j) {
+        if (slow[j] == W(0)) continue;
+        if (tw[j] == T(0) && tx[j] == T(0) && ty[j] == T(0) && tz[j] == T(0)) {
+          st.flag(i0 + j);
+          for (int m = 0; m < 36; ++m) o[m][j] = nan_v<T>;
+          continue;
+        }
+        const QuatMatrixJacobian<T> jac =
+            eigrot::quat_to_matrix_jacobian(Quat<T>(tw[j], tx[j], ty[j], tz[j]));
+        for (int m = 0; m < 9; ++m)
+          for (std::size_t k = 0; k < 4; ++k) o[4 * m + static_cast<int>(k)][j] = jac[k](m / 3, m % 3);
+      }
+    }
+    wr.template write<36>(i0, cnt, [&](T* d) {
+      for (index_t j = 0; j < cnt; ++j)
+        for (int m = 0; m < 36; ++m) d[36 * j + m] = o[m][j];
+    });
   }
   return st;
 }
