@@ -612,6 +612,13 @@ FLAG_CALLS = {
     "rotvec_to_matrix": lambda **kw: eigrot.rotvec_to_matrix([0.1, 0.2, 0.3], **kw),
     "rotvec_to_quat": lambda **kw: eigrot.rotvec_to_quat([0.1, 0.2, 0.3], **kw),
 }
+# derivatives (issue #16)
+FLAG_CALLS.update({
+    "euler_jacobian": lambda **kw: eigrot.euler_jacobian([0.1, 0.2, 0.3], "ZYX", **kw),
+    "opk_jacobian": lambda **kw: eigrot.opk_jacobian([0.1, 0.2, 0.3], **kw),
+    "euler_rate_matrix": lambda **kw: eigrot.euler_rate_matrix([0.1, 0.2, 0.3], "ZYX", **kw),
+    "euler_rates": lambda **kw: eigrot.euler_rates([0.1, 0.2, 0.3], [0.3, 0, 1], "ZYX", **kw),
+})
 
 
 def _flags_of(name):

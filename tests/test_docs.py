@@ -6,6 +6,7 @@ import importlib
 import pytest
 
 MODULES = ["eigrot._quaternion", "eigrot._axis_angle", "eigrot._matrix", "eigrot._euler"]
+MODULES += ["eigrot._derivatives"]  # derivatives (issue #16)
 
 
 @pytest.mark.parametrize("name", MODULES)
