@@ -12,8 +12,10 @@
 //  * quat_rotate_jacobian: d/dq 12 (3 x 4), d/dv 9 (3 x 3);
 //  * quat_multiply_jacobian: d/dp and d/dq 16 each (4 x 4).
 //
-// Plain loops over the single-rotation functions (batch == single bit for
-// bit); the bindings run them from an AVX2 copy where the CPU has it.
+// euler_jacobian / opk_jacobian and quat_to_matrix_jacobian are blocked (the
+// 27 and 36 outputs per element are the speed targets of issue #16); the
+// others are plain loops over the single-rotation functions. Batch == single
+// bit for bit; the bindings run them from an AVX2 copy where the CPU has it.
 #pragma once
 
 #include <algorithm>

@@ -3,8 +3,9 @@
 // matrices 9 (row-major); an input step of 0 broadcasts; outputs dense;
 // each element loaded before its output is stored; never throw or allocate).
 //
-// Plain loops over the single-rotation functions, so batch == single bit for
-// bit; the bindings run them from an AVX2 copy where the CPU has it.
+// hat and vee are plain loops over the single-rotation functions; the
+// Jacobians are blocked (see so3_jacobian). Batch == single bit for bit; the
+// bindings run them from an AVX2 copy where the CPU has it.
 #pragma once
 
 #include <algorithm>
