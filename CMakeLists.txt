@@ -103,7 +103,9 @@ if(EIGROT_BUILD_PYTHON)
     # algebra (issue 15, algebra1)
     cpp/bindings/bind_algebra.cpp
     cpp/bindings/bind_rodrigues.cpp
-    cpp/bindings/bind_davenport.cpp)
+    cpp/bindings/bind_davenport.cpp
+    # derivatives (issue #16)
+    cpp/bindings/bind_derivatives.cpp)
   target_link_libraries(_core PRIVATE eigrot::eigrot)
   target_compile_definitions(_core PRIVATE EIGEN_NO_DEBUG)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

@@ -625,6 +625,13 @@ FLAG_CALLS = {
     "matrix_to_mrp": lambda **kw: eigrot.matrix_to_mrp(_R, **kw),
     "matrix_to_gibbs": lambda **kw: eigrot.matrix_to_gibbs(_R, **kw),
 }
+# derivatives (issue #16)
+FLAG_CALLS.update({
+    "euler_jacobian": lambda **kw: eigrot.euler_jacobian([0.1, 0.2, 0.3], "ZYX", **kw),
+    "opk_jacobian": lambda **kw: eigrot.opk_jacobian([0.1, 0.2, 0.3], **kw),
+    "euler_rate_matrix": lambda **kw: eigrot.euler_rate_matrix([0.1, 0.2, 0.3], "ZYX", **kw),
+    "euler_rates": lambda **kw: eigrot.euler_rates([0.1, 0.2, 0.3], [0.3, 0, 1], "ZYX", **kw),
+})
 
 
 def _flags_of(name):

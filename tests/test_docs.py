@@ -7,6 +7,7 @@ import pytest
 
 MODULES = ["eigrot._quaternion", "eigrot._axis_angle", "eigrot._matrix", "eigrot._euler",
            "eigrot._algebra", "eigrot._rodrigues"]  # algebra (issue 15, algebra1)
+MODULES += ["eigrot._derivatives"]  # derivatives (issue #16)
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -285,6 +285,8 @@ bool overlaps(const py::array& a, const py::array& b) {
 // photogrammetry (bind_photogrammetry.cpp)
 void bind_photogrammetry(py::module_& m);
 // end photogrammetry
+// --- derivatives (issue #16): bind_derivatives.cpp
+void bind_derivatives(py::module_& m);
 
 }  // namespace eigrot_py
 
@@ -305,6 +307,7 @@ PYBIND11_MODULE(_core, m, pybind11::mod_gil_not_used()) {
   eigrot_py::bind_algebra(m);
   eigrot_py::bind_rodrigues(m);
   eigrot_py::bind_davenport(m);
+  eigrot_py::bind_derivatives(m);  // derivatives (issue #16)
 
   // SIMD level of the kernels (simd.hpp): the best the CPU has, unless
   // EIGROT_SIMD=generic. Private: for the tests and the benchmark.

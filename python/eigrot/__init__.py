@@ -20,6 +20,10 @@ from ._algebra import *  # noqa: F403
 from ._algebra import __all__ as _alg_all
 from ._axis_angle import *  # noqa: F403
 from ._axis_angle import __all__ as _aa_all
+
+# derivatives (issue #16)
+from ._derivatives import *  # noqa: F403
+from ._derivatives import __all__ as _d_all
 from ._errors import GimbalLockError, GimbalLockWarning  # noqa: F401
 from ._euler import *  # noqa: F403
 from ._euler import __all__ as _e_all
@@ -54,7 +58,8 @@ __all__ = sorted(
     [*_q_all, *_aa_all, *_m_all, *_e_all, "GimbalLockError", "GimbalLockWarning", "get_cmake_dir",
      "get_include", "__version__",
      # algebra (issue 15, algebra1)
-     *_alg_all, *_rod_all]
+     *_alg_all, *_rod_all,
+     *_d_all]  # derivatives (issue #16)
     + _stat_all + _dav_all + _es_all  # statistics, Davenport, Euler series (algebra2)
     + _rotation_all  # rotation objects (issue 17)
 )

@@ -52,7 +52,8 @@ foreach(t IN ITEMS
     detail/sincos detail/atan2 detail/half_angle
     photogrammetry
     algebra  # algebra (issue 15, algebra1)
-    statistics davenport)  # algebra2
+    statistics davenport  # algebra2
+    derivatives)  # derivatives (issue #16)
   get_filename_component(_dir "${t}" DIRECTORY)
   get_filename_component(_name "${t}" NAME)
   if(_dir)

@@ -20,9 +20,9 @@
 #include <limits>
 #include <type_traits>
 
-#include "atan2.hpp"
+#include "detail/atan2.hpp"
 #include "quaternion.hpp"
-#include "sincos.hpp"
+#include "detail/sincos.hpp"
 #include "types.hpp"
 
 namespace eigrot {

@@ -52,6 +52,7 @@
 #include "batch/axis_angle.hpp"
 #include "batch/block.hpp"
 #include "batch/davenport.hpp"
+#include "batch/derivatives.hpp"
 #include "batch/elements.hpp"
 #include "batch/euler.hpp"
 #include "batch/euler_series.hpp"
@@ -59,6 +60,7 @@
 #include "batch/photogrammetry.hpp"
 #include "batch/quaternion.hpp"
 #include "batch/rodrigues.hpp"
+#include "batch/so3.hpp"
 #include "batch/statistics.hpp"
 #include "types.hpp"
 

@@ -1,0 +1,249 @@
+// eigrot/batch/derivatives.hpp - batch kernels of eigrot/derivatives.hpp
+// (conventions of the batch layer: n elements back to back in C order; an
+// input step is the element size, or 0 to broadcast; outputs dense; each
+// element loaded before its outputs are stored, so an output may be an input
+// of the same element size; never throw or allocate; elements whose input
+// violates a precondition (a zero quaternion) get NaN and are counted in the
+// returned BatchStatus).
+//
+// Output layouts (row-major, as the Python arrays):
+//  * Euler / omega-phi-kappa Jacobians: 27 scalars, J[i][j][k] = dM_ij/d angle_k;
+//  * quat_to_matrix_jacobian: 36, J[i][j][k] = dR_ij/dq_k (k over w, x, y, z);
+//  * quat_rotate_jacobian: d/dq 12 (3 x 4), d/dv 9 (3 x 3);
+//  * quat_multiply_jacobian: d/dp and d/dq 16 each (4 x 4).
+//
+// euler_jacobian / opk_jacobian and quat_to_matrix_jacobian are blocked (the
+// 27 and 36 outputs per element are the speed targets of issue #16); the
+// others are plain loops over the single-rotation functions. Batch == single
+// bit for bit; the bindings run them from an AVX2 copy where the CPU has it.
+#pragma once
+
+// Marks the batch layer (tests/cpp/CMakeLists.txt: no single-rotation header
+// may pull it in).
+#define EIGROT_BATCH_LAYER 1
+
+#include <algorithm>
+
+#include "block.hpp"
+#include "elements.hpp"
+#include "euler.hpp"  // euler_detail::for_each_sincos_block
+#include "../derivatives.hpp"
+#include "../euler.hpp"
+#include "../types.hpp"
+
+namespace eigrot::batch {
+
+namespace deriv_detail {
+// (the blocked kernels use batch.hpp's kBlock, BlockWriter and load_quat_block
+// and euler.hpp's for_each_sincos_block)
+template <class T>
+inline bool is_zero_quat(const T* p) noexcept {
+  return p[0] == T(0) && p[1] == T(0) && p[2] == T(0) && p[3] == T(0);
+}
+template <class T>
+inline void fill_nan(T* p, index_t k) noexcept {
+  for (index_t i = 0; i < k; ++i) p[i] = nan_v<T>;
+}
+}  // namespace deriv_detail
+
+/// Blocked (batch.hpp's file comment): one vectorised sincos per block of
+/// angles (euler.hpp's for_each_sincos_block), the 27 entries of the
+/// relabelled derivatives in one vectorised loop (euler_jacobian_entries),
+/// stored through the relabelling's index table by a BlockWriter (streaming
+/// for large outputs). Per element exactly eigrot::euler_jacobian.
+template <class T>
+void euler_jacobian(const T* angles, T* out, index_t n, EulerSequence seq, bool passive) noexcept {
+  constexpr index_t B = detail::kBlock;
+  const eigrot::detail::AngleForm f = eigrot::detail::angle_form(seq);
+  const T sg = T(f.r.s);
+  int dst[27];
+  eigrot::detail::euler_jacobian_targets(seq, passive, dst);
+  detail::BlockWriter<T> wr(out, 27 * n);
+  euler_detail::for_each_sincos_block(angles, n, T(1), [&](index_t i0, index_t cnt, const T* c,
+                                                           const T* s) {
+    const T *c1 = c + f.k1 * B, *s1 = s + f.k1 * B, *c2 = c + B, *s2 = s + B;
+    const T *c3 = c + f.k3 * B, *s3 = s + f.k3 * B;
+    T d[27][B];
+    if (f.r.proper) {
+      for (index_t j = 0; j < B; ++j) {
+        T e[27];
+        eigrot::detail::euler_jacobian_entries<true>(c1[j], sg * s1[j], c2[j], sg * s2[j], c3[j],
+                                                     sg * s3[j], sg, e);
+        for (int m = 0; m < 27; ++m) d[m][j] = e[m];
+      }
+    } else {
+      for (index_t j = 0; j < B; ++j) {
+        T e[27];
+        eigrot::detail::euler_jacobian_entries<false>(c1[j], sg * s1[j], c2[j], sg * s2[j], c3[j],
+                                                      sg * s3[j], sg, e);
+        for (int m = 0; m < 27; ++m) d[m][j] = e[m];
+      }
+    }
+    const T* src[27];
+    for (int m = 0; m < 27; ++m) src[dst[m]] = d[m];
+    wr.template write<27>(i0, cnt, [&](T* o) {
+      for (index_t j = 0; j < cnt; ++j)
+        for (int m = 0; m < 27; ++m) o[27 * j + m] = src[m][j];
+    });
+  });
+}
+
+template <class T>
+void opk_jacobian(const T* opk, T* out, index_t n) noexcept {
+  euler_jacobian(opk, out, n, opk_sequence, true);
+}
+
+template <class T>
+void euler_rate_matrix(const T* angles, T* out, index_t n, EulerSequence seq,
+                       Frame frame) noexcept {
+  for (index_t i = 0; i < n; ++i)
+    store_mat(eigrot::euler_rate_matrix(load_vec(angles + 3 * i), seq, frame), out + 9 * i);
+}
+
+/// Rates E^-1 omega; elements within `atol` of gimbal lock are counted in
+/// `gimbal` (those singular to working precision get NaN first and third rates).
+template <class T>
+void euler_rates(const T* angles, index_t a_step, const T* omega, index_t w_step, T* out,
+                 index_t n, EulerSequence seq, Frame frame, T atol, BatchStatus& gimbal) noexcept {
+  for (index_t i = 0; i < n; ++i) {
+    T d;
+    const Vec3<T> r = eigrot::euler_rates(load_vec(angles + a_step * i), load_vec(omega + w_step * i),
+                                          seq, frame, &d);
+    store_vec(r, out + 3 * i);
+    if (d <= atol) gimbal.flag(i);
+  }
+}
+
+/// Blocked: a block of quaternions loaded (in double for float, as the
+/// single-rotation function computes), the 36 entries 2 (G_k - q_k R) / |q|^2
+/// in one vectorised loop (the arithmetic of eigrot::quat_to_matrix_jacobian),
+/// stored by a BlockWriter; quaternions with |q|^2 outside [sq_low, sq_high]
+/// of the working type (to be rescaled; zero, inf and NaN too) are redone by
+/// the single-rotation function, zero ones reported. Per element exactly
+/// eigrot::quat_to_matrix_jacobian.
+template <class T>
+BatchStatus quat_to_matrix_jacobian(const T* q, T* out, index_t n) noexcept {
+  using W = eigrot::detail::so3_work_t<T>;
+  BatchStatus st;
+  constexpr index_t B = detail::kBlock;
+  detail::BlockWriter<T> wr(out, 36 * n);
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    T tw[B], tx[B], ty[B], tz[B];
+    detail::load_quat_block(q + 4 * i0, cnt, tw, tx, ty, tz);
+    T o[36][B];
+    W slow[B];
+    for (index_t j = 0; j < B; ++j) {
+      const W w = W(tw[j]), x = W(tx[j]), y = W(ty[j]), z = W(tz[j]);
+      W e[9];
+      const W n2 = eigrot::detail::quat_to_matrix_entries(w, x, y, z, e);
+      slow[j] = ((n2 >= detail::sq_low<W>) & (n2 <= detail::sq_high<W>)) ? W(0) : W(1);
+      const W f = W(2) / n2;
+      const W g[4][9] = {{w, -z, y, z, w, -x, -y, x, w},
+                         {x, y, z, y, -x, -w, z, w, -x},
+                         {-y, x, w, x, y, z, -w, z, -y},
+                         {-z, -w, x, w, -z, y, x, y, z}};
+      const W qk[4] = {w, x, y, z};
+      for (int m = 0; m < 9; ++m)
+        for (int k = 0; k < 4; ++k) o[4 * m + k][j] = T((g[k][m] - qk[k] * e[m]) * f);
+    }
+    if (eigrot::detail::any_flag(slow)) {
+      for (index_t j = 0; j < cnt; ++j) {
+        if (slow[j] == W(0)) continue;
+        if (tw[j] == T(0) && tx[j] == T(0) && ty[j] == T(0) && tz[j] == T(0)) {
+          st.flag(i0 + j);
+          for (int m = 0; m < 36; ++m) o[m][j] = nan_v<T>;
+          continue;
+        }
+        const QuatMatrixJacobian<T> jac =
+            eigrot::quat_to_matrix_jacobian(Quat<T>(tw[j], tx[j], ty[j], tz[j]));
+        for (int m = 0; m < 9; ++m)
+          for (std::size_t k = 0; k < 4; ++k) o[4 * m + static_cast<int>(k)][j] = jac[k](m / 3, m % 3);
+      }
+    }
+    wr.template write<36>(i0, cnt, [&](T* d) {
+      for (index_t j = 0; j < cnt; ++j)
+        for (int m = 0; m < 36; ++m) d[36 * j + m] = o[m][j];
+    });
+  }
+  return st;
+}
+
+template <class T>
+BatchStatus quat_rotate_jacobian(const T* q, index_t q_step, const T* v, index_t v_step, T* d_q,
+                                 T* d_v, index_t n) noexcept {
+  BatchStatus st;
+  for (index_t i = 0; i < n; ++i) {
+    if (deriv_detail::is_zero_quat(q + q_step * i)) {
+      st.flag(i);
+      deriv_detail::fill_nan(d_q + 12 * i, 12);
+      deriv_detail::fill_nan(d_v + 9 * i, 9);
+      continue;
+    }
+    Mat34<T> jq;
+    Mat3<T> jv;
+    eigrot::quat_rotate_jacobian(load_quat(q + q_step * i), load_vec(v + v_step * i), jq, jv);
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 4; ++k) d_q[12 * i + 4 * r + k] = jq(r, k);
+    store_mat(jv, d_v + 9 * i);
+  }
+  return st;
+}
+
+template <class T>
+void quat_multiply_jacobian(const T* p, index_t p_step, const T* q, index_t q_step, T* d_p, T* d_q,
+                            index_t n) noexcept {
+  for (index_t i = 0; i < n; ++i) {
+    Mat4<T> jp, jq;
+    eigrot::quat_multiply_jacobian(load_quat(p + p_step * i), load_quat(q + q_step * i), jp, jq);
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) {
+        d_p[16 * i + 4 * r + c] = jp(r, c);
+        d_q[16 * i + 4 * r + c] = jq(r, c);
+      }
+  }
+}
+
+template <class T>
+void quat_rate(const T* q, index_t q_step, const T* omega, index_t w_step, T* out, index_t n,
+               Frame frame) noexcept {
+  for (index_t i = 0; i < n; ++i)
+    store_quat(eigrot::quat_rate(load_quat(q + q_step * i), load_vec(omega + w_step * i), frame),
+               out + 4 * i);
+}
+
+template <class T>
+BatchStatus angular_velocity(const T* q, index_t q_step, const T* q_dot, index_t d_step, T* out,
+                             index_t n, Frame frame) noexcept {
+  BatchStatus st;
+  for (index_t i = 0; i < n; ++i) {
+    if (deriv_detail::is_zero_quat(q + q_step * i)) {
+      st.flag(i);
+      deriv_detail::fill_nan(out + 3 * i, 3);
+      continue;
+    }
+    store_vec(eigrot::angular_velocity(load_quat(q + q_step * i), load_quat(q_dot + d_step * i),
+                                       frame),
+              out + 3 * i);
+  }
+  return st;
+}
+
+template <class T>
+BatchStatus quat_integrate(const T* q, index_t q_step, const T* omega, index_t w_step,
+                           const T* dt, index_t dt_step, T* out, index_t n, Frame frame) noexcept {
+  BatchStatus st;
+  for (index_t i = 0; i < n; ++i) {
+    if (deriv_detail::is_zero_quat(q + q_step * i)) {
+      st.flag(i);
+      deriv_detail::fill_nan(out + 4 * i, 4);
+      continue;
+    }
+    store_quat(eigrot::quat_integrate(load_quat(q + q_step * i), load_vec(omega + w_step * i),
+                                      dt[dt_step * i], frame),
+               out + 4 * i);
+  }
+  return st;
+}
+
+}  // namespace eigrot::batch
