@@ -42,6 +42,7 @@ from numpy.typing import ArrayLike
 from . import _core
 from ._errors import GimbalLockError, GimbalLockWarning
 from ._euler import GIMBAL_ATOL, Gimbal, _check_gimbal
+from ._lazy import core_signature, defer, gimbal_collector
 from ._util import flag as _flag
 from ._util import radians_in
 
@@ -86,6 +87,7 @@ def _per_degree(res: np.ndarray, factor: float) -> np.ndarray:
 # so(3)
 
 
+@core_signature("(3)->(3,3)")
 def so3_hat(v: ArrayLike, *, out: np.ndarray | None = None) -> np.ndarray:
     """Skew-symmetric matrices ``[v]_x`` with ``[v]_x @ w == cross(v, w)``.
 
@@ -108,9 +110,13 @@ def so3_hat(v: ArrayLike, *, out: np.ndarray | None = None) -> np.ndarray:
            [ 3.,  0., -1.],
            [-2.,  1.,  0.]])
     """
-    return _core.so3_hat(v, out)
+    try:
+        return _core.so3_hat(v, out)
+    except _core.LazyArrayInput:
+        return defer(so3_hat, locals())
 
 
+@core_signature("(3,3)->(3)")
 def so3_vee(S: ArrayLike, *, out: np.ndarray | None = None) -> np.ndarray:
     """The vector of the antisymmetric part of ``S``: the inverse of :func:`so3_hat`.
 
@@ -134,7 +140,10 @@ def so3_vee(S: ArrayLike, *, out: np.ndarray | None = None) -> np.ndarray:
     >>> eigrot.so3_vee(eigrot.so3_hat([1.0, 2.0, 3.0]))
     array([1., 2., 3.])
     """
-    return _core.so3_vee(S, out)
+    try:
+        return _core.so3_vee(S, out)
+    except _core.LazyArrayInput:
+        return defer(so3_vee, locals())
 
 
 _SO3_NOTES = """With ``t = |r|`` and ``K = so3_hat(r)`` (Sola et al., eqs. 143-146)::
@@ -158,6 +167,7 @@ _SO3_NOTES = """With ``t = |r|`` and ``K = so3_hat(r)`` (Sola et al., eqs. 143-1
     conditioned."""
 
 
+@core_signature("(3)->(3,3)")
 def so3_right_jacobian(r: ArrayLike, *, out: np.ndarray | None = None) -> np.ndarray:
     """Right Jacobians ``J_r(r)`` of the exponential map of SO(3).
 
@@ -190,9 +200,13 @@ def so3_right_jacobian(r: ArrayLike, *, out: np.ndarray | None = None) -> np.nda
            [0., 1., 0.],
            [0., 0., 1.]])
     """
-    return _core.so3_right_jacobian(r, out)
+    try:
+        return _core.so3_right_jacobian(r, out)
+    except _core.LazyArrayInput:
+        return defer(so3_right_jacobian, locals())
 
 
+@core_signature("(3)->(3,3)")
 def so3_left_jacobian(r: ArrayLike, *, out: np.ndarray | None = None) -> np.ndarray:
     """Left Jacobians ``J_l(r) = J_r(-r)`` of the exponential map of SO(3).
 
@@ -218,9 +232,13 @@ def so3_left_jacobian(r: ArrayLike, *, out: np.ndarray | None = None) -> np.ndar
     >>> bool(np.allclose(eigrot.so3_left_jacobian(r), eigrot.so3_right_jacobian(-r), atol=1e-15))
     True
     """
-    return _core.so3_left_jacobian(r, out)
+    try:
+        return _core.so3_left_jacobian(r, out)
+    except _core.LazyArrayInput:
+        return defer(so3_left_jacobian, locals())
 
 
+@core_signature("(3)->(3,3)")
 def so3_right_jacobian_inverse(r: ArrayLike, *, out: np.ndarray | None = None) -> np.ndarray:
     """Inverse right Jacobians ``J_r(r)^-1``.
 
@@ -250,9 +268,13 @@ def so3_right_jacobian_inverse(r: ArrayLike, *, out: np.ndarray | None = None) -
     >>> bool(np.abs(step - eigrot.so3_right_jacobian_inverse(r) @ delta).max() < 1e-13)
     True
     """
-    return _core.so3_right_jacobian_inverse(r, out)
+    try:
+        return _core.so3_right_jacobian_inverse(r, out)
+    except _core.LazyArrayInput:
+        return defer(so3_right_jacobian_inverse, locals())
 
 
+@core_signature("(3)->(3,3)")
 def so3_left_jacobian_inverse(r: ArrayLike, *, out: np.ndarray | None = None) -> np.ndarray:
     """Inverse left Jacobians ``J_l(r)^-1 = J_r(-r)^-1``.
 
@@ -280,13 +302,17 @@ def so3_left_jacobian_inverse(r: ArrayLike, *, out: np.ndarray | None = None) ->
     >>> bool(np.allclose(J, np.eye(3), atol=1e-15))
     True
     """
-    return _core.so3_left_jacobian_inverse(r, out)
+    try:
+        return _core.so3_left_jacobian_inverse(r, out)
+    except _core.LazyArrayInput:
+        return defer(so3_left_jacobian_inverse, locals())
 
 
 # ---------------------------------------------------------------------------
 # Euler angles and omega-phi-kappa
 
 
+@core_signature("(3)->(3,3,3)")
 def euler_jacobian(
     angles: ArrayLike,
     seq: str,
@@ -332,12 +358,16 @@ def euler_jacobian(
     >>> bool(np.abs(J[..., 1] - num).max() < 1e-9)
     True
     """
-    if degrees is not False:
-        _flag("euler_jacobian", "degrees", degrees)
-    res = _core.euler_jacobian(radians_in(angles, degrees), seq, passive, out)
-    return _per_degree(res, _DEG) if degrees else res
+    try:
+        if degrees is not False:
+            _flag("euler_jacobian", "degrees", degrees)
+        res = _core.euler_jacobian(radians_in(angles, degrees), seq, passive, out)
+        return _per_degree(res, _DEG) if degrees else res
+    except _core.LazyArrayInput:
+        return defer(euler_jacobian, locals())
 
 
+@core_signature("(3)->(3,3,3)")
 def opk_jacobian(
     opk: ArrayLike, *, degrees: bool = False, out: np.ndarray | None = None
 ) -> np.ndarray:
@@ -380,12 +410,16 @@ def opk_jacobian(
     >>> bool(np.isclose(J[2, 0, 1], np.cos(opk[1])))   # dm31/dphi = cos(phi)
     True
     """
-    if degrees is not False:
-        _flag("opk_jacobian", "degrees", degrees)
-    res = _core.opk_jacobian(radians_in(opk, degrees), out)
-    return _per_degree(res, _DEG) if degrees else res
+    try:
+        if degrees is not False:
+            _flag("opk_jacobian", "degrees", degrees)
+        res = _core.opk_jacobian(radians_in(opk, degrees), out)
+        return _per_degree(res, _DEG) if degrees else res
+    except _core.LazyArrayInput:
+        return defer(opk_jacobian, locals())
 
 
+@core_signature("(3)->(3,3)")
 def euler_rate_matrix(
     angles: ArrayLike,
     seq: str,
@@ -429,13 +463,17 @@ def euler_rate_matrix(
            [0., 1., 0.],
            [1., 0., 0.]])
     """
-    if degrees is not False:
-        _flag("euler_rate_matrix", "degrees", degrees)
-    res = _core.euler_rate_matrix(radians_in(angles, degrees), seq,
-                                  _space("euler_rate_matrix", frame), out)
-    return _per_degree(res, _DEG) if degrees else res
+    try:
+        if degrees is not False:
+            _flag("euler_rate_matrix", "degrees", degrees)
+        res = _core.euler_rate_matrix(radians_in(angles, degrees), seq,
+                                      _space("euler_rate_matrix", frame), out)
+        return _per_degree(res, _DEG) if degrees else res
+    except _core.LazyArrayInput:
+        return defer(euler_rate_matrix, locals())
 
 
+@core_signature("(3),(3)->(3)")
 def euler_rates(
     angles: ArrayLike,
     omega: ArrayLike,
@@ -496,29 +534,38 @@ def euler_rates(
     >>> eigrot.euler_rates([0.3, np.pi / 2, 0.0], [1.0, 0, 0], "XYZ", gimbal="ignore")
     array([nan,  0., nan])
     """
-    if degrees is not False:
-        _flag("euler_rates", "degrees", degrees)
-    _check_gimbal("euler_rates", gimbal)
-    rates, count, first = _core.euler_rates(radians_in(angles, degrees), omega, seq,
-                                            _space("euler_rates", frame), GIMBAL_ATOL, out)
-    if count and gimbal != "ignore":
-        total = rates.size // 3
-        msg = (
-            f"euler_rates: {count} of {total} rotation{'s' if total != 1 else ''} within "
-            f"{GIMBAL_ATOL:g} rad of gimbal lock for sequence {seq!r} (first at index {first}); "
-            "the first and third rates are ill-conditioned there (NaN where the rate matrix "
-            "is singular to working precision)"
-        )
-        if gimbal == "raise":
-            raise GimbalLockError(msg)
-        warnings.warn(msg, GimbalLockWarning, stacklevel=2)
-    return _per_degree(rates, 1.0 / _DEG) if degrees else rates
+    try:
+        if degrees is not False:
+            _flag("euler_rates", "degrees", degrees)
+        _check_gimbal("euler_rates", gimbal)
+        rates, count, first = _core.euler_rates(radians_in(angles, degrees), omega, seq,
+                                                _space("euler_rates", frame), GIMBAL_ATOL, out)
+        if count and gimbal != "ignore":
+            total = rates.size // 3
+            msg = (
+                f"euler_rates: {count} of {total} rotation{'s' if total != 1 else ''} within "
+                f"{GIMBAL_ATOL:g} rad of gimbal lock for sequence {seq!r} "
+                f"(first at index {first}); "
+                "the first and third rates are ill-conditioned there (NaN where the rate matrix "
+                "is singular to working precision)"
+            )
+            if gimbal == "raise":
+                raise GimbalLockError(msg)
+            collector = gimbal_collector()
+            if collector is not None:  # a chunk of a lazy call: counted, warned once (_lazy)
+                collector.append(int(count))
+            else:
+                warnings.warn(msg, GimbalLockWarning, stacklevel=2)
+        return _per_degree(rates, 1.0 / _DEG) if degrees else rates
+    except _core.LazyArrayInput:
+        return defer(euler_rates, locals())
 
 
 # ---------------------------------------------------------------------------
 # Quaternions
 
 
+@core_signature("(4)->(3,3,4)")
 def quat_to_matrix_jacobian(q: ArrayLike, *, out: np.ndarray | None = None) -> np.ndarray:
     """Partial derivatives of :func:`quat_to_matrix` with respect to ``q``.
 
@@ -555,9 +602,13 @@ def quat_to_matrix_jacobian(q: ArrayLike, *, out: np.ndarray | None = None) -> n
     >>> bool(np.abs(J @ q).max() < 1e-15)
     True
     """
-    return _core.quat_to_matrix_jacobian(q, out)
+    try:
+        return _core.quat_to_matrix_jacobian(q, out)
+    except _core.LazyArrayInput:
+        return defer(quat_to_matrix_jacobian, locals())
 
 
+@core_signature("(4),(3)->(3,4),(3,3)")
 def quat_rotate_jacobian(q: ArrayLike, v: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """Partial derivatives of :func:`quat_rotate` ``(q, v) -> R(q) v``.
 
@@ -591,9 +642,13 @@ def quat_rotate_jacobian(q: ArrayLike, v: ArrayLike) -> tuple[np.ndarray, np.nda
     >>> bool(np.allclose(d_v, eigrot.quat_to_matrix(q)))
     True
     """
-    return _core.quat_rotate_jacobian(q, v)
+    try:
+        return _core.quat_rotate_jacobian(q, v)
+    except _core.LazyArrayInput:
+        return defer(quat_rotate_jacobian, locals())
 
 
+@core_signature("(4),(4)->(4,4),(4,4)")
 def quat_multiply_jacobian(p: ArrayLike, q: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """Partial derivatives of the Hamilton product :func:`quat_multiply` ``(p, q) -> p q``.
 
@@ -627,9 +682,13 @@ def quat_multiply_jacobian(p: ArrayLike, q: ArrayLike) -> tuple[np.ndarray, np.n
     >>> bool(np.allclose(d_p @ p, eigrot.quat_multiply(p, q)))
     True
     """
-    return _core.quat_multiply_jacobian(p, q)
+    try:
+        return _core.quat_multiply_jacobian(p, q)
+    except _core.LazyArrayInput:
+        return defer(quat_multiply_jacobian, locals())
 
 
+@core_signature("(4),(3)->(4)")
 def quat_rate(
     q: ArrayLike, omega: ArrayLike, *, frame: FrameName = "body", out: np.ndarray | None = None
 ) -> np.ndarray:
@@ -660,9 +719,13 @@ def quat_rate(
     >>> eigrot.quat_rate([1.0, 0, 0, 0], [0.0, 0, 2.0])
     array([0., 0., 0., 1.])
     """
-    return _core.quat_rate(q, omega, _space("quat_rate", frame), out)
+    try:
+        return _core.quat_rate(q, omega, _space("quat_rate", frame), out)
+    except _core.LazyArrayInput:
+        return defer(quat_rate, locals())
 
 
+@core_signature("(4),(4)->(3)")
 def angular_velocity(
     q: ArrayLike, q_dot: ArrayLike, *, frame: FrameName = "body",
     out: np.ndarray | None = None,
@@ -701,9 +764,13 @@ def angular_velocity(
     >>> np.round(eigrot.angular_velocity(q, eigrot.quat_rate(q, w)), 12)
     array([ 0.4, -1. ,  2. ])
     """
-    return _core.angular_velocity(q, q_dot, _space("angular_velocity", frame), out)
+    try:
+        return _core.angular_velocity(q, q_dot, _space("angular_velocity", frame), out)
+    except _core.LazyArrayInput:
+        return defer(angular_velocity, locals())
 
 
+@core_signature("(4),(3),()->(4)")
 def quat_integrate(
     q: ArrayLike, omega: ArrayLike, dt: ArrayLike, *, frame: FrameName = "body",
     out: np.ndarray | None = None,
@@ -745,7 +812,10 @@ def quat_integrate(
     >>> np.round(q, 12)
     array([0.70710678, 0.        , 0.        , 0.70710678])
     """
-    return _core.quat_integrate(q, omega, dt, _space("quat_integrate", frame), out)
+    try:
+        return _core.quat_integrate(q, omega, dt, _space("quat_integrate", frame), out)
+    except _core.LazyArrayInput:
+        return defer(quat_integrate, locals())
 
 
 for _f in (so3_right_jacobian, so3_left_jacobian, so3_right_jacobian_inverse,
