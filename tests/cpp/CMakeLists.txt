@@ -48,8 +48,9 @@ target_compile_options(eigrot_test_main PRIVATE ${_eigrot_test_warnings})
 # <dir>/test_<name>.cpp for the header eigrot/<dir>/<name>.hpp; the tests are
 # named after the header ("batch/euler: ...").
 foreach(t IN ITEMS
-    quaternion axis_angle matrix batch euler
-    detail/sincos detail/atan2 detail/half_angle)
+    types quaternion axis_angle matrix euler
+    batch batch/quaternion batch/axis_angle batch/matrix batch/euler
+    detail/sincos detail/atan2 detail/half_angle detail/euler_extract)
   get_filename_component(_dir "${t}" DIRECTORY)
   get_filename_component(_name "${t}" NAME)
   if(_dir)

@@ -3,7 +3,6 @@
 // [1, 0, 0] at angle 0, at angle pi the axis whose quaternion is canonical.
 // Float and double.
 #include "eigrot/axis_angle.hpp"
-#include "eigrot/batch.hpp"
 
 #include <doctest/doctest.h>
 
@@ -313,80 +312,4 @@ TEST_CASE("rotvec of extreme norm (double): 1e300 and subnormal stay finite") {
   CHECK(qt.x() > 0.0);
   CHECK(qt.z() < 0.0);
   CHECK(eigrot::rotvec_to_matrix(tiny).allFinite());
-}
-
-TEST_CASE_TEMPLATE("batch quat_to_axis_angle / quat_to_rotvec (blocked atan2): the single "
-                   "functions bit for bit, angle within 2 ulp of 2 atan2l(|v|, |s|)",
-                   T, EIGROT_SCALARS) {
-  using L = std::numeric_limits<T>;
-  Rng rng = make_rng(211);
-  std::vector<T> q;
-  auto push = [&q](T w, T x, T y, T z) { q.insert(q.end(), {w, x, y, z}); };
-  for (int n = 0; n < 3000; ++n) {
-    const Quat<T> r = random_quat<T>(rng);
-    const T scales[4] = {T(1), T(-3), T(1e-30), T(1e30)};
-    const T scale = scales[n % 4];
-    push(scale * r.w(), scale * r.x(), scale * r.y(), scale * r.z());
-  }
-  for (T t : {T(0), T(1e-30), T(1e-8), T(1e-3), T(0.5), T(1), T(2), T(3), pi<T>() - T(1e-4),
-              pi<T>()}) {  // angles t about a random axis, also as -q
-    const Vec3<T> u = random_unit<T>(rng);
-    const T c = std::cos(t / 2), s = std::sin(t / 2);
-    push(c, s * u[0], s * u[1], s * u[2]);
-    push(-c, -s * u[0], -s * u[1], -s * u[2]);
-  }
-  push(T(0), T(0), T(-1), T(2));                 // s = 0: canonical sign from y
-  push(-T(0), T(0), T(0), T(-3));                // s = -0: from z
-  push(T(-2), T(0), T(0), T(0));                 // v = 0, s < 0: identity
-  push(T(1), T(1e-30), T(-1e-30), T(0));         // |v|^2 tiny: rescaled norm
-  push(T(0), T(0), T(0), T(0));                  // zero: reported
-  push(L::quiet_NaN(), T(0), T(0), T(0));        // NaN scalar part
-  push(T(1), L::quiet_NaN(), T(0), T(0));        // NaN vector part
-  push(L::denorm_min(), T(0), L::denorm_min(), T(0));
-  push(L::max() / T(2), L::max() / T(2), T(0), T(0));
-  using eigrot::index_t;
-  const index_t n = static_cast<index_t>(q.size() / 4);
-  std::vector<T> ax(static_cast<std::size_t>(3 * n)), an(static_cast<std::size_t>(n)),
-      rv(static_cast<std::size_t>(3 * n));
-  const eigrot::BatchStatus st =
-      eigrot::batch::quat_to_axis_angle(q.data(), ax.data(), an.data(), n);
-  const eigrot::BatchStatus st2 = eigrot::batch::quat_to_rotvec(q.data(), rv.data(), n);
-  CHECK(st.count == 1);
-  CHECK(st2.count == 1);
-  CHECK(st.first == n - 5);
-  CHECK(st2.first == n - 5);
-  auto same = [](const T* a, const T* b, int k) {
-    for (int i = 0; i < k; ++i)
-      if (std::memcmp(a + i, b + i, sizeof(T)) != 0 && !(std::isnan(a[i]) && std::isnan(b[i])))
-        return false;
-    return true;
-  };
-  long double worst = 0;
-  for (index_t i = 0; i < n; ++i) {
-    CAPTURE(i);
-    if (i == n - 5) {
-      CHECK(std::isnan(an[static_cast<std::size_t>(i)]));
-      continue;
-    }
-    const Quat<T> qi = eigrot::batch::detail::load_quat_scaled(q.data() + 4 * i);
-    Vec3<T> u;
-    T t;
-    eigrot::quat_to_axis_angle(qi, u, t);
-    const Vec3<T> r = eigrot::quat_to_rotvec(qi);
-    CHECK(same(u.data(), ax.data() + 3 * i, 3));
-    CHECK(same(&t, an.data() + i, 1));
-    CHECK(same(r.data(), rv.data() + 3 * i, 3));
-    if (std::isnan(t)) continue;
-    // 2 atan2(|v|, |s|) in long double from the rescaled quaternion
-    const long double vx = qi.x(), vy = qi.y(), vz = qi.z(), vw = qi.w();
-    const long double want = 2 * std::atan2(std::sqrt(vx * vx + vy * vy + vz * vz), std::fabs(vw));
-    if (want > 0) {
-      int e;
-      std::frexp(want, &e);
-      worst = std::max(worst, std::fabs(t - want) / std::ldexp(1.0L, e - L::digits));
-    }
-  }
-  // (the rounding of |v| in T comes on top of the atan2's: up to ~1 ulp more)
-  MESSAGE("quat_to_axis_angle: worst angle error " << double(worst) << " ulp");
-  CHECK(worst < (std::is_same_v<T, double> ? 3.0L : 2.0L));
 }

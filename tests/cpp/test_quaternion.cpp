@@ -1,4 +1,4 @@
-// Tests of eigrot/quaternion.hpp (and the layout helpers of types.hpp):
+// Tests of eigrot/quaternion.hpp (the load / store helpers: test_types.cpp):
 // Hamilton algebra, rotation of vectors, quaternion <-> matrix, canonical
 // signs, the [w, x, y, z] vs Eigen [x, y, z, w] layout. Float and double.
 #include "eigrot/quaternion.hpp"
@@ -21,21 +21,6 @@ Quat<T> Q(double w, double x, double y, double z) {
 // ---------------------------------------------------------------------------
 // Layout
 
-TEST_CASE_TEMPLATE("load_quat and store_quat use (w x y z) while Eigen coeffs() are (x y z w)", T,
-                   EIGROT_SCALARS) {
-  const T a[4] = {T(1), T(2), T(3), T(4)};
-  const Quat<T> q = eigrot::load_quat(a);
-  CHECK(q.w() == T(1));
-  CHECK(q.x() == T(2));
-  CHECK(q.y() == T(3));
-  CHECK(q.z() == T(4));
-  CHECK(q.coeffs()[0] == T(2));  // Eigen stores w last
-  CHECK(q.coeffs()[3] == T(1));
-  T b[4] = {};
-  eigrot::store_quat(q, b);
-  for (int i = 0; i < 4; ++i) CHECK(b[i] == a[i]);
-}
-
 TEST_CASE_TEMPLATE("wxyz_to_xyzw and xyzw_to_wxyz agree with Eigen's coeffs() and work in place",
                    T, EIGROT_SCALARS) {
   const T wxyz[4] = {T(1), T(2), T(3), T(4)};
@@ -55,17 +40,6 @@ TEST_CASE_TEMPLATE("wxyz_to_xyzw and xyzw_to_wxyz agree with Eigen's coeffs() an
   CHECK(buf[3] == T(1));
   eigrot::xyzw_to_wxyz(buf, buf);
   for (int i = 0; i < 4; ++i) CHECK(buf[i] == wxyz[i]);
-}
-
-TEST_CASE_TEMPLATE("load_mat and store_mat are row-major", T, EIGROT_SCALARS) {
-  const T a[9] = {T(1), T(2), T(3), T(4), T(5), T(6), T(7), T(8), T(9)};
-  const Mat3<T> m = eigrot::load_mat(a);
-  CHECK(m(0, 1) == T(2));
-  CHECK(m(1, 0) == T(4));
-  CHECK(m(2, 1) == T(8));
-  T b[9] = {};
-  eigrot::store_mat(m, b);
-  for (int i = 0; i < 9; ++i) CHECK(b[i] == a[i]);
 }
 
 // ---------------------------------------------------------------------------

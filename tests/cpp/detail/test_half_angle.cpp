@@ -4,9 +4,8 @@
 // polynomial pieces, theta = pi, the range limit), the exact values at 0, the
 // sign of c through theta = pi, and what lies outside the range. Then the
 // rotation-vector conversions built on it: the sqrt + sincos path beyond the
-// range, and the batch kernels equal to the single functions bit for bit
-// whatever mix of the two paths a block holds; the same for the axis-angle
-// conversions, which use it for the angle.
+// range; the axis-angle conversions' canonical sign next to a half turn.
+// (The batch kernels with both paths in a block: tests/cpp/batch/test_axis_angle.cpp.)
 #include "eigrot/detail/half_angle.hpp"
 
 #include <doctest/doctest.h>
@@ -17,7 +16,6 @@
 #include <vector>
 
 #include "eigrot/axis_angle.hpp"
-#include "eigrot/batch.hpp"
 #include "helpers.hpp"
 
 using namespace eigrot_test;
@@ -190,40 +188,6 @@ TEST_CASE_TEMPLATE("rotvec_to_quat: both paths accurate, half turns about the ax
     }
 }
 
-TEST_CASE_TEMPLATE("rotation-vector batches equal the single functions for any mix of paths", T,
-                   EIGROT_SCALARS) {
-  // blocks of 32: all within |r| <= 4; one or two beyond (one by one); most
-  // beyond (the vectorised sqrt + sincos path); then NaN, inf, huge, tiny,
-  // zero and a short tail
-  Rng rng = make_rng(73);
-  const index_t n = 32 * 4 + 11;
-  std::vector<T> r(static_cast<std::size_t>(3 * n));
-  for (index_t i = 0; i < n; ++i) {
-    T t = uniform<T>(rng, T(0), T(3.9));
-    if (i / 32 == 1 && (i % 32 == 5 || i % 32 == 30)) t = T(7.5);
-    if (i / 32 == 2 && i % 32 != 0) t = uniform<T>(rng, T(4.1), T(40));
-    const Vec3<T> v = t * random_unit<T>(rng);
-    for (int k = 0; k < 3; ++k) r[static_cast<std::size_t>(3 * i + k)] = v[k];
-  }
-  const T odd[] = {std::numeric_limits<T>::quiet_NaN(), std::numeric_limits<T>::infinity(),
-                   std::numeric_limits<T>::max() / T(4), std::numeric_limits<T>::denorm_min(),
-                   T(0), T(4), std::nextafter(T(4), T(5)), T(-1e-20)};
-  for (std::size_t k = 0; k < sizeof odd / sizeof odd[0]; ++k)
-    r[static_cast<std::size_t>(3 * (96 + 3 * k))] = odd[k];
-  std::vector<T> q(static_cast<std::size_t>(4 * n)), m(static_cast<std::size_t>(9 * n));
-  eigrot::batch::rotvec_to_quat(r.data(), q.data(), n);
-  eigrot::batch::rotvec_to_matrix(r.data(), m.data(), n);
-  for (index_t i = 0; i < n; ++i) {
-    CAPTURE(i);
-    const Vec3<T> v = eigrot::load_vec(r.data() + 3 * i);
-    T wq[4], wm[9];
-    eigrot::store_quat(eigrot::rotvec_to_quat(v), wq);
-    eigrot::store_mat(eigrot::rotvec_to_matrix(v), wm);
-    for (int k = 0; k < 4; ++k) CHECK(same_bits(q[static_cast<std::size_t>(4 * i + k)], wq[k]));
-    for (int k = 0; k < 9; ++k) CHECK(same_bits(m[static_cast<std::size_t>(9 * i + k)], wm[k]));
-  }
-}
-
 TEST_CASE_TEMPLATE("axis_angle_to_quat: the canonical sign right at every angle next to pi", T,
                    EIGROT_SCALARS) {
   // cos(t/2) > 0 exactly when t < pi: the quaternion keeps the axis' direction
@@ -245,41 +209,5 @@ TEST_CASE_TEMPLATE("axis_angle_to_quat: the canonical sign right at every angle 
       // either side of T(pi)) all lie in the gap (~50 ulps), so sincos of t/2
       CHECK(ulp_error(q.w(), std::abs(std::cos(static_cast<long double>(t) / 2))) <= 1.0L);
     }
-  }
-}
-
-TEST_CASE_TEMPLATE("axis-angle batches equal the single functions for any mix of paths", T,
-                   EIGROT_SCALARS) {
-  // blocks of 16: angles within |t| <= 4; one or two beyond (one by one); most
-  // beyond (a block sincos); half turns; NaN, inf, 0 and 4 angles; a tail
-  Rng rng = make_rng(79);
-  const index_t n = 16 * 5 + 5;
-  std::vector<T> ax(static_cast<std::size_t>(3 * n)), t(static_cast<std::size_t>(n));
-  for (index_t i = 0; i < n; ++i) {
-    const auto iu = static_cast<std::size_t>(i);
-    t[iu] = uniform<T>(rng, T(-3.9), T(3.9));
-    if (i / 16 == 1 && (i % 16 == 3 || i % 16 == 12)) t[iu] = T(-6.5);
-    if (i / 16 == 2 && i % 16 != 0) t[iu] = uniform<T>(rng, T(4.1), T(30));
-    if (i / 16 == 3) t[iu] = (i % 2 ? T(1) : T(-1)) * pi<T>();
-    const Vec3<T> u = uniform<T>(rng, T(0.2), T(5)) * random_unit<T>(rng);
-    for (int k = 0; k < 3; ++k) ax[static_cast<std::size_t>(3 * i + k)] = u[k];
-  }
-  t[64] = std::numeric_limits<T>::quiet_NaN();
-  t[65] = std::numeric_limits<T>::infinity();
-  t[66] = T(0);
-  t[67] = T(4);
-  t[68] = std::nextafter(T(4), T(5));
-  std::vector<T> q(static_cast<std::size_t>(4 * n)), m(static_cast<std::size_t>(9 * n));
-  REQUIRE_FALSE(eigrot::batch::axis_angle_to_quat(ax.data(), 3, t.data(), 1, q.data(), n));
-  REQUIRE_FALSE(eigrot::batch::axis_angle_to_matrix(ax.data(), 3, t.data(), 1, m.data(), n));
-  for (index_t i = 0; i < n; ++i) {
-    CAPTURE(i);
-    const Vec3<T> u = eigrot::load_vec(ax.data() + 3 * i);
-    const T ti = t[static_cast<std::size_t>(i)];
-    T wq[4], wm[9];
-    eigrot::store_quat(eigrot::axis_angle_to_quat(u, ti), wq);
-    eigrot::store_mat(eigrot::axis_angle_to_matrix(u, ti), wm);
-    for (int k = 0; k < 4; ++k) CHECK(same_bits(q[static_cast<std::size_t>(4 * i + k)], wq[k]));
-    for (int k = 0; k < 9; ++k) CHECK(same_bits(m[static_cast<std::size_t>(9 * i + k)], wm[k]));
   }
 }
