@@ -15,6 +15,10 @@
 // versions; accurate to ~1 ulp).
 #pragma once
 
+// Marks the single-rotation API (tests/cpp/CMakeLists.txt: no header of
+// eigrot/detail/ may pull it in).
+#define EIGROT_SINGLE_LAYER 1
+
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -19,6 +19,10 @@
 // world-to-camera rotation (the transpose of Pix4D's C_EB = R_x R_y R_z).
 #pragma once
 
+// Marks the single-rotation API (tests/cpp/CMakeLists.txt: no header of
+// eigrot/detail/ may pull it in).
+#define EIGROT_SINGLE_LAYER 1
+
 #include "euler.hpp"
 #include "matrix.hpp"
 #include "types.hpp"

@@ -21,6 +21,10 @@
 // angles) is kept: the frame is built on -n2 and t2 negated, so l > 0.
 #pragma once
 
+// Marks the single-rotation API (tests/cpp/CMakeLists.txt: no header of
+// eigrot/detail/ may pull it in).
+#define EIGROT_SINGLE_LAYER 1
+
 #include <cmath>
 #include <limits>
 #include <utility>

@@ -30,6 +30,10 @@
 // = eps e_a1), -sin t2 (proper Euler, intrinsic), sin t2 (proper, extrinsic).
 #pragma once
 
+// Marks the single-rotation API (tests/cpp/CMakeLists.txt: no header of
+// eigrot/detail/ may pull it in).
+#define EIGROT_SINGLE_LAYER 1
+
 #include <array>
 #include <cmath>
 #include <limits>

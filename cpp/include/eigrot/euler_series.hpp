@@ -12,6 +12,10 @@
 // output, as numpy.unwrap does for one angle.
 #pragma once
 
+// Marks the single-rotation API (tests/cpp/CMakeLists.txt: no header of
+// eigrot/detail/ may pull it in).
+#define EIGROT_SINGLE_LAYER 1
+
 #include <cmath>
 
 #include "types.hpp"

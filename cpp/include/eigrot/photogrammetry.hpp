@@ -38,6 +38,10 @@
 // undetermined to working precision the third angle (kappa, roll) is 0.
 #pragma once
 
+// Marks the single-rotation API (tests/cpp/CMakeLists.txt: no header of
+// eigrot/detail/ may pull it in).
+#define EIGROT_SINGLE_LAYER 1
+
 #include <cmath>
 
 #include "euler.hpp"

@@ -21,6 +21,10 @@
 // All conversions return quaternions in canonical sign (quat_canonical).
 #pragma once
 
+// Marks the single-rotation API (tests/cpp/CMakeLists.txt: no header of
+// eigrot/detail/ may pull it in).
+#define EIGROT_SINGLE_LAYER 1
+
 #include <cmath>
 #include <limits>
 #include <type_traits>

@@ -43,6 +43,10 @@
 // closed form near 2 pi amplifies the rounding of t by t / |2 pi - t|).
 #pragma once
 
+// Marks the single-rotation API (tests/cpp/CMakeLists.txt: no header of
+// eigrot/detail/ may pull it in).
+#define EIGROT_SINGLE_LAYER 1
+
 #include <cmath>
 #include <type_traits>
 
