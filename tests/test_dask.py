@@ -40,12 +40,20 @@ def _chunked(x: np.ndarray, batch_chunks: tuple) -> da.Array:
 # The signature table and the battery's table agree.
 
 
-@pytest.mark.parametrize("spec", specs.param(), )
+#: functions with a lazy path of their own: reductions (tree reductions of sums) and
+#: scans along an axis (chunk after chunk); they have no per-element core signature
+OWN_LAZY_PATH = {"quat_mean", "align_vectors", "quat_continuous", "unwrap_euler"}
+
+
+@pytest.mark.parametrize("spec", specs.param(pred=lambda s: s.name not in OWN_LAZY_PATH))
 def test_every_array_function_has_its_core_signature(spec):
     sig = getattr(spec.func, "__eigrot_signature__", None)
     assert sig is not None, f"{spec.name} has no core_signature"
-    assert len(sig.ins) == len(spec.args)
-    for core, arg in zip(sig.ins, spec.args):
+    # the battery's array arguments (it may pass some as fixed values) are among the
+    # signature's, with the same core shapes
+    for arg in spec.args:
+        assert arg.name in sig.args, (spec.name, arg.name, sig.args)
+        core = sig.ins[sig.args.index(arg.name)]
         assert len(core) == len(arg.core)
         assert all(c is None or c == a for c, a in zip(core, arg.core)), (spec.name, core)
     assert sig.outs == spec.out, spec.name
@@ -57,7 +65,7 @@ def test_signature_registry_covers_the_public_api():
 
     names = set(_lazy.signatures())
     assert names <= set(eigrot.__all__) | set(eigrot.photogrammetry.__all__)
-    assert {s.name for s in ARRAY_SPECS} <= names
+    assert {s.name for s in ARRAY_SPECS} - OWN_LAZY_PATH <= names
 
 
 # ---------------------------------------------------------------------------
@@ -79,7 +87,12 @@ def test_lazy_equals_eager(spec, dtype):
         assert lz.chunks[:2] == chunks  # batch chunks kept
         assert all(len(c) == 1 for c in lz.chunks[2:])  # core axes one chunk
         got = lz.compute(scheduler="threads")
-        np.testing.assert_array_equal(got, eg)
+        if spec.name in ("align_vectors", "quat_mean"):
+            # tree reductions add the chunks' sums in another order: equal to rounding
+            tol = 1e-5 if dtype == np.float32 else 1e-13
+            np.testing.assert_allclose(got, eg, rtol=tol, atol=tol)
+        else:
+            np.testing.assert_array_equal(got, eg)
 
 
 def test_broadcasting_between_dask_and_numpy():

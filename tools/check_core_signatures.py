@@ -43,7 +43,7 @@ def runtime_signatures() -> dict[str, Params]:
     out = {}
     for name in dir(_core):
         obj = getattr(_core, name)
-        if not callable(obj) or name.startswith("__"):
+        if not callable(obj) or name.startswith("__") or isinstance(obj, type):
             continue
         first = (obj.__doc__ or "").split("\n", 1)[0]
         if not first.startswith(f"{name}("):
