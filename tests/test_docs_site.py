@@ -53,7 +53,7 @@ def _reference_names() -> set[str]:
         if m:
             module = m.group(1)
             continue
-        m = re.match(r"^   ([A-Za-z_][\w.]*)$", line)
+        m = re.match(r"^   ([A-Za-z_][\w.]*)$", line) or re.match(r"^\.\. data:: (\w+)$", line)
         if m and not line.strip().startswith(":"):
             names.add(f"{module}.{m.group(1)}")
     return names

@@ -184,7 +184,7 @@ def quat_mean(q: ArrayLike, weights: ArrayLike | None = None, *, axis: object = 
 
     Returns
     -------
-    ndarray, shape (*kept_axes, 4)
+    ndarray, shape ``(*kept_axes, 4)``
         Unit quaternions with canonical sign (``w >= 0``). Where the largest
         eigenvalue is repeated (e.g. two rotations half a turn apart, equal
         weights) the mean is not unique and one minimiser is returned.
@@ -389,7 +389,7 @@ def random_quat(shape: int | tuple[int, ...] = (), *, rng: object = None,
 
     Returns
     -------
-    ndarray, shape (*shape, 4)
+    ndarray, shape ``(*shape, 4)``
         Unit quaternions ``[w, x, y, z]`` with canonical sign (``w >= 0``).
 
     Examples
