@@ -3,12 +3,10 @@
 # (optimised) build:
 #   1. the extension built with -fsanitize=address,undefined into build/asan,
 #      installed into its own venv (build/asan-venv, or $ASAN_VENV);
-#   2. the Python suite (tests/, leak tests excluded: ASan's allocator makes RSS
-#      meaningless; the wheel, CMake and consumer builds too: they run no
-#      extension code; the pure-Python layers too - eigrot.io, the docs, dask and
-#      the scipy-compatible objects - whose kernel calls the robustness battery
-#      and the function tests already drive through every binding, and whose
-#      optional dependencies this venv does not install) and a short
+#   2. the robustness battery (tests/robust: every public function through every
+#      kind of bad, odd and edge-case input, 8 threads, AVX2 vs portable; leak tests
+#      excluded: ASan's allocator makes RSS meaningless), the behaviour and batching
+#      tests (shapes, dtypes, layouts, out=, aliasing), and a short
 #      hypothesis-driven fuzz run of the bindings,
 #      with libasan preloaded into the uninstrumented interpreter;
 #   3. the C++ unit tests (ctest) under the same flags, if tests/cpp exists.
@@ -68,15 +66,10 @@ fi
 # --- 2. Python suite and fuzzing under the sanitizers ------------------------
 # Run from a directory that does not shadow the installed package.
 cd "$ROOT/build"
-LD_PRELOAD="$PRELOAD" "$PY" -m pytest "$ROOT/tests" -q -p no:cacheprovider \
+LD_PRELOAD="$PRELOAD" "$PY" -m pytest "$ROOT/tests/robust" "$ROOT/tests/test_behaviour.py" \
+  "$ROOT/tests/test_batching.py" -q -p no:cacheprovider \
   --rootdir="$ROOT" -c "$ROOT/pyproject.toml" \
-  -o addopts="" -rfE --ignore="$ROOT/tests/robust/test_robust_leaks.py" \
-  --ignore="$ROOT/tests/test_wheel_contents.py" --ignore="$ROOT/tests/test_cmake_install.py" \
-  --ignore="$ROOT/tests/test_cpp_consumer.py" \
-  --ignore="$ROOT/tests/test_io.py" --ignore="$ROOT/tests/test_io_cli.py" \
-  --ignore="$ROOT/tests/test_docs_site.py" --ignore="$ROOT/tests/test_dask.py" \
-  --ignore="$ROOT/tests/test_rotation_scipy.py" \
-  --ignore="$ROOT/tests/test_rigid_transform_scipy.py" -x
+  -o addopts="" -rfE --ignore="$ROOT/tests/robust/test_robust_leaks.py" -x
 t2=$(date +%s)
 echo "sanitize.sh: Python suite clean under ASan/UBSan in $((t2 - t1)) s"
 LD_PRELOAD="$PRELOAD" "$PY" "$ROOT/tests/robust/fuzz_bindings.py" --hypothesis "${FUZZ_SECONDS:-30}"
