@@ -107,7 +107,10 @@ inline T power_pre(T w, T x, T y, T z, T t, T& vn, T& rt) noexcept {
                                                                           d * T(0.2))))));
   const T e = t * l;
   rt = T(1) + e * (T(1) + e * (T(0.5) + e * (T(1) / T(6) + e * (T(1) / T(24)))));
-  return ((std::abs(d) <= lim) & (std::abs(e) <= lim) & (n2v >= lo)) ? T(0) : T(1);
+  // non-short-circuit & of plain bools (branch-free; clang's -Wbitwise-instead-of-logical
+  // objects to & over comparisons that contain calls)
+  const bool small_d = std::abs(d) <= lim, small_e = std::abs(e) <= lim, big = n2v >= lo;
+  return (small_d & small_e & big) ? T(0) : T(1);
 }
 template <class T>
 inline void power_post(T x, T y, T z, T vn, T rt, T s, T c, T& ow, T& ox, T& oy,
