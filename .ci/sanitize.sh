@@ -30,7 +30,7 @@ if [ ! -x "$VENV/bin/python" ]; then
   "$BASE_PY" -m venv "$VENV"
 fi
 PY="$VENV/bin/python"
-"$PY" -m pip install -q numpy scipy pytest hypothesis pybind11 scikit-build-core cmeel-eigen \
+"$PY" -m pip install -q numpy scipy pytest hypothesis mpmath pybind11 scikit-build-core cmeel-eigen \
   ninja cmake
 "$PY" -m pip install -q --no-build-isolation -Cbuild-dir=build/asan \
   -Ccmake.build-type=Sanitize \
