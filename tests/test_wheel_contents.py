@@ -117,9 +117,12 @@ def test_cmake_config_and_version(wheel, names):
 def test_versions_agree(wheel, names):
     version = _version_hpp()
     assert wheel.name.startswith(f"eigrot-{version}-")
-    cmake_version = re.search(
-        r"project\(eigrot VERSION (\S+)", (REPO / "CMakeLists.txt").read_text()
-    ).group(1)
+    # CMake takes the version from version.hpp (the one place it is set), and the
+    # package config in the wheel carries it
+    assert "cpp/include/eigrot/version.hpp" in (REPO / "CMakeLists.txt").read_text()
+    with zipfile.ZipFile(wheel) as z:
+        cfg = z.read("eigrot/share/cmake/eigrot/eigrotConfigVersion.cmake").decode()
+    cmake_version = re.search(r'set\(PACKAGE_VERSION "([^"]+)"\)', cfg).group(1)
     assert cmake_version == version
     assert f"eigrot-{version}.dist-info/METADATA" in names
 
