@@ -5,7 +5,10 @@
 #      installed into its own venv (build/asan-venv, or $ASAN_VENV);
 #   2. the robustness battery (tests/robust: every public function through every
 #      kind of bad, odd and edge-case input, 8 threads, AVX2 vs portable; leak tests
-#      excluded: ASan's allocator makes RSS meaningless), the behaviour and batching
+#      excluded: ASan's allocator makes RSS meaningless; the AVX2-vs-portable
+#      comparisons too: their arrays of up to tens of MiB per function took most of the
+#      run at -O0 under ASan, and the bit-identity they check is tested in the optimised
+#      suite), the behaviour and batching
 #      tests (shapes, dtypes, layouts, out=, aliasing), and a short
 #      hypothesis-driven fuzz run of the bindings,
 #      with libasan preloaded into the uninstrumented interpreter;
@@ -69,7 +72,8 @@ cd "$ROOT/build"
 LD_PRELOAD="$PRELOAD" "$PY" -m pytest "$ROOT/tests/robust" "$ROOT/tests/test_behaviour.py" \
   "$ROOT/tests/test_batching.py" -q -p no:cacheprovider \
   --rootdir="$ROOT" -c "$ROOT/pyproject.toml" \
-  -o addopts="" -rfE --ignore="$ROOT/tests/robust/test_robust_leaks.py" -x
+  -o addopts="" -rfE --ignore="$ROOT/tests/robust/test_robust_leaks.py" \
+  --ignore="$ROOT/tests/robust/test_robust_simd.py" -x
 t2=$(date +%s)
 echo "sanitize.sh: Python suite clean under ASan/UBSan in $((t2 - t1)) s"
 LD_PRELOAD="$PRELOAD" "$PY" "$ROOT/tests/robust/fuzz_bindings.py" --hypothesis "${FUZZ_SECONDS:-30}"
