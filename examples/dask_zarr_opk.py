@@ -22,6 +22,7 @@ import shutil
 import sys
 import tempfile
 import time
+from typing import cast
 
 
 def peak_rss_mib() -> float:
@@ -56,7 +57,9 @@ def main(argv: list[str] | None = None) -> int:
         t1 = time.perf_counter()
 
         quats = da.from_zarr(src)
-        opk = eigrot.quat_to_opk(quats, degrees=True, gimbal="ignore")  # lazy
+        # Lazy: a dask array in, a dask array out (eigrot's functions are typed with their
+        # eager numpy result; the cast says which one this is).
+        opk = cast(da.Array, eigrot.quat_to_opk(quats, degrees=True, gimbal="ignore"))
         opk.to_zarr(dst, overwrite=True)
         t2 = time.perf_counter()
 

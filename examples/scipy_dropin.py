@@ -14,14 +14,19 @@ Run: ``python examples/scipy_dropin.py``
 from __future__ import annotations
 
 import time
+from typing import Any
 
 import numpy as np
 
+# scipy's or eigrot's classes: the same duck-typed API (scipy ships no types).
+Classes = tuple[type[Any], type[Any], type[Any]]
 
-def attitude_pipeline(Rotation, Slerp, RigidTransform):  # noqa: N803 - the classes
+
+def attitude_pipeline(Rotation: type[Any], Slerp: type[Any],  # noqa: N803 - the classes
+                      RigidTransform: type[Any]) -> dict[str, Any]:
     """Plain scipy-style code; the three classes are the only thing passed in."""
     rng = np.random.default_rng(0)
-    out = {}
+    out: dict[str, Any] = {}
 
     # attitude from yaw, pitch, roll; a camera mount; body vectors to the world
     ypr = np.column_stack([np.linspace(0, 90, 1000), np.full(1000, 5.0), np.full(1000, -2.0)])
@@ -68,7 +73,7 @@ def attitude_pipeline(Rotation, Slerp, RigidTransform):  # noqa: N803 - the clas
     return out
 
 
-def run(label, classes, repeats=3):
+def run(label: str, classes: Classes, repeats: int = 3) -> tuple[dict[str, Any], float]:
     attitude_pipeline(*classes)  # warm-up
     best = float("inf")
     for _ in range(repeats):
@@ -82,7 +87,7 @@ def run(label, classes, repeats=3):
     return res, best
 
 
-def main():
+def main() -> None:
     import eigrot
 
     results = {}

@@ -170,7 +170,7 @@ def quat_log(q: ArrayLike, *, out: NDArray[np.floating] | None = None) -> NDArra
 
 @core_signature("(4),(4)->()")
 def quat_angle(p: ArrayLike, q: ArrayLike, *, out: NDArray[np.floating] | None = None
-               ) -> NDArray[np.floating]:
+               ) -> NDArray[np.floating] | np.floating:
     """Angle in [0, pi] of the rotation between the rotations of ``p`` and ``q``.
 
     The geodesic distance on SO(3): ``2 atan2(|vec(p* q)|, |w(p* q)|)``, the
@@ -202,7 +202,7 @@ def quat_angle(p: ArrayLike, q: ArrayLike, *, out: NDArray[np.floating] | None =
 
 @core_signature("(3,3),(3,3)->()")
 def matrix_angle(A: ArrayLike, B: ArrayLike, *, check: bool = True,
-                 out: NDArray[np.floating] | None = None) -> NDArray[np.floating]:
+                 out: NDArray[np.floating] | None = None) -> NDArray[np.floating] | np.floating:
     """Angle in [0, pi] of the rotation ``A^T B`` between two rotation matrices.
 
     Computed as :func:`quat_angle` of the matrices' quaternions (Shepperd's

@@ -59,7 +59,8 @@ def _axes_for(axes: ArrayLike, data: object) -> ArrayLike:
     return axes
 
 
-def _angles_out(fn: str, res: tuple, gimbal: str, degrees: bool) -> np.ndarray:
+def _angles_out(fn: str, res: tuple[np.ndarray, int, str], gimbal: str, degrees: bool
+                ) -> np.ndarray:
     """eigrot's one gimbal policy (warn / raise / ignore; once per lazy compute)."""
     return _euler_angles_out(fn, res, gimbal, degrees, None, _WHAT)
 

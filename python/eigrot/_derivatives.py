@@ -820,5 +820,5 @@ def quat_integrate(
 
 for _f in (so3_right_jacobian, so3_left_jacobian, so3_right_jacobian_inverse,
            so3_left_jacobian_inverse):
-    _f.__doc__ = _f.__doc__.replace("{so3_notes}", _SO3_NOTES)
+    _f.__doc__ = (_f.__doc__ or "").replace("{so3_notes}", _SO3_NOTES)
 del _f

@@ -120,7 +120,7 @@ def _angles_out(fn: str, res: tuple[np.ndarray, int, str], gimbal: str, degrees:
 # --- 1- and 2-axis sequences (algebra2) -------------------------------------
 
 
-def _pad_short_sequence(fn: str, angles, seq: str):
+def _pad_short_sequence(fn: str, angles: ArrayLike, seq: str) -> tuple[ArrayLike, str]:
     """scipy's 1- and 2-axis sequences ("z", "XY") as 3-axis ones with zero
     angles appended: R_a(t) = R_a(t) R_b(0) R_c(0) in either order, so
     ("XY", [a, b]) is ("XYZ", [a, b, 0]) and ("z", t) is ("zxy", [t, 0, 0]).

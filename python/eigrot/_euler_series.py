@@ -72,8 +72,8 @@ def unwrap_euler(angles: ArrayLike, seq: str, *, axis: int = 0, degrees: bool = 
     except TypeError:
         raise TypeError(f"{fn}: argument 'axis' must be an int, got {axis!r}") from None
     if nb == 0:  # one sample: itself (through the kernel for the dtype and seq checks)
-        res = _core._unwrap_euler(a[None], seq)[0]
-        return np.rad2deg(res) if degrees else res
+        one: np.ndarray = _core._unwrap_euler(a[None], seq)[0]
+        return np.rad2deg(one) if degrees else one
     if not -nb <= ax < nb:
         raise np.exceptions.AxisError(
             f"{fn}: axis {ax} is out of bounds for the batch shape {a.shape[:-1]} of 'angles'")

@@ -24,6 +24,15 @@ chunks' counts (on a distributed cluster that task runs on a worker, so the
 warning appears in that worker's log instead). ``out=`` cannot be lazy.
 
 Nothing here imports dask until a dask array arrives.
+
+Types. A lazy call returns dask arrays where the eager call returns numpy
+arrays, and each public function keeps one declared result type, its eager
+one: :func:`defer` and the lazy helpers are typed as returning what the
+function they stand in for returns (``defer(fn, ...) -> R`` for ``fn`` returning
+``R``). At run time a ``dask.array.Array`` stands in for the declared
+``NDArray`` (it has the same shape, dtype and array methods; ``np.asarray`` or
+``.compute()`` makes it one), as with any ``__array_function__`` duck array.
+dask's own functions are untyped (``untyped_calls_exclude`` in pyproject.toml).
 """
 
 from __future__ import annotations
@@ -32,9 +41,17 @@ import functools
 import inspect
 import re
 import threading
-from typing import Any, Callable, NamedTuple, TypeVar
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, Callable, NamedTuple, TypeVar, cast
+
+if TYPE_CHECKING:
+    import numpy as np
+    from numpy.typing import NDArray
+
+    from ._statistics import _Align2, _Align3
 
 F = TypeVar("F", bound=Callable[..., Any])
+R = TypeVar("R")
 
 __all__ = ["CoreSignature", "core_signature", "defer", "signatures"]
 
@@ -95,7 +112,10 @@ def core_signature(text: str, args: tuple[str, ...] | None = None,
         if len(names) != len(ins):
             raise ValueError(f"core_signature: {fn.__name__} has {len(ins)} core inputs in "
                              f"{text!r} but names {names!r}")
-        fn.__eigrot_signature__ = CoreSignature(text, tuple(names), ins, outs, what)  # type: ignore[attr-defined]
+        # An attribute on the function itself (no wrapper); setattr, as functions
+        # declare no such attribute for the type checker.
+        setattr(fn, "__eigrot_signature__",  # noqa: B010
+                CoreSignature(text, tuple(names), ins, outs, what))
         _REGISTRY[fn.__name__] = fn
         return fn
 
@@ -104,7 +124,15 @@ def core_signature(text: str, args: tuple[str, ...] | None = None,
 
 def signatures() -> dict[str, CoreSignature]:
     """The core signature of every registered public function, by name."""
-    return {name: fn.__eigrot_signature__ for name, fn in sorted(_REGISTRY.items())}  # type: ignore[attr-defined]
+    return {name: _signature(fn) for name, fn in sorted(_REGISTRY.items())}
+
+
+def _signature(fn: Callable[..., Any]) -> CoreSignature:
+    sig = getattr(fn, "__eigrot_signature__", None)
+    if not isinstance(sig, CoreSignature):
+        raise TypeError(f"{getattr(fn, '__name__', fn)!r} has no core signature "
+                        "(@core_signature)")
+    return sig
 
 
 # ---------------------------------------------------------------------------
@@ -130,7 +158,8 @@ def _run_chunk(fn: Callable[..., Any], names: tuple[str, ...], static: dict[str,
         return fn(**kw)
     import numpy as np
 
-    _tls.gimbal = counts = []
+    counts: list[int] = []
+    _tls.gimbal = counts
     try:
         res = fn(**kw)
     finally:
@@ -175,11 +204,12 @@ def _is_lazy(x: Any) -> bool:
     return hasattr(x, "__dask_graph__") and not isinstance(x, (int, float))
 
 
-def defer(fn: Callable[..., Any], frame_locals: dict[str, Any]) -> Any:
+def defer(fn: Callable[..., R], frame_locals: Mapping[str, object]) -> R:
     """The lazy result of ``fn`` called with the arguments in ``frame_locals``.
 
     Called by a public function (with its ``locals()``) when the extension met
-    a dask array among its arguments.
+    a dask array among its arguments. Typed as ``fn``'s result: at run time a
+    dask array (or a tuple of them) stands in for the declared numpy arrays.
     """
     import numpy as np
 
@@ -189,7 +219,7 @@ def defer(fn: Callable[..., Any], frame_locals: dict[str, Any]) -> Any:
         raise ImportError(f"{fn.__name__}: dask arrays need dask: pip install "
                           "\"eigrot[dask]\"") from e
 
-    sig: CoreSignature = fn.__eigrot_signature__  # type: ignore[attr-defined]
+    sig = _signature(fn)
     name = fn.__name__
     kwargs = {p: frame_locals[p] for p in _parameters(fn) if p in frame_locals}
     out = kwargs.pop("out", None)
@@ -200,7 +230,10 @@ def defer(fn: Callable[..., Any], frame_locals: dict[str, Any]) -> Any:
     # Array arguments: dask arrays and anything array-like that is not a Python
     # scalar. Python floats and ints stay out of the graph (they do not decide
     # the precision), as do None-valued optional arrays.
-    lazy_names, lazy_vals, lazy_cores, static = [], [], [], {}
+    lazy_names: list[str] = []
+    lazy_vals: list[Any] = []  # numpy and dask arrays
+    lazy_cores: list[tuple[int | None, ...]] = []
+    static: dict[str, Any] = {}
     for arg, core in zip(sig.args, sig.ins):
         v = kwargs.pop(arg)
         if v is None or (isinstance(v, (int, float)) and not _is_lazy(v)):
@@ -225,7 +258,7 @@ def defer(fn: Callable[..., Any], frame_locals: dict[str, Any]) -> Any:
         else:
             lazy_cores[i] = tail
             probe_kw[arg] = np.empty((0,) + tail, dtype=v.dtype)
-    probe = fn(**probe_kw)
+    probe: Any = fn(**probe_kw)  # numpy arrays (or a tuple of them): R is their type
     results = probe if isinstance(probe, tuple) else (probe,)
     # Names for apply_gufunc: every core axis its own name (sizes are fixed).
     in_specs = ",".join(
@@ -260,14 +293,14 @@ def defer(fn: Callable[..., Any], frame_locals: dict[str, Any]) -> Any:
                             else "omega-phi-kappa (phi = +-90 deg)")
         # One task warns: a delayed, not a blockwise layer (dask would fuse a
         # blockwise step into every block that depends on it, warning per block).
-        from dask import delayed
+        from dask.delayed import delayed
 
         total = da.from_delayed(
             delayed(_warn_total, pure=True)(name, what, counts.sum(), int(np.prod(counts.shape))),
             shape=(), dtype=np.int64)
         outs = [da.map_blocks(_gate, o, total, dtype=o.dtype) if o.ndim else o for o in outs]
-        return tuple(outs) if len(outs) > 1 else outs[0]
-    return res
+        return cast(R, tuple(outs) if len(outs) > 1 else outs[0])  # dask for R
+    return cast(R, res)  # dask arrays standing in for fn's declared result
 
 
 # ---------------------------------------------------------------------------
@@ -307,7 +340,7 @@ def _mean_block_dtype(dt: Any) -> Any:
     return _quat_mean_sums(np.ones((1, 4), dtype=dt)).dtype
 
 
-def quat_mean(q: Any, weights: Any, axis: Any, out: Any) -> Any:
+def quat_mean(q: Any, weights: Any, axis: Any, out: Any) -> NDArray[np.floating]:
     """Lazy :func:`eigrot.quat_mean`: per-chunk sums, dask's tree sum, finish."""
     import dask.array as da
     import numpy as np
@@ -344,8 +377,9 @@ def quat_mean(q: Any, weights: Any, axis: Any, out: Any) -> Any:
                         adjust_chunks=adjust, dtype=_mean_block_dtype(q.dtype),
                         concatenate=True)
     total = sums.sum(axis=axes) if axes else sums
-    return total.map_blocks(_quat_mean_finish, dtype=dt,
-                            chunks=total.chunks[:-1] + ((4,),))
+    # A dask array standing in for the NDArray of eigrot.quat_mean (module docstring).
+    return cast("NDArray[np.floating]",
+                total.map_blocks(_quat_mean_finish, dtype=dt, chunks=total.chunks[:-1] + ((4,),)))
 
 
 def _align_block(nsums: int, a: Any, b: Any, w: Any = None) -> Any:
@@ -365,7 +399,9 @@ def _align_finish(sens: bool, total: Any) -> Any:
     from ._statistics import _align_vectors_finish
 
     res = _align_vectors_finish(total, sens)
-    parts = [res[0]] + ([res[2].reshape(*res[2].shape[:-2], 9)] if sens else [])
+    parts = [res[0]]
+    if len(res) == 3:  # sens: the sensitivity matrices, flattened after q
+        parts.append(res[2].reshape(*res[2].shape[:-2], 9))
     return np.concatenate(parts, axis=-1)
 
 
@@ -376,11 +412,12 @@ def _rssd_block(a: Any, b: Any, q: Any, w: Any = None) -> Any:
 
     if a.shape[-2] == 0:
         return np.zeros(a.shape[:-2] + (1,), dtype=q.dtype)
-    r = _core._align_vectors_rssd(a, b, w, q)
+    r = np.asarray(_core._align_vectors_rssd(a, b, w, q))  # a chunk: never a scalar
     return (r * r)[..., None]
 
 
-def align_vectors(a: Any, b: Any, weights: Any, return_sensitivity: bool) -> Any:
+def align_vectors(a: Any, b: Any, weights: Any, return_sensitivity: bool
+                  ) -> _Align2 | _Align3:
     """Lazy :func:`eigrot.align_vectors`: per-chunk sums over the pairs, dask's
     tree sum, the finish per set; rssd from a second pass over the vectors."""
     import dask.array as da
@@ -438,7 +475,7 @@ def align_vectors(a: Any, b: Any, weights: Any, return_sensitivity: bool) -> Any
     rssd = da.sqrt(sq.sum(axis=nb))
     if return_sensitivity:
         sens = packed[..., 4:].reshape(*packed.shape[:-1], 3, 3)
-        return q, rssd, sens
+        return q, rssd, sens  # dask arrays standing in for the NDArrays (module docstring)
     return q, rssd
 
 
@@ -490,8 +527,8 @@ def _scan_carry(axis: int, ncore: int, nonzero: bool, out: Any, prev: Any) -> An
     return res
 
 
-def scan(fn: Callable[..., Any], x: Any, axis: int, ncore: int, *, nonzero: bool,
-         **kwargs: Any) -> Any:
+def scan(fn: Callable[..., R], x: Any, axis: int, ncore: int, *, nonzero: bool,
+         **kwargs: Any) -> R:
     """Lazy ``fn(x, axis=axis, **kwargs)`` for a scan along batch axis ``axis``
     (normalised, >= 0): ``fn`` keeps the first sample of a series and continues
     from it, so chunk k is computed as ``fn([carry_{k-1}, chunk_k])[1:]`` with
@@ -503,7 +540,7 @@ def scan(fn: Callable[..., Any], x: Any, axis: int, ncore: int, *, nonzero: bool
     from dask.base import tokenize
     from dask.highlevelgraph import HighLevelGraph
 
-    probe = fn(np.ones((2,) * (x.ndim - ncore) + x.shape[x.ndim - ncore:], dtype=x.dtype),
+    probe: Any = fn(np.ones((2,) * (x.ndim - ncore) + x.shape[x.ndim - ncore:], dtype=x.dtype),
                axis=axis, **kwargs)
     core = x.ndim - ncore
     x = x.rechunk(x.chunks[:core] + tuple((d,) for d in x.shape[core:]))
@@ -516,11 +553,11 @@ def scan(fn: Callable[..., Any], x: Any, axis: int, ncore: int, *, nonzero: bool
         dsk[(name, *idx)] = (_scan_block, fn, axis, kwargs, (x.name, *idx), prev)
         dsk[(carry, *idx)] = (_scan_carry, axis, ncore, nonzero, (name, *idx), prev)
     graph = HighLevelGraph.from_collections(name, dsk, dependencies=[x])
-    return da.Array(graph, name, chunks=x.chunks, dtype=probe.dtype)
+    return cast(R, da.Array(graph, name, chunks=x.chunks, dtype=probe.dtype))  # dask for R
 
 
-def scan_call(fn: Callable[..., Any], name: str, x: Any, axis: Any, out: Any, ncore: int,
-              nonzero: bool, **kwargs: Any) -> Any:
+def scan_call(fn: Callable[..., R], name: str, x: Any, axis: Any, out: Any, ncore: int,
+              nonzero: bool, **kwargs: Any) -> R:
     """The lazy path of a public scan function (quat_continuous, unwrap_euler):
     ``out=`` refused, the axis checked on an empty stand-in of the same batch
     rank (the eager error), then :func:`scan`."""
@@ -533,6 +570,6 @@ def scan_call(fn: Callable[..., Any], name: str, x: Any, axis: Any, out: Any, nc
     fn(np.empty((0,) * nb + tuple(x.shape[nb:]), dtype=x.dtype) if nb >= 0 else
        np.empty(x.shape, x.dtype), axis=axis, **kwargs)  # eager errors: shape, axis
     if nb <= 0:
-        return x.map_blocks(lambda b: fn(b, axis=axis, **kwargs), dtype=x.dtype)
+        return cast(R, x.map_blocks(lambda b: fn(b, axis=axis, **kwargs), dtype=x.dtype))
     ax = axis + nb if axis < 0 else axis
     return scan(fn, x, ax, ncore, nonzero=nonzero, **kwargs)

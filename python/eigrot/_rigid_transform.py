@@ -16,7 +16,7 @@ from . import _core
 from ._rotation import Rotation, _as_float, _float_array, _new, _shape_arg, _shape_error
 
 if TYPE_CHECKING:
-    from collections.abc import Iterable, Iterator
+    from collections.abc import Callable, Iterable, Iterator
 
     from numpy.typing import ArrayLike, DTypeLike
 
@@ -47,7 +47,8 @@ def _exp_translation(rv: np.ndarray, v: np.ndarray) -> np.ndarray:
     k1 = np.where(small, 0.5 - a**2 / 24 + a**4 / 720, (1.0 - np.cos(a)) / sa**2)
     k2 = np.where(small, 1 / 6 - a**2 / 120 + a**4 / 5040, (a - np.sin(a)) / sa**3)
     wv = _cross(rv, v)
-    return v + k1 * wv + k2 * _cross(rv, wv)
+    res: np.ndarray = v + k1 * wv + k2 * _cross(rv, wv)
+    return res
 
 
 def _log_translation(rv: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -58,7 +59,8 @@ def _log_translation(rv: np.ndarray, t: np.ndarray) -> np.ndarray:
     k = np.where(small, 1 / 12 + a**2 / 720 + a**4 / 30240,
                  (1 - 0.5 * sa / np.tan(0.5 * sa)) / sa**2)
     wt = _cross(rv, t)
-    return t - 0.5 * wt + k * _cross(rv, wt)
+    res: np.ndarray = t - 0.5 * wt + k * _cross(rv, wt)
+    return res
 
 
 class RigidTransform:
@@ -436,7 +438,7 @@ class RigidTransform:
     def __len__(self) -> int:
         if self._q.ndim == 1:
             raise TypeError("Single transform has no len")
-        return self._q.shape[0]
+        return len(self._q)
 
     def __getitem__(self, indexer: object) -> RigidTransform:
         if self._q.ndim == 1:
@@ -459,7 +461,8 @@ class RigidTransform:
         for i in range(self._q.shape[0]):
             yield _tf(self._q[i].copy(), self._t[i].copy())
 
-    def __reduce__(self) -> tuple:
+    def __reduce__(self) -> tuple[Callable[[np.ndarray, np.ndarray], RigidTransform],
+                                  tuple[np.ndarray, np.ndarray]]:
         return (_from_parts, (self._q, self._t))
 
 
@@ -473,9 +476,10 @@ def _from_matrix(matrix: object, normalize: bool, fn: str) -> tuple[np.ndarray, 
         raise _shape_error(fn, "matrix", "(..., 4, 4)", m)
     last_ok = np.all(m[..., 3, :] == np.array([0, 0, 0, 1.0]), axis=-1)
     if not np.all(last_ok):
-        idx = () if last_ok.ndim == 0 else tuple(int(i[0]) for i in np.nonzero(~last_ok))
+        idx: tuple[int, ...] = (() if last_ok.ndim == 0 else
+                                tuple(int(i[0]) for i in np.nonzero(~last_ok)))
         raise ValueError(f"{fn}: expected the last row of transformation matrix {idx} to be "
-                         f"exactly [0, 0, 0, 1], got {m[idx + (3, ...)]}")
+                         f"exactly [0, 0, 0, 1], got {m[idx][3]}")
     R = m[..., :3, :3]
     if normalize:
         q = Rotation.from_matrix(R)._q

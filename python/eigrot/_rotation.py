@@ -35,9 +35,20 @@ from . import _core
 from ._errors import GimbalLockError, GimbalLockWarning
 
 if TYPE_CHECKING:
-    from collections.abc import Iterable, Iterator
+    from collections.abc import Callable, Iterable, Iterator
+    from typing import Any, Union
 
-    from numpy.typing import ArrayLike, DTypeLike
+    from numpy.typing import ArrayLike, DTypeLike, NDArray
+    from typing_extensions import TypeAlias
+
+    # Rotation.align_vectors: (rotation, rssd[, sensitivity (3, 3)]), rssd a numpy
+    # scalar for one set of pairs; Rotation.reduce with return_indices: (reduced,
+    # left indices or None, right indices or None).
+    _AlignResult: TypeAlias = Union[
+        tuple["Rotation", Union[NDArray[np.floating], np.floating]],
+        tuple["Rotation", Union[NDArray[np.floating], np.floating], NDArray[np.floating]]]
+    _ReduceResult: TypeAlias = tuple["Rotation", Union[np.ndarray, None],
+                                     Union[np.ndarray, None]]
 
 __all__ = ["Rotation"]
 
@@ -509,7 +520,7 @@ class Rotation:
 
     @staticmethod
     def align_vectors(a: ArrayLike, b: ArrayLike, weights: ArrayLike | None = None,
-                      return_sensitivity: bool = False) -> tuple:
+                      return_sensitivity: bool = False) -> _AlignResult:
         """The rotation that best maps vectors ``b`` onto ``a`` (Wahba's problem).
 
         Returns ``(rotation, rssd)`` or ``(rotation, rssd, sensitivity)``, with
@@ -662,7 +673,8 @@ class Rotation:
 
         return quat_to_opk(self._q, degrees=degrees, gimbal=gimbal)  # type: ignore[arg-type]
 
-    def as_axis_angle(self, degrees: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    def as_axis_angle(self, degrees: bool = False
+                      ) -> tuple[np.ndarray, NDArray[np.floating] | np.floating]:
         """``(axis (..., 3), angle (...))``, angle in ``[0, pi]`` (eigrot extra).
 
         Examples
@@ -766,7 +778,7 @@ class Rotation:
         r._q = _conjugate(self._q, None)
         return r
 
-    def magnitude(self) -> np.ndarray:
+    def magnitude(self) -> NDArray[np.floating] | np.floating:
         """Rotation angles in ``[0, pi]``, shape ``(...)`` (a numpy scalar for one).
 
         Examples
@@ -803,7 +815,7 @@ class Rotation:
                 "Rotation.approx_equal: expected broadcastable shapes, got "
                 f"{self.shape} rotations in first and {other.shape} rotations in second object"
             ) from None
-        res = ang < atol
+        res = np.asarray(ang < atol)
         if ang.ndim == 0:  # scipy 1.17 answers one comparison with a (1,) array
             return res.reshape(1)
         return res
@@ -824,7 +836,7 @@ class Rotation:
         return _new(mean(self._q, weights, axis, "Rotation.mean"))
 
     def reduce(self, left: Rotation | None = None, right: Rotation | None = None,
-               return_indices: bool = False) -> Rotation | tuple:
+               return_indices: bool = False) -> Rotation | _ReduceResult:
         """Reduce with the groups ``left`` / ``right``: ``q = l * p * r`` of the
         smallest magnitude over all ``l`` in ``left`` and ``r`` in ``right``.
 
@@ -890,7 +902,7 @@ class Rotation:
     def __len__(self) -> int:
         if self._q.ndim == 1:
             raise TypeError("Single rotation has no len().")
-        return self._q.shape[0]
+        return len(self._q)
 
     def __bool__(self) -> bool:
         return True
@@ -922,13 +934,13 @@ class Rotation:
         m[1:] = [" " * 21 + line for line in m[1:]]
         return "Rotation.from_matrix(" + "\n".join(m) + ")"
 
-    def __reduce__(self) -> tuple:
+    def __reduce__(self) -> tuple[Callable[[np.ndarray], Rotation], tuple[np.ndarray]]:
         return (_from_wxyz, (self._q,))
 
     def __copy__(self) -> Rotation:
         return _new(self._q.copy())
 
-    def __deepcopy__(self, memo: dict) -> Rotation:
+    def __deepcopy__(self, memo: dict[int, object]) -> Rotation:
         return _new(self._q.copy())
 
 
@@ -942,6 +954,7 @@ def _random(num: object, rng: object, shape: object, random_state: object,
         if rng is not None:
             raise ValueError("Rotation.random: give `rng` or `random_state`, not both")
         rng, legacy = random_state, True
+    gen: np.random.RandomState | np.random.Generator
     if legacy and not isinstance(rng, np.random.Generator):
         if rng is None or rng is np.random:
             gen = np.random.mtrand._rand
@@ -955,13 +968,14 @@ def _random(num: object, rng: object, shape: object, random_state: object,
     return Rotation.from_quat(sample)
 
 
-def _random_positional(f):  # noqa: ANN001, ANN202 - keeps f's signature (__wrapped__)
+def _random_positional(f: Callable[..., Rotation]) -> staticmethod[..., Rotation]:
+    # keeps f's signature (__wrapped__)
     """scipy's ``_transition_to_rng``: ``rng`` given by position keeps the
     legacy meaning of ``random_state`` (an int seeds ``RandomState``)."""
     import functools
 
     @functools.wraps(f)
-    def random(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+    def random(*args: Any, **kwargs: Any) -> Rotation:
         if len(args) >= 2:
             num, rng, *rest = args
             if rest:
@@ -975,7 +989,9 @@ def _random_positional(f):  # noqa: ANN001, ANN202 - keeps f's signature (__wrap
     return staticmethod(random)
 
 
-Rotation.random = _random_positional(Rotation.__dict__["random"].__func__)
+# Replaced after the class body, keeping the declared (typed) signature of Rotation.random.
+setattr(Rotation, "random",  # noqa: B010
+        _random_positional(Rotation.__dict__["random"].__func__))
 
 
 def _from_wxyz(q: np.ndarray) -> Rotation:
@@ -996,7 +1012,7 @@ def _from_quat_array(quat: object, scalar_first: bool, normalize: bool, fn: str)
     return q
 
 
-def _from_matrix_fix(m: np.ndarray, ok: np.ndarray) -> np.ndarray:
+def _from_matrix_fix(m: np.ndarray, ok: NDArray[np.bool_] | np.bool_) -> np.ndarray:
     """scipy's handling of matrices that are not orthogonal: a determinant <= 0
     is an error, the others become the nearest rotation (SVD)."""
     m = np.array(m, copy=True)
@@ -1017,7 +1033,7 @@ def _from_matrix_fix(m: np.ndarray, ok: np.ndarray) -> np.ndarray:
     return _m2q(m, False, None)
 
 
-def _magnitude(q: np.ndarray) -> np.ndarray:
+def _magnitude(q: np.ndarray) -> NDArray[np.floating] | np.floating:
     """``2 atan2(|v|, |w|)`` in ``[0, pi]`` (the angle of quat_to_axis_angle)."""
     return _q2aa(q)[1]
 

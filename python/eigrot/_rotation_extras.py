@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -17,6 +18,9 @@ from ._errors import GimbalLockWarning
 from ._rotation import Rotation, _float_array, _new
 from ._statistics import align_vectors as _align_vectors_kernel
 from ._statistics import quat_mean as _quat_mean
+
+if TYPE_CHECKING:
+    from ._rotation import _AlignResult, _ReduceResult
 
 __all__ = ["align_vectors", "as_davenport", "create_group", "mean", "reduce"]
 
@@ -66,7 +70,8 @@ def mean(q: np.ndarray, weights: object, axis: object, fn: str) -> np.ndarray:
 
 
 # ------------------------------------------------------------------ align_vectors
-def align_vectors(a: object, b: object, weights: object, return_sensitivity: bool) -> tuple:
+def align_vectors(a: object, b: object, weights: object, return_sensitivity: bool
+                  ) -> _AlignResult:
     """scipy's Kabsch / Markley solution of Wahba's problem, on whole arrays."""
     fn = "Rotation.align_vectors"
     a0 = _float_array(a, fn, "a")
@@ -116,7 +121,9 @@ def align_vectors(a: object, b: object, weights: object, return_sensitivity: boo
     res = _align_vectors_kernel(A, B, None if weights is None else w,
                                 return_sensitivity=bool(return_sensitivity))
     r = _new(np.ascontiguousarray(res[0]))
-    return (r, *res[1:])
+    if len(res) == 3:  # return_sensitivity
+        return (r, res[1], res[2])
+    return (r, res[1])
 
 
 # ------------------------------------------------------------------ Davenport
@@ -200,7 +207,7 @@ def _get_angles(extrinsic: bool, lamb: np.ndarray, a: np.ndarray, b: np.ndarray,
 
 # ------------------------------------------------------------------ reduce
 def reduce(rot: Rotation, left: Rotation | None, right: Rotation | None,
-           return_indices: bool) -> Rotation | tuple:
+           return_indices: bool) -> Rotation | _ReduceResult:
     """scipy's reduction: for each p the l, r maximising |w(l p r)| (the
     smallest magnitude), all pairs at once."""
     if left is None and right is None:

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import operator
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal, Union, overload
 
 import numpy as np
 
@@ -23,6 +23,13 @@ from ._util import flag as _flag
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike, DTypeLike, NDArray
+    from typing_extensions import TypeAlias
+
+    # align_vectors' results: (q, rssd) or (q, rssd, sensitivity); rssd a numpy
+    # scalar for one set of pairs.
+    _Rssd: TypeAlias = Union[NDArray[np.floating], np.floating]
+    _Align2: TypeAlias = tuple[NDArray[np.floating], _Rssd]
+    _Align3: TypeAlias = tuple[NDArray[np.floating], _Rssd, NDArray[np.floating]]
 
 __all__ = ["align_vectors", "quat_mean", "random_quat"]
 
@@ -214,7 +221,7 @@ def _pair_arrays(fn: str, a: ArrayLike, b: ArrayLike) -> tuple[np.ndarray, np.nd
     errors that say which shape was expected (N taken from the other one)."""
     arrs = {"a": _asarray(fn, "a", a), "b": _asarray(fn, "b", b)}
 
-    def n_of(x):
+    def n_of(x: np.ndarray) -> int | None:
         return x.shape[-2] if x.ndim >= 2 and x.shape[-1] == 3 else (
             1 if x.shape == (3,) else None)
 
@@ -270,7 +277,8 @@ def _check_align_sums(s: np.ndarray, return_sensitivity: bool) -> None:
                              "infinite weight, or the only pair) has a zero vector in 'a' or 'b'")
 
 
-def _align_vectors_finish(sums: ArrayLike, return_sensitivity: bool = False) -> tuple:
+def _align_vectors_finish(sums: ArrayLike, return_sensitivity: bool = False
+                          ) -> _Align2 | _Align3:
     """(q, rssd[, sensitivity]) from packed sums (private; see
     :func:`_align_vectors_sums`). The rssd here comes from the sums,
     ``sqrt(max(0, sum w (|a|^2 + |b|^2) - 2 tr(R^T B)))``, which cancels when
@@ -281,8 +289,17 @@ def _align_vectors_finish(sums: ArrayLike, return_sensitivity: bool = False) -> 
     return _core._align_vectors_finish(s, return_sensitivity)
 
 
+@overload
 def align_vectors(a: ArrayLike, b: ArrayLike, weights: ArrayLike | None = None, *,
-                  return_sensitivity: bool = False) -> tuple:
+                  return_sensitivity: Literal[False] = False) -> _Align2: ...
+@overload
+def align_vectors(a: ArrayLike, b: ArrayLike, weights: ArrayLike | None = None, *,
+                  return_sensitivity: Literal[True]) -> _Align3: ...
+@overload
+def align_vectors(a: ArrayLike, b: ArrayLike, weights: ArrayLike | None = None, *,
+                  return_sensitivity: bool = False) -> _Align2 | _Align3: ...
+def align_vectors(a: ArrayLike, b: ArrayLike, weights: ArrayLike | None = None, *,
+                  return_sensitivity: bool = False) -> _Align2 | _Align3:
     """Rotation that best aligns vectors ``b`` to vectors ``a`` (Wahba's problem).
 
     The same meaning and behaviour as scipy's ``Rotation.align_vectors`` (1.17):
@@ -359,7 +376,7 @@ def align_vectors(a: ArrayLike, b: ArrayLike, weights: ArrayLike | None = None, 
     res = _core._align_vectors_finish(s, bool(return_sensitivity))
     q = res[0]
     rssd = _core._align_vectors_rssd(aa, ba, weights, q)
-    if return_sensitivity:
+    if len(res) == 3:  # return_sensitivity
         return q, rssd, res[2]
     return q, rssd
 
@@ -368,7 +385,9 @@ def align_vectors(a: ArrayLike, b: ArrayLike, weights: ArrayLike | None = None, 
 # Random rotations
 
 
-def random_quat(shape: int | tuple[int, ...] = (), *, rng: object = None,
+def random_quat(shape: int | tuple[int, ...] = (), *,
+                rng: (int | np.random.SeedSequence | np.random.BitGenerator
+                      | np.random.Generator | np.random.RandomState | None) = None,
                 dtype: DTypeLike = np.float64) -> NDArray[np.floating]:
     """Uniformly distributed random rotations (Haar measure on SO(3)).
 
@@ -429,4 +448,7 @@ def random_quat(shape: int | tuple[int, ...] = (), *, rng: object = None,
         except (TypeError, ValueError) as e:
             raise TypeError(f"{fn}: argument 'rng' must be a numpy Generator, a seed or None, "
                             f"got {rng!r} ({e})") from None
-    return _core._quat_from_uniforms(gen.random((*dims, 3), dtype=dt))
+    # float32 uniforms drawn in float32 (numpy's typing wants the literal type)
+    u = (gen.random((*dims, 3), dtype=np.float32) if dt == np.dtype(np.float32)
+         else gen.random((*dims, 3), dtype=np.float64))
+    return _core._quat_from_uniforms(u)

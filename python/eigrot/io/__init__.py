@@ -53,7 +53,7 @@ READ_FORMATS = (*READERS, "photos")
 WRITE_FORMATS = tuple(WRITERS)
 
 
-def read(path: str | os.PathLike, format: str | None = None) -> Poses:
+def read(path: str | os.PathLike[str], format: str | None = None) -> Poses:
     """Read a pose file into :class:`Poses`.
 
     Parameters
@@ -99,7 +99,8 @@ def read(path: str | os.PathLike, format: str | None = None) -> Poses:
     return READERS[format](path)
 
 
-def write(poses: Poses, path: str | os.PathLike, format: str, *, force: bool = False) -> None:
+def write(poses: Poses, path: str | os.PathLike[str], format: str, *,
+          force: bool = False) -> None:
     """Write ``poses`` to ``path`` in ``format`` (one of :data:`WRITE_FORMATS`), atomically.
 
     The file is written to a temporary file beside ``path`` and renamed onto it: a
@@ -126,7 +127,7 @@ def write(poses: Poses, path: str | os.PathLike, format: str, *, force: bool = F
         WRITERS[format](poses, f)
 
 
-def __getattr__(name: str):  # the parts that need the photo extra, imported on first use
+def __getattr__(name: str) -> object:  # the parts needing the photo extra, on first use
     if name in ("read_photos", "photos_to_poses", "PhotoMetadata"):
         from . import _photos
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 import contextlib
 import os
 import tempfile
+from collections.abc import Iterator
+from typing import TextIO
 
 __all__ = ["atomic_open"]
 
@@ -16,7 +18,7 @@ def _umask() -> int:
 
 
 @contextlib.contextmanager
-def atomic_open(path: str | os.PathLike, *, force: bool = False):
+def atomic_open(path: str | os.PathLike[str], *, force: bool = False) -> Iterator[TextIO]:
     """Open a temporary file beside ``path`` for writing text; on success it becomes ``path``.
 
     The text goes to a temporary file in the same directory, flushed and fsynced, then

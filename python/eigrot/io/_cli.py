@@ -11,6 +11,8 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Callable, Iterable
+from typing import TYPE_CHECKING, TextIO
 
 from . import (
     READ_FORMATS,
@@ -21,6 +23,9 @@ from . import (
     read,
     write,
 )
+
+if TYPE_CHECKING:
+    from ._photos import _PhotoTags
 
 EXAMPLES = """\
 examples:
@@ -54,7 +59,7 @@ def _parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", metavar="{convert,photos}")
     sub.required = True
 
-    def common(sp):
+    def common(sp: argparse.ArgumentParser) -> None:
         sp.add_argument("-o", "--output", required=True, help="the file to write")
         sp.add_argument("--to", required=True, choices=WRITE_FORMATS, metavar="FORMAT",
                         help=f"output format: {', '.join(WRITE_FORMATS)}")
@@ -87,7 +92,8 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _progress(quiet: bool, total: int, desc: str):
+def _progress(quiet: bool, total: int, desc: str
+              ) -> Callable[[Iterable[_PhotoTags]], Iterable[_PhotoTags]] | None:
     if quiet or not sys.stderr.isatty():
         return None
     try:
@@ -105,7 +111,7 @@ def _check_output(path: str, force: bool) -> None:
         raise FileNotFoundError(f"{path}: no such folder {d!r}")
 
 
-def _convert(args) -> str:
+def _convert(args: argparse.Namespace) -> str:
     from ._reproject import check_crs, reproject
 
     _check_output(args.output, args.force)
@@ -132,14 +138,15 @@ def _convert(args) -> str:
     return f"wrote {len(poses)} poses to {args.output} ({args.to})"
 
 
-def _photos(args) -> str:
+def _photos(args: argparse.Namespace) -> str:
     from ._photos import find_photos, photos_to_poses, read_photos
     from ._reproject import check_crs
 
     _check_output(args.output, args.force)
     crs = check_crs(args.crs)
-    if not crs.is_projected:
-        kind = "geographic" if crs.is_geographic else "non-projected"
+    if crs is None or not crs.is_projected:  # None: a topocentric frame
+        kind = ("topocentric" if crs is None else
+                "geographic" if crs.is_geographic else "non-projected")
         raise ValueError(f"--crs {args.crs}: expected a projected CRS (easting, northing in "
                          f"metres), got a {kind} one")
     paths = find_photos(args.inputs)
@@ -159,7 +166,8 @@ def _photos(args) -> str:
     return f"wrote {len(poses)} poses to {args.output} ({args.to}{skipped})"
 
 
-def _one_line_warning(message, category, filename, lineno, file=None, line=None):
+def _one_line_warning(message: Warning | str, category: type[Warning], filename: str,
+                      lineno: int, file: TextIO | None = None, line: str | None = None) -> None:
     print(f"eigrot: warning: {' '.join(str(message).split())}", file=file or sys.stderr)
 
 

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import os
+from types import ModuleType
+from typing import Callable
 
 __all__ = ["FormatError", "MissingTagsError", "require"]
 
@@ -10,13 +12,15 @@ __all__ = ["FormatError", "MissingTagsError", "require"]
 class FormatError(ValueError):
     """A file that cannot be read as the given format (``path:line: expected ..., got ...``)."""
 
-    def __init__(self, path: str | os.PathLike, message: str, line: int | None = None) -> None:
+    def __init__(self, path: str | os.PathLike[str], message: str, line: int | None = None) -> None:
         where = os.fspath(path) if line is None else f"{os.fspath(path)}:{line}"
         super().__init__(f"{where}: {message}")
         self.path = os.fspath(path)
         self.line = line
 
-    def __reduce__(self):  # picklable, so that worker processes can raise it
+    def __reduce__(self) -> tuple[Callable[[str, str, int | None], FormatError],
+                                  tuple[str, str, int | None]]:
+        # picklable, so that worker processes can raise it
         return (_rebuild_format_error, (str(self), self.path, self.line))
 
 
@@ -37,7 +41,7 @@ class MissingTagsError(ValueError):
         self.missing = missing
 
 
-def require(module: str, what: str):
+def require(module: str, what: str) -> ModuleType:
     """Import an optional dependency of the ``photo`` extra, or say how to install it."""
     import importlib
 

@@ -61,6 +61,7 @@ import math
 import os
 import re
 from collections.abc import Iterable
+from typing import Any, TextIO
 
 import numpy as np
 
@@ -111,7 +112,8 @@ def _check_names(path: str, names: list[str], lines: list[int]) -> None:
         seen[name] = ln
 
 
-def _opk_poses(path, names, lines, rows, crs, extras=None) -> Poses:
+def _opk_poses(path: str, names: list[str], lines: list[int], rows: list[list[float]],
+               crs: str | None, extras: dict[str, Any] | None = None) -> Poses:
     _check_names(path, names, lines)
     arr = np.asarray(rows, dtype=np.float64).reshape(-1, 6)
     return Poses.from_opk(names, arr[:, :3], arr[:, 3:], degrees=True, crs=crs, extras=extras)
@@ -146,7 +148,7 @@ def read_pix4d(path: str) -> Poses:
     return _opk_poses(path, names, lines, rows, None)
 
 
-def write_pix4d(poses: Poses, f) -> None:
+def write_pix4d(poses: Poses, f: TextIO) -> None:
     opk = poses.opk(degrees=True)
     f.write(_OPK_HEADER + "\n")
     for name, c, a in zip(poses.names, poses.positions.tolist(), opk.tolist()):
@@ -210,7 +212,7 @@ def read_pix4d_csv(path: str) -> Poses:
     return _opk_poses(path, names, lines, rows, "EPSG:4326" if geographic else None)
 
 
-def write_pix4d_csv(poses: Poses, f) -> None:
+def write_pix4d_csv(poses: Poses, f: TextIO) -> None:
     opk = poses.opk(degrees=True)
     geo = _is_geographic(poses.crs)
     f.write("#imagename,latitude,longitude,altitude,omega,phi,kappa\n" if geo else
@@ -305,7 +307,7 @@ def read_metashape(path: str) -> Poses:
     return _opk_poses(path, names, lines, rows, crs)
 
 
-def write_metashape(poses: Poses, f) -> None:
+def write_metashape(poses: Poses, f: TextIO) -> None:
     opk = poses.opk(degrees=True)
     if poses.crs is not None:
         m = _EPSG_RE.search(poses.crs)
@@ -374,7 +376,7 @@ def read_colmap(path: str) -> Poses:
         "colmap_image_id": ids, "colmap_camera_id": cams, "colmap_points2d": pts})
 
 
-def write_colmap(poses: Poses, f) -> None:
+def write_colmap(poses: Poses, f: TextIO) -> None:
     n = len(poses)
     q = eigrot.matrix_to_quat(poses.rotations) if n else np.empty((0, 4))
     t = poses.translations()
@@ -403,7 +405,7 @@ def read_opensfm(path: str) -> Poses:
         raise FormatError(path, "expected a list of reconstructions, each with \"shots\"")
     names, R, t, shots = [], [], [], []
     ref = None
-    cameras: dict = {}
+    cameras: dict[str, Any] = {}
     for k, rec in enumerate(data):
         cameras.update(rec.get("cameras", {}))
         if "reference_lla" in rec:
@@ -444,7 +446,7 @@ def read_opensfm(path: str) -> Poses:
     return Poses.from_world_to_camera(names, Rm, t, crs=crs, extras=extras)
 
 
-def write_opensfm(poses: Poses, f) -> None:
+def write_opensfm(poses: Poses, f: TextIO) -> None:
     r = eigrot.matrix_to_rotvec(poses.rotations) if len(poses) else np.empty((0, 3))
     t = poses.translations()
     ex = poses.extras

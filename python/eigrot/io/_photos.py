@@ -29,11 +29,21 @@ import math
 import os
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, SupportsFloat
 
 import numpy as np
 
 from ._errors import FormatError, MissingTagsError, require
 from ._poses import Poses
+
+if TYPE_CHECKING:
+    from typing import Optional
+
+    from typing_extensions import TypeAlias
+
+    #: read_photo's result: (lon, lat, alt) or None, gimbal angles or None, flight
+    #: angles (NaN where absent), what is missing.
+    _PhotoTags: TypeAlias = tuple[Optional[list[float]], Optional[list[float]], list[float], str]
 
 __all__ = ["PhotoMetadata", "read_photo", "read_photos", "photos_to_poses", "find_photos"]
 
@@ -80,7 +90,7 @@ def find_photos(inputs: Iterable[str]) -> list[str]:
     return out
 
 
-def _dms(value, ref, path: str, what: str) -> float:
+def _dms(value: Iterable[SupportsFloat], ref: object, path: str, what: str) -> float:
     try:
         d, m, s = (float(v) for v in value)
     except (TypeError, ValueError, ZeroDivisionError):
@@ -121,7 +131,7 @@ def _angle(text: str, path: str, tag: str) -> float:
                           f"{text!r}") from None
 
 
-def read_photo(path: str) -> tuple[list[float] | None, list[float] | None, list[float], str]:
+def read_photo(path: str) -> _PhotoTags:
     """``(lon, lat, alt) or None, gimbal angles or None, flight angles (NaN if absent), why``.
 
     Raises FormatError for a file that is not a readable image or whose tags are garbled.
@@ -142,8 +152,10 @@ def read_photo(path: str) -> tuple[list[float] | None, list[float] | None, list[
             xmp = im.tag_v2.get(_XMP_TIFF_TAG)
     if isinstance(xmp, str):
         xmp = xmp.encode("utf-8")
-    missing = []
-    pos = None
+    missing: list[str] = []
+    fix = False  # a usable EXIF latitude and longitude
+    lat = lon = math.nan
+    alt: float | None = None
     if 2 in gps and 4 in gps:
         lat = _dms(gps[2], gps.get(1, "N"), path, "GPSLatitude")
         lon = _dms(gps[4], gps.get(3, "E"), path, "GPSLongitude")
@@ -156,34 +168,34 @@ def read_photo(path: str) -> tuple[list[float] | None, list[float] | None, list[
             ref = gps.get(5, 0)
             if (ref[0] if isinstance(ref, bytes) and ref else ref) == 1:
                 alt = -alt
-        else:
-            alt = None
-        pos = [lon, lat, alt]
         if not (math.isfinite(lat) and math.isfinite(lon)):  # e.g. 0/0 rationals: no fix
             missing.append("valid EXIF GPS position (not a number)")
-            pos = None
         elif abs(lat) > 90 or abs(lon) > 180:
             raise FormatError(path, "EXIF GPS position: expected latitude in [-90, 90] and "
                               f"longitude in [-180, 180] degrees, got {lat!r}, {lon!r}")
+        else:
+            fix = True
     else:
         missing.append("EXIF GPSLatitude/GPSLongitude")
     angles = _xmp_angles(xmp, path) if xmp else {}
-    if pos is not None and pos[2] is None:  # no EXIF altitude: DJI's XMP has it too
-        pos[2] = angles.get("AbsoluteAltitude", float("nan"))
-        if not math.isfinite(pos[2]):
+    if fix and alt is None:  # no EXIF altitude: DJI's XMP has it too
+        alt = angles.get("AbsoluteAltitude", float("nan"))
+        if not math.isfinite(alt):
             missing.append("EXIF GPSAltitude (nor XMP drone-dji:AbsoluteAltitude)")
     gimbal = [angles[k] for k in _GIMBAL] if all(k in angles for k in _GIMBAL) else None
     if gimbal is None:
         missing.append("XMP drone-dji:GimbalYaw/Pitch/RollDegree")
     flight = [angles.get(k, float("nan")) for k in _FLIGHT]
-    if pos is not None and not math.isfinite(pos[2]):
-        if not any(m.startswith("EXIF GPSAltitude") for m in missing):
+    pos = None
+    if fix and alt is not None:
+        if math.isfinite(alt):
+            pos = [lon, lat, alt]
+        elif not any(m.startswith("EXIF GPSAltitude") for m in missing):
             missing.append("valid EXIF GPSAltitude (not a number)")
-        pos = None
     return pos, gimbal, flight, ", ".join(missing)
 
 
-def _read_chunk(paths: list[str]) -> list[tuple]:
+def _read_chunk(paths: list[str]) -> list[_PhotoTags]:
     return [read_photo(p) for p in paths]
 
 
@@ -193,7 +205,8 @@ def _default_workers(n: int) -> int:
     return max(1, min(8, os.cpu_count() or 1))
 
 
-def read_photos(paths: Sequence[str], *, progress: Callable[[Iterable], Iterable] | None = None,
+def read_photos(paths: Sequence[str], *,
+                progress: Callable[[Iterable[_PhotoTags]], Iterable[_PhotoTags]] | None = None,
                 workers: int | None = None) -> PhotoMetadata:
     """Read the metadata of ``paths``; photos lacking tags go to ``missing`` (not an error).
 
@@ -212,7 +225,8 @@ def read_photos(paths: Sequence[str], *, progress: Callable[[Iterable], Iterable
         size = max(16, min(256, len(paths) // (nw * 8) or 1))
         chunks = [paths[i:i + size] for i in range(0, len(paths), size)]
         pool = concurrent.futures.ProcessPoolExecutor(nw)
-        results: Iterable = itertools.chain.from_iterable(pool.map(_read_chunk, chunks))
+        results: Iterable[_PhotoTags] = itertools.chain.from_iterable(
+            pool.map(_read_chunk, chunks))
     else:
         results = map(read_photo, paths)
     it = progress(results) if progress is not None else results

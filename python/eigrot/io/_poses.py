@@ -28,10 +28,12 @@ axes. The OpenCV axes differ from PATB by the flip ``F = diag(1, -1, -1)``:
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from eigrot import photogrammetry as pg
 
@@ -89,21 +91,23 @@ class Poses:
 
     # --- constructors from the conventions of the formats -------------------------------
     @classmethod
-    def from_opk(cls, names, positions, opk, *, degrees: bool = False, crs: str | None = None,
-                 extras: dict | None = None) -> Poses:
+    def from_opk(cls, names: Iterable[str], positions: ArrayLike, opk: ArrayLike, *,
+                 degrees: bool = False, crs: str | None = None,
+                 extras: dict[str, Any] | None = None) -> Poses:
         """Poses from omega-phi-kappa (Pix4D's convention, see the module docstring)."""
         R = pg.opk_to_camera_matrix(np.asarray(opk, dtype=np.float64).reshape(-1, 3),
                                     convention="opencv", degrees=degrees)
-        return cls(names, positions, R, crs, dict(extras or {}))
+        return cls(list(names), np.asarray(positions), R, crs, dict(extras or {}))
 
     @classmethod
-    def from_world_to_camera(cls, names, R, t, *, crs: str | None = None,
-                             extras: dict | None = None) -> Poses:
+    def from_world_to_camera(cls, names: Iterable[str], R: ArrayLike, t: ArrayLike, *,
+                             crs: str | None = None,
+                             extras: dict[str, Any] | None = None) -> Poses:
         """Poses from OpenCV world-to-camera ``x_cam = R X + t`` (centre ``C = -R^T t``)."""
-        R = np.asarray(R, dtype=np.float64).reshape(-1, 3, 3)
-        t = np.asarray(t, dtype=np.float64).reshape(-1, 3)
-        C = pg.camera_center(R, t)
-        return cls(names, C, R, crs, dict(extras or {}))
+        Rm = np.asarray(R, dtype=np.float64).reshape(-1, 3, 3)
+        tv = np.asarray(t, dtype=np.float64).reshape(-1, 3)
+        C = pg.camera_center(Rm, tv)
+        return cls(list(names), C, Rm, crs, dict(extras or {}))
 
     # --- views in the conventions of the formats -----------------------------------------
     def opk(self, *, degrees: bool = False) -> np.ndarray:
@@ -118,7 +122,7 @@ class Poses:
             return np.empty((0, 3))
         return pg.camera_translation(self.rotations, self.positions)
 
-    def select(self, index) -> Poses:
+    def select(self, index: slice | int | Sequence[int] | np.ndarray) -> Poses:
         """The poses at ``index`` (a slice, mask or index array); extras indexed alike."""
         idx = np.arange(len(self))[index]
         extras = {k: ([v[i] for i in idx] if isinstance(v, list) and len(v) == len(self) else v)

@@ -16,6 +16,7 @@ cameras in one call.
 from __future__ import annotations
 
 import re
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
@@ -23,6 +24,13 @@ import eigrot
 
 from ._errors import require
 from ._poses import Poses
+
+if TYPE_CHECKING:
+    from pyproj import CRS, Transformer
+
+    #: ``f(x, y, z) -> (x, y, z)``: coordinates from one CRS to another (arrays).
+    _XYZ = Callable[[np.ndarray, np.ndarray, np.ndarray],
+                    tuple[np.ndarray, np.ndarray, np.ndarray]]
 
 __all__ = ["check_crs", "transformer", "reproject", "topocentric_crs"]
 
@@ -41,20 +49,21 @@ def topocentric_crs(lat: float, lon: float, alt: float) -> str:
             f"+h_0={float(alt)!r} +ellps=WGS84")
 
 
-def _topo_pipeline(crs: str):
+def _topo_pipeline(crs: str) -> Transformer | None:
     """pyproj Transformer from EPSG:4979 degrees to the topocentric frame ``crs``, or None."""
     m = _TOPO_RE.match(crs.strip())
     if m is None:
         return None
     pyproj = require("pyproj", "map projections (--crs)")
     lat, lon, h = m.groups()
-    return pyproj.Transformer.from_pipeline(
+    t: Transformer = pyproj.Transformer.from_pipeline(
         "+proj=pipeline +step +proj=unitconvert +xy_in=deg +xy_out=rad "
         f"+step +proj=cart +ellps=WGS84 +step +proj=topocentric +ellps=WGS84 +lat_0={lat} "
         f"+lon_0={lon} +h_0={h}")
+    return t
 
 
-def check_crs(crs: str):
+def check_crs(crs: str) -> CRS | None:
     """A pyproj CRS for ``crs`` (EPSG code, WKT, PROJ string) or ValueError saying it is unknown.
 
     A topocentric frame (:func:`topocentric_crs`) gives None (it is not a pyproj CRS).
@@ -63,24 +72,27 @@ def check_crs(crs: str):
     if _TOPO_RE.match(crs.strip()):
         return None
     try:
-        return pyproj.CRS.from_user_input(crs)
+        c: CRS = pyproj.CRS.from_user_input(crs)
     except pyproj.exceptions.CRSError as e:
         raise ValueError(f"unknown CRS {crs!r} ({str(e).splitlines()[0]})") from None
+    return c
 
 
-def transformer(src: str, dst: str):
+def transformer(src: str, dst: str) -> Transformer:
     """pyproj Transformer from ``src`` to ``dst`` in x = east / longitude, y = north order."""
     pyproj = require("pyproj", "map projections (--crs)")
     a, b = check_crs(src), check_crs(dst)
-    return pyproj.Transformer.from_crs(a, b, always_xy=True)
+    t: Transformer = pyproj.Transformer.from_crs(a, b, always_xy=True)
+    return t
 
 
-def _transform_fn(src: str, dst: str):
+def _transform_fn(src: str, dst: str) -> _XYZ:
     """``f(x, y, z) -> (x, y, z)`` from ``src`` to ``dst``; topocentric frames via EPSG:4979."""
     ts, td = _topo_pipeline(src), _topo_pipeline(dst)
     if ts is None and td is None:
-        return transformer(src, dst).transform
-    steps = []
+        direct: _XYZ = transformer(src, dst).transform
+        return direct
+    steps: list[_XYZ] = []
     if ts is not None:
         steps.append(lambda x, y, z: ts.transform(x, y, z, direction="INVERSE"))
         if td is None:
@@ -90,7 +102,8 @@ def _transform_fn(src: str, dst: str):
     if td is not None:
         steps.append(td.transform)
 
-    def f(x, y, z):
+    def f(x: np.ndarray, y: np.ndarray, z: np.ndarray
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         for step in steps:
             x, y, z = step(x, y, z)
         return x, y, z
@@ -124,7 +137,7 @@ def reproject(poses: Poses, crs: str) -> Poses:
     fn = _transform_fn(poses.crs, crs)
     n = len(poses)
     if n == 0:
-        return Poses([], [], [], crs, dict(poses.extras))
+        return Poses([], np.empty((0, 3)), np.empty((0, 3, 3)), crs, dict(poses.extras))
     X = poses.positions
     h = np.array([1e-5, 1e-5, 1.0]) if src is not None and src.is_geographic else np.ones(3)
     # 7 points per camera: the centre, then +-h along each axis (one pyproj call)

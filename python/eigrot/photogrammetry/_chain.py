@@ -22,13 +22,15 @@ _OPK = "omega-phi-kappa (phi = +-90 deg)"
 _YPR = "yaw-pitch-roll (pitch = +-90 deg)"
 
 
-def _angles_out(fn: str, res: tuple, gimbal: str, degrees: bool, what: str) -> np.ndarray:
+def _angles_out(fn: str, res: tuple[np.ndarray, int, str], gimbal: str, degrees: bool,
+                what: str) -> np.ndarray:
     """The kernel's (angles, n_gimbal, first_index) to the result: eigrot's one gimbal
     policy (warn / raise / ignore, warned once per lazy compute), with ``what`` named."""
     return _euler_angles_out(fn, res, gimbal, degrees, None, what)
 
 
-def _convergence(fn, convergence, lon, lat, crs, degrees):
+def _convergence(fn: str, convergence: ArrayLike, lon: ArrayLike | None,
+                 lat: ArrayLike | None, crs: object, degrees: bool) -> ArrayLike:
     """The convergence argument, or grid_convergence(lon, lat, crs) when crs is given."""
     if lon is None and lat is None and crs is None:
         return radians_in(convergence, degrees)

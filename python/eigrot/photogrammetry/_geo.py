@@ -3,9 +3,15 @@
 from __future__ import annotations
 
 import functools
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from types import ModuleType
+
+    from pyproj import Proj
 
 from .._lazy import any_lazy, core_signature, defer
 from .._util import flag as _flag
@@ -15,7 +21,7 @@ __all__ = ["grid_convergence"]
 _INSTALL = 'pip install "eigrot[geo]"'
 
 
-def _pyproj():
+def _pyproj() -> ModuleType:
     try:
         import pyproj
     except ImportError as e:  # pragma: no cover - exercised with pyproj hidden
@@ -23,15 +29,16 @@ def _pyproj():
             "eigrot.photogrammetry.grid_convergence (and the lon=, lat=, crs= arguments) need "
             f"pyproj, an optional dependency of eigrot: {_INSTALL}"
         ) from e
-    return pyproj
+    mod: ModuleType = pyproj  # (Any to a type checker in an environment without pyproj)
+    return mod
 
 
 @functools.lru_cache(maxsize=32)
-def _proj_cached(crs):
+def _proj_cached(crs: object) -> Proj:
     return _make_proj(crs)
 
 
-def _make_proj(crs):
+def _make_proj(crs: object) -> Proj:
     pyproj = _pyproj()
     fn = "grid_convergence"
     try:
@@ -47,17 +54,18 @@ def _make_proj(crs):
             f"{fn}: argument 'crs' must be a projected CRS (easting, northing), got a {kind} "
             f"CRS ({c.name}); grid convergence is defined for map projections only"
         )
-    return pyproj.Proj(c)
+    proj: Proj = pyproj.Proj(c)
+    return proj
 
 
-def _proj(crs):
+def _proj(crs: object) -> Proj:
     try:
         return _proj_cached(crs)
     except TypeError:  # unhashable (a dict of PROJ parameters, ...)
         return _make_proj(crs)
 
 
-def _real(fn: str, name: str, x) -> np.ndarray:
+def _real(fn: str, name: str, x: object) -> np.ndarray:
     try:
         a = np.asarray(x)
     except (TypeError, ValueError) as e:
