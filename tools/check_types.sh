@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# Type checks (issue 20): mypy --strict on the package and the examples, then the stub of
-# the extension (python/eigrot/_core.pyi) against the built module. Run from anywhere
-# with the venv active and eigrot built (`pip install mypy` first); CI: .ci/run.
+# Type checks (issue 20), three steps, all must pass:
+#   1. mypy --strict on the package (python/eigrot, with its stub _core.pyi) and examples/;
+#   2. mypy.stubtest: the stub of the extension against the built eigrot._core;
+#   3. tools/check_core_signatures.py: the stub's parameters against pybind11's.
+# Run from anywhere with the venv active and eigrot built (`pip install mypy` first);
+# CI: .ci/run (fresh venv, `pip install ".[test]"`, non-editable).
 #
 # New functions in _core: regenerate, then refine by hand (stubtest fails until you do):
 #   pip install pybind11-stubgen && pybind11-stubgen eigrot._core -o /tmp/stubs
@@ -11,15 +14,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# 1. mypy --strict ([tool.mypy] in pyproject.toml: mypy_path = python, so the stub in the
-#    source tree is the one checked, editable install or not). For now on the stub alone:
-#    the package as a whole (wave 2's modules, the lazy paths) still has
-#    some 400 strict-mode findings (issue 20 is open for them); EIGROT_MYPY_ALL=1 checks all.
-if [ "${EIGROT_MYPY_ALL:-0}" = 1 ]; then
-  python -m mypy --strict python examples
-else
-  python -m mypy --strict python/eigrot/_core.pyi
-fi
+# 1. mypy --strict on the whole package and the examples: the files of [tool.mypy] in
+#    pyproject.toml (python/ and examples/). mypy_path = python there, so the stub in the
+#    source tree (python/eigrot/_core.pyi) is the one the package is checked against,
+#    editable install or not, and eigrot need not be installed for this step. Libraries
+#    without types (dask's unannotated functions, tqdm, scipy, ...) are configured there,
+#    not ignored in the code.
+python -m mypy --strict python examples  # the files of [tool.mypy]
 
 # 2. stubtest: every name _core exports is in the stub and vice versa, constants' types.
 python -m mypy.stubtest --mypy-config-file pyproject.toml \
