@@ -223,6 +223,12 @@ def test_photos_bad_inputs(tmp_path, capsys, flight):
     (flight / "DJI_0999.JPG").unlink()
     rc, _, err = cli(capsys, "photos", flight, "-o", out, "--to", "pix4d", "--crs", "EPSG:4326")
     assert rc == 1 and "expected a projected CRS" in err and "geographic" in err
+    # a topocentric frame (OpenSfM's, no pyproj CRS): the same error, not a crash
+    from eigrot.io._reproject import topocentric_crs
+
+    topo = topocentric_crs(54.5, 18.5, 100.0)
+    rc, _, err = cli(capsys, "photos", flight, "-o", out, "--to", "pix4d", "--crs", topo)
+    assert rc == 1 and "expected a projected CRS" in err and "topocentric" in err
     rc, _, err = cli(capsys, "photos", tmp_path / "none", "-o", out, "--to", "pix4d", "--crs",
                      "EPSG:32634")
     assert rc == 1 and "no such file or folder" in err
