@@ -33,7 +33,9 @@ rotation vectors, |r - r_ref| / |r_ref|; axis-angle, the larger of the axis
 error and the relative angle error; vectors, |v' - v'_ref| / |v|.
 
 The table (markdown) goes to benchmarks/results/accuracy.md and with every
-worst input to accuracy.json (``--out DIR`` to change the directory).
+worst input, the machine and the date to accuracy.json (``--out DIR`` to change
+the directory; ``--quick`` writes accuracy_quick.*). The docs' accuracy chart
+(docs/figures/accuracy_chart.py) is drawn from accuracy.json.
 """
 
 from __future__ import annotations
@@ -57,6 +59,9 @@ from scipy.spatial.transform import Rotation
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
+sys.path.insert(0, str(HERE))
+from bench import machine_info  # noqa: E402  (benchmarks/bench.py: one machine record)
+
 mp.mp.dps = 30
 
 # ---------------------------------------------------------------- mpmath, vectorised
@@ -883,6 +888,10 @@ def main(argv=None):
         "numpy": np.__version__,
         "scipy": scipy.__version__,
         "eigrot": getattr(eigrot, "__version__", "?"),
+        # The machine (CPU, cores, eigrot's SIMD path) as bench.py records it for
+        # latest.json, and when: the docs' accuracy chart shows both.
+        "machine": machine_info(),
+        "date": time.strftime("%Y-%m-%d %H:%M:%S %z"),
     }
     stem = "accuracy_quick" if args.quick else "accuracy"
     if args.ops or args.n != (500 if args.quick else 4000) or len(args.dtypes) != 2:

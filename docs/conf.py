@@ -16,6 +16,7 @@ import sys
 import eigrot
 
 sys.path.insert(0, os.path.abspath("figures"))
+sys.path.insert(0, os.path.abspath("_ext"))  # bench_tables: the measured tables from JSON
 
 project = "eigrot"
 author = "the eigrot developers"
@@ -29,6 +30,7 @@ extensions = [
     "numpydoc",
     "matplotlib.sphinxext.plot_directive",
     "myst_parser",
+    "bench_tables",
 ]
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 exclude_patterns = ["_build"]

@@ -103,3 +103,30 @@ def test_ci_builds_the_site_with_the_docs_extra_packages():
     cmd = 'pip install ".[docs]" && sphinx-build -W -b html docs docs/_build/html'
     assert cmd in (root / "README.md").read_text()
     assert "sphinx-build -W" in (root / ".ci" / "run").read_text()
+
+
+def test_performance_page_tables_come_from_the_json_with_their_machine():
+    """The speed and accuracy tables (docs/_ext/bench_tables.py) and charts are drawn
+    from the benchmarks' JSON files at build time and say the machine they came from."""
+    import json
+    import sys
+
+    sys.path.insert(0, str(DOCS / "_ext"))
+    import bench_tables
+
+    page = (DOCS / "performance.rst").read_text()
+    for kind, chart in (("speed", "speed_chart.py"), ("accuracy", "accuracy_chart.py")):
+        assert f".. benchmark-table:: {kind}" in page and f"figures/{chart}" in page
+        path = bench_tables.RESULTS / bench_tables.FILES[kind]
+        assert path.name in (DOCS / "figures" / chart).read_text()
+        data = json.loads(path.read_text())
+        if kind == "speed":
+            machine, ops = data["machine"], {r["op"] for r in data["records"]}
+            lines = bench_tables.speed_lines(data)
+        else:
+            machine, ops = data["meta"]["machine"], {r["op"] for r in data["rows"]}
+            lines = bench_tables.accuracy_lines(data)
+        assert machine.get("Model name"), f"{path.name} records no CPU"
+        assert lines[0].startswith("Measured on " + machine["Model name"])
+        missing = [op for op in ops if not any(f"``{op}``" in line for line in lines)]
+        assert not missing, f"{kind} table lacks {missing}"
