@@ -1,13 +1,18 @@
 """What the wheel contains: the extension and its type stub, the Python package
 with py.typed, the C++ headers and the CMake package config with its version file.
 
-The wheel is built once per session (``pip wheel --no-build-isolation``, about
-20 s; the build requirements must be installed), or taken from the environment
-variable ``EIGROT_WHEEL`` (path of an already built wheel) to skip the build.
+The wheel is taken from the environment variable ``EIGROT_WHEEL`` (path of an
+already built wheel) if set; else, when eigrot is installed from a wheel (``pip
+install .``, as CI does), from the installed distribution: pip unpacked exactly the
+files its RECORD lists, so they are packed back into a wheel-shaped zip instead of
+compiling the extension a second time (several minutes on 2 cores); else (an editable
+install) it is built once per session with ``pip wheel --no-build-isolation`` (the
+build requirements must be installed).
 """
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import sys
@@ -27,11 +32,42 @@ def _version_hpp() -> str:
     return re.search(r'EIGROT_VERSION_STRING "([^"]+)"', text).group(1)
 
 
+def _installed_wheel(out: Path) -> Path | None:
+    """The wheel pip installed, packed back from the files its RECORD lists, or None
+    if eigrot is not installed from a wheel of this source tree (editable, or absent)."""
+    from importlib import metadata
+
+    try:
+        dist = metadata.distribution("eigrot")
+    except metadata.PackageNotFoundError:
+        return None
+    direct = dist.read_text("direct_url.json")
+    if direct is None or json.loads(direct).get("dir_info", {}).get("editable", False):
+        return None
+    files = [f for f in (dist.files or []) if not f.name.endswith(".pyc")]
+    if not any(f.name.startswith("_core.") and f.name.endswith((".so", ".pyd")) for f in files):
+        return None
+    # pip's own additions to the dist-info are not part of the wheel
+    added = {"INSTALLER", "REQUESTED", "direct_url.json", "RECORD"}
+    path = out / f"eigrot-{dist.version}-py3-none-installed.whl"
+    with zipfile.ZipFile(path, "w") as z:
+        for f in files:
+            if f.parts[0].endswith(".dist-info") and f.name in added:
+                continue
+            if f.parts[0] == ".." or f.parts[0].startswith("..") or f.parts[0] == "bin":
+                continue  # console scripts pip generated outside site-packages
+            z.write(f.locate(), f.as_posix())
+    return path
+
+
 @pytest.fixture(scope="session")
 def wheel(tmp_path_factory) -> Path:
     given = os.environ.get("EIGROT_WHEEL")
     if given:
         return Path(given)
+    installed = _installed_wheel(tmp_path_factory.mktemp("installed-wheel"))
+    if installed is not None:
+        return installed
     for mod in ("scikit_build_core", "pybind11", "cmeel"):
         try:
             __import__(mod)
