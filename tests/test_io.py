@@ -371,7 +371,8 @@ def test_readme_photogrammetry_commands_are_the_cli_examples():
     import eigrot.io._cli as cli
 
     text = (pathlib.Path(__file__).resolve().parents[1] / "README.md").read_text()
-    section = text[text.index("## For photogrammetry"):text.index("<!-- end io -->")]
+    start = text.index("### From the command line: photos to pose files")
+    section = text[start:text.index("<!-- end io -->")]
     cmds = re.findall(r"^eigrot .*$", section, flags=re.M)
     assert len(cmds) == 2 and cmds[0].startswith("eigrot photos ")
     assert cmds[0] in cli.EXAMPLES  # the documented command is the --help example
