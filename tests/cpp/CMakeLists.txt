@@ -40,6 +40,32 @@ add_library(eigrot_selfcontained OBJECT ${_eigrot_selfcontained_sources})
 target_link_libraries(eigrot_selfcontained PRIVATE eigrot::eigrot)
 target_compile_options(eigrot_selfcontained PRIVATE ${_eigrot_test_warnings})
 
+# The include tree itself (closing the gap of the guard macros, which see only
+# batch headers that define EIGROT_BATCH_LAYER or include one that does): one
+# ctest test per single-rotation and detail header preprocesses it alone with
+# -H (GCC and Clang print every file opened) and fails, printing the chain of
+# includes, if anything of the batch layer (eigrot/batch/, eigrot/batch.hpp)
+# is in it. check_include_tree.cmake does the work.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  get_target_property(_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  set(_tree_dirs "${PROJECT_SOURCE_DIR}/cpp/include" ${_eigen_inc})
+  list(JOIN _tree_dirs "|" _tree_dirs)
+  foreach(h IN LISTS _eigrot_headers)
+    if(h MATCHES "^eigrot/(batch/|batch\\.hpp$|eigrot\\.hpp$)")
+      continue()  # the batch layer and the umbrellas may include it
+    endif()
+    string(REGEX REPLACE "\\.hpp$" "" _name "${h}")
+    string(REPLACE "/" "_" _name "${_name}")
+    set(_src "${CMAKE_CURRENT_BINARY_DIR}/include_tree/${_name}.cpp")
+    file(CONFIGURE OUTPUT "${_src}" CONTENT "#include <${h}>\n")
+    add_test(NAME "layering: <${h}> has no batch header in its include tree"
+             COMMAND "${CMAKE_COMMAND}" "-DCXX=${CMAKE_CXX_COMPILER}" "-DHEADER=${h}"
+                     "-DSOURCE=${_src}" "-DINCLUDES=${_tree_dirs}"
+                     "-DFORBID=/eigrot/batch(/|[.]hpp$)"
+                     -P "${CMAKE_CURRENT_SOURCE_DIR}/check_include_tree.cmake")
+  endforeach()
+endif()
+
 add_library(eigrot_test_main OBJECT test_main.cpp)
 target_link_libraries(eigrot_test_main PUBLIC eigrot::eigrot doctest::doctest)
 target_compile_options(eigrot_test_main PRIVATE ${_eigrot_test_warnings})
@@ -48,13 +74,13 @@ target_compile_options(eigrot_test_main PRIVATE ${_eigrot_test_warnings})
 # <dir>/test_<name>.cpp for the header eigrot/<dir>/<name>.hpp; the tests are
 # named after the header ("batch/euler: ...").
 foreach(t IN ITEMS
-    types quaternion axis_angle matrix euler
-    batch batch/quaternion batch/axis_angle batch/matrix batch/euler
-    detail/sincos detail/atan2 detail/half_angle detail/euler_extract
-    photogrammetry
-    algebra  # algebra (issue 15, algebra1)
-    statistics davenport  # algebra2
-    derivatives)  # derivatives (issue #16)
+    types quaternion axis_angle matrix euler euler_series photogrammetry camera
+    algebra rodrigues statistics davenport so3 derivatives
+    batch batch/block batch/elements batch/quaternion batch/axis_angle batch/matrix
+    batch/euler batch/euler_series batch/photogrammetry batch/algebra batch/rodrigues
+    batch/statistics batch/davenport batch/so3 batch/derivatives
+    detail/sincos detail/atan2 detail/half_angle detail/block_util detail/euler_relabel
+    detail/euler_extract)
   get_filename_component(_dir "${t}" DIRECTORY)
   get_filename_component(_name "${t}" NAME)
   if(_dir)
@@ -69,3 +95,14 @@ foreach(t IN ITEMS
   target_compile_options(${_exe} PRIVATE ${_eigrot_test_warnings})
   doctest_discover_tests(${_exe} TEST_PREFIX "${t}: ")
 endforeach()
+
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC warns that batch/euler.hpp's matrix_to_euler may read dist[] before it
+  # is set: for a short block (cnt < kBlock / 2) extract_block writes dist[j]
+  # only where use[j], and store_block's first loop reads dist[j] for every
+  # j < cnt (harmless: the value is not used then, as all_used is false; the
+  # extension's build shows the same warning). This test's inlining exposes it;
+  # kept visible, not fatal, until the kernel header is fixed.
+  set_source_files_properties(batch/test_photogrammetry.cpp PROPERTIES
+                              COMPILE_OPTIONS -Wno-error=maybe-uninitialized)
+endif()

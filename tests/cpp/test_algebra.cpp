@@ -1,23 +1,17 @@
-// Tests of eigrot/algebra.hpp and eigrot/rodrigues.hpp and their batch
-// kernels (eigrot/batch/algebra.hpp, batch/rodrigues.hpp), float and double:
-// definitions (slerp = p (p^-1 q)^t, power laws, exp(log q) = q), edge cases
-// (t = 0 and 1 exact, nearly equal and opposite inputs, half turns,
-// anti-parallel vectors), and batch == single bit for bit.
+// Tests of eigrot/algebra.hpp, float and double: definitions (slerp =
+// p (p^-1 q)^t, power laws, exp(log q) = q), edge cases (t = 0 and 1 exact,
+// nearly equal and opposite inputs, anti-parallel vectors). Rodrigues
+// parameters: test_rodrigues.cpp; the batch kernels: batch/test_algebra.cpp.
 #include "eigrot/algebra.hpp"
 
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <cstring>
-#include <limits>
+#include <type_traits>
 
-#include "eigrot/batch/algebra.hpp"
-#include "eigrot/batch/rodrigues.hpp"
-#include "eigrot/rodrigues.hpp"
 #include "helpers.hpp"
 
 using namespace eigrot_test;
-using eigrot::index_t;
 
 namespace {
 template <class T>
@@ -132,119 +126,3 @@ TEST_CASE_TEMPLATE("quat_between: general, parallel, anti-parallel", T, EIGROT_S
   CHECK(id.vec().cwiseAbs().maxCoeff() == T(0));
 }
 
-TEST_CASE_TEMPLATE("MRP and Gibbs: definitions and half turns", T, EIGROT_SCALARS) {
-  Rng rng = make_rng(19);
-  for (int k = 0; k < 200; ++k) {
-    const Quat<T> q = random_quat<T>(rng);
-    const Vec3<T> p = eigrot::quat_to_mrp(q);
-    CHECK(p.norm() <= T(1) + tol<T>(4));
-    CHECK(rotation_diff(eigrot::mrp_to_quat(p), q) <= tol<T>(16));
-    // shadow: -p / |p|^2 is the same rotation
-    const Vec3<T> s = -p / p.squaredNorm();
-    CHECK(rotation_diff(eigrot::mrp_to_quat(s), q) <= tol<T>(16));
-    const Vec3<T> g = eigrot::quat_to_gibbs(q);
-    CHECK(max_abs_diff(Vec3<T>(g * q.w()), Vec3<T>(q.vec())) <= tol<T>(4) * g.norm() + tol<T>(4));
-    CHECK(rotation_diff(eigrot::gibbs_to_quat(g), q) <= tol<T>(16));
-    CHECK(max_abs_diff(eigrot::gibbs_to_matrix(g), eigrot::quat_to_matrix(q)) <= tol<T>(16));
-  }
-  const T inf = std::numeric_limits<T>::infinity();
-  const Vec3<T> gh = eigrot::quat_to_gibbs(Quat<T>(T(0), T(0), T(-1), T(0)));
-  CHECK(gh[0] == T(0));
-  CHECK(gh[1] == inf);
-  CHECK(gh[2] == T(0));
-  const Quat<T> back = eigrot::gibbs_to_quat(gh);
-  CHECK(back.y() == T(1));
-  const Vec3<T> ph = eigrot::quat_to_mrp(Quat<T>(T(0), T(0), T(0), T(1)));
-  CHECK(ph[2] == T(1));
-}
-
-TEST_CASE_TEMPLATE("batch kernels equal the single functions bit for bit, broadcasting included",
-                   T, EIGROT_SCALARS) {
-  Rng rng = make_rng(20);
-  constexpr index_t n = 37;
-  T p[4 * n], q[4 * n], t[n], v[3 * n], m[9 * n], o[4 * n], o2[9 * n];
-  for (index_t i = 0; i < n; ++i) {
-    const Quat<T> a = random_quat<T>(rng), b = random_quat<T>(rng);
-    eigrot::store_quat(a, &p[4 * i]);
-    eigrot::store_quat(b, &q[4 * i]);
-    t[i] = uniform<T>(rng, T(-1), T(2));
-    eigrot::store_vec(Vec3<T>(random_unit<T>(rng)), &v[3 * i]);
-    eigrot::store_mat(eigrot::quat_to_matrix(b), &m[9 * i]);
-  }
-  auto same4 = [&](const Quat<T>& want, index_t i) {
-    T w[4];
-    eigrot::store_quat(want, w);
-    return std::memcmp(w, &o[4 * i], sizeof w) == 0;
-  };
-  CHECK(!eigrot::batch::quat_slerp(p, 4, q, 4, t, 1, o, n));
-  for (index_t i = 0; i < n; ++i)
-    CHECK(same4(eigrot::quat_slerp(eigrot::load_quat(&p[4 * i]), eigrot::load_quat(&q[4 * i]),
-                                   t[i]), i));
-  CHECK(!eigrot::batch::quat_slerp(p, 0, q, 4, t, 0, o, n));
-  for (index_t i = 0; i < n; ++i)
-    CHECK(same4(eigrot::quat_slerp(eigrot::load_quat(&p[0]), eigrot::load_quat(&q[4 * i]), t[0]),
-                i));
-  CHECK(!eigrot::batch::quat_power(q, 4, t, 1, o, n));
-  for (index_t i = 0; i < n; ++i)
-    CHECK(same4(eigrot::quat_power(eigrot::load_quat(&q[4 * i]), t[i]), i));
-  CHECK(!eigrot::batch::quat_log(q, o, n));
-  for (index_t i = 0; i < n; ++i) CHECK(same4(eigrot::quat_log(eigrot::load_quat(&q[4 * i])), i));
-  eigrot::batch::quat_exp(q, o, n);
-  for (index_t i = 0; i < n; ++i) CHECK(same4(eigrot::quat_exp(eigrot::load_quat(&q[4 * i])), i));
-  CHECK(!eigrot::batch::quat_between(v, 3, v + 3, 0, o, n));
-  for (index_t i = 0; i < n; ++i)
-    CHECK(same4(eigrot::quat_between(eigrot::load_vec(&v[3 * i]), eigrot::load_vec(&v[3])), i));
-  T a[n];
-  CHECK(!eigrot::batch::quat_angle(p, 4, q, 4, a, n));
-  for (index_t i = 0; i < n; ++i)
-    CHECK(a[i] == eigrot::quat_angle(eigrot::load_quat(&p[4 * i]), eigrot::load_quat(&q[4 * i])));
-  CHECK(!eigrot::batch::matrix_angle(m, 0, m, 9, a, n, true));
-  for (index_t i = 0; i < n; ++i)
-    CHECK(a[i] == eigrot::matrix_angle(eigrot::load_mat(&m[0]), eigrot::load_mat(&m[9 * i])));
-  CHECK(!eigrot::batch::quat_to_mrp(q, o, n));
-  for (index_t i = 0; i < n; ++i) {
-    const Vec3<T> want = eigrot::quat_to_mrp(eigrot::load_quat(&q[4 * i]));
-    for (int k = 0; k < 3; ++k) CHECK(same_bits(o[3 * i + k], want[k]));
-  }
-  eigrot::batch::mrp_to_matrix(v, o2, n);
-  for (index_t i = 0; i < n; ++i) {
-    const Mat3<T> want = eigrot::mrp_to_matrix(eigrot::load_vec(&v[3 * i]));
-    CHECK(max_abs_diff(eigrot::load_mat(&o2[9 * i]), want) == T(0));
-  }
-  CHECK(!eigrot::batch::matrix_to_gibbs(m, o, n));
-  for (index_t i = 0; i < n; ++i) {
-    const Vec3<T> want = eigrot::matrix_to_gibbs(eigrot::load_mat(&m[9 * i]));
-    for (int k = 0; k < 3; ++k) CHECK(same_bits(o[3 * i + k], want[k]));
-  }
-}
-
-TEST_CASE_TEMPLATE("batch kernels report zero inputs, name the argument, and rescale", T,
-                   EIGROT_SCALARS) {
-  T p[8] = {T(1), T(0), T(0), T(0), T(0), T(0), T(0), T(0)};
-  T q[8] = {T(0), T(0), T(0), T(0), T(1), T(2), T(3), T(4)};
-  T t[1] = {T(0.5)};
-  T o[8];
-  int which = -1;
-  const eigrot::BatchStatus st =
-      eigrot::batch::quat_slerp(p, 4, q, 4, t, 0, o, 2, &which);
-  CHECK(st.count == 2);
-  CHECK(st.first == 0);
-  CHECK(which == 1);  // element 0: q is zero
-  CHECK(std::isnan(o[0]));
-  const T big = std::is_same_v<T, float> ? T(1e30) : T(1e300);
-  T h[4] = {big, big, T(0), T(0)};
-  T r[4];
-  CHECK(!eigrot::batch::quat_log(h, r, 1));
-  CHECK(r[1] == doctest::Approx(double(pi<T>()) / 4));
-  T s[3];
-  CHECK(!eigrot::batch::quat_to_gibbs(h, s, 1));
-  CHECK(s[0] == T(1));
-  // quat_continuous over series of 3
-  T series[24] = {1, 0, 0, 0, -1, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, -1, 0, 0, 0, 0, 1, 0};
-  T out[24];
-  eigrot::batch::quat_continuous(series, out, 2, 3);
-  CHECK(out[4] == T(1));
-  CHECK(out[8] == T(1));
-  CHECK(out[12] == T(0));
-  CHECK(out[17] == T(1));
-}
