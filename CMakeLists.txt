@@ -100,6 +100,7 @@ if(EIGROT_BUILD_PYTHON)
     cpp/bindings/bind_statistics.cpp
     # photogrammetry
     cpp/bindings/bind_photogrammetry.cpp
+    cpp/bindings/bind_camera.cpp
     # algebra (issue 15, algebra1)
     cpp/bindings/bind_algebra.cpp
     cpp/bindings/bind_rodrigues.cpp

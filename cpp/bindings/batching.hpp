@@ -493,13 +493,4 @@ py::object Batch<K>::run_bool(py::handle out, const Core& out_core, F&& kernel) 
   return go(double{});
 }
 
-// Registration functions, one per topic (bind_<topic>.cpp).
-void bind_quaternion(py::module_& m);
-void bind_axis_angle(py::module_& m);
-void bind_matrix(py::module_& m);
-void bind_euler(py::module_& m);
-// algebra (issue 15, algebra1)
-void bind_algebra(py::module_& m);
-void bind_rodrigues(py::module_& m);
-
 }  // namespace eigrot_py

@@ -9,6 +9,7 @@
 #include <string>
 #include <type_traits>
 
+#include "angles.hpp"
 #include "batching.hpp"
 #include "eigrot/batch/derivatives.hpp"
 #include "eigrot/batch/so3.hpp"
@@ -24,27 +25,7 @@ using eigrot::So3Jacobian;
 namespace kb = eigrot::batch;
 
 constexpr const char* kZeroQ = "zero-norm quaternion in argument 'q' (it is no rotation)";
-// The same rule and message as bind_euler.cpp's.
-constexpr const char* kValidSeq =
-    "three letters from x, y, z with no two neighbours equal, all lower case (extrinsic: "
-    "xyz xzy yxz yzx zxy zyx xyx xzx yxy yzy zxz zyz) or all upper case (intrinsic: "
-    "XYZ XZY YXZ YZX ZXY ZYX XYX XZX YXY YZY ZXZ ZYZ)";
-
-EulerSequence parse_seq(const char* fn, py::handle seq) {
-  if (py::isinstance<py::str>(seq)) {
-    const std::string s = py::str(seq);
-    if (const auto q = eigrot::parse_sequence(s)) return *q;
-    throw py::value_error(std::string(fn) + ": argument 'seq' must be " + kValidSeq + ", got " +
-                          std::string(py::repr(seq)));
-  }
-  throw py::value_error(std::string(fn) + ": argument 'seq' must be a string of " + kValidSeq +
-                        ", got " + std::string(py::repr(seq)));
-}
-
 Frame frame_of(bool space) { return space ? Frame::space : Frame::body; }
-
-template <class T>
-using scalar_of = std::remove_const_t<std::remove_pointer_t<std::decay_t<T>>>;
 
 py::object so3_hat(py::handle v, py::handle out) {
   Batch<1> b("so3_hat", {{{v, "v", {3}}}});

@@ -6,6 +6,7 @@
 #include <string>
 #include <type_traits>
 
+#include "angles.hpp"
 #include "batching.hpp"
 #include "eigrot/batch/euler.hpp"
 #include "eigrot/euler.hpp"
@@ -19,32 +20,6 @@ using eigrot::index_t;
 namespace kb = eigrot::batch;
 
 constexpr const char* kZeroQ = "zero-norm quaternion in argument 'q' (it is no rotation)";
-constexpr const char* kValidSeq =
-    "three letters from x, y, z with no two neighbours equal, all lower case (extrinsic: "
-    "xyz xzy yxz yzx zxy zyx xyx xzx yxy yzy zxz zyz) or all upper case (intrinsic: "
-    "XYZ XZY YXZ YZX ZXY ZYX XYX XZX YXY YZY ZXZ ZYZ)";
-
-EulerSequence parse_seq(const char* fn, py::handle seq) {
-  if (py::isinstance<py::str>(seq)) {
-    const std::string s = py::str(seq);
-    if (const auto q = eigrot::parse_sequence(s)) return *q;
-    throw py::value_error(std::string(fn) + ": argument 'seq' must be " + kValidSeq + ", got " +
-                          std::string(py::repr(seq)));
-  }
-  throw py::value_error(std::string(fn) + ": argument 'seq' must be a string of " + kValidSeq +
-                        ", got " + std::string(py::repr(seq)));
-}
-
-template <class T>
-using scalar_of = std::remove_const_t<std::remove_pointer_t<std::decay_t<T>>>;
-
-/// (angles, count, first index as a string) for conversions to angles.
-template <std::size_t K>
-py::tuple with_gimbal(const Batch<K>& b, py::object angles, const BatchStatus& g) {
-  return py::make_tuple(std::move(angles), g.count,
-                        g.count ? index_str(g.first, b.batch_shape()) : std::string());
-}
-
 py::object euler_to_matrix(py::handle angles, py::handle seq, py::handle passive_arg,
                            py::handle out) {
   const bool passive = flag_arg(passive_arg, "euler_to_matrix", "passive");

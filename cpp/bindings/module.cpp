@@ -16,12 +16,6 @@
 #include "batching.hpp"
 #include "eigrot/version.hpp"
 
-// --- statistics (algebra2): registered below; declared here, not in batching.hpp
-namespace eigrot_py {
-void bind_statistics(py::module_& m);
-void bind_davenport(py::module_& m);  // Davenport angles, unwrap_euler (algebra2)
-}
-
 namespace eigrot_py {
 
 std::string shape_str(const shape_t& s) {
@@ -282,10 +276,19 @@ bool overlaps(const py::array& a, const py::array& b) {
   return a0 < b0 + b.nbytes() && b0 < a0 + a.nbytes();
 }
 
-// photogrammetry (bind_photogrammetry.cpp)
+// Registration functions, one per topic, each defined in its bind_<topic>.cpp.
+// Declared here, where they are called, and not in batching.hpp: adding one
+// recompiles this file only, not every topic file.
+void bind_quaternion(py::module_& m);
+void bind_axis_angle(py::module_& m);
+void bind_matrix(py::module_& m);
+void bind_euler(py::module_& m);
+void bind_statistics(py::module_& m);
 void bind_photogrammetry(py::module_& m);
-// end photogrammetry
-// --- derivatives (issue #16): bind_derivatives.cpp
+void bind_camera(py::module_& m);
+void bind_algebra(py::module_& m);
+void bind_rodrigues(py::module_& m);
+void bind_davenport(py::module_& m);  // Davenport angles, unwrap_euler
 void bind_derivatives(py::module_& m);
 
 }  // namespace eigrot_py
@@ -303,6 +306,7 @@ PYBIND11_MODULE(_core, m, pybind11::mod_gil_not_used()) {
   eigrot_py::bind_statistics(m);
   // photogrammetry
   eigrot_py::bind_photogrammetry(m);
+  eigrot_py::bind_camera(m);
   // algebra (issue 15, algebra1)
   eigrot_py::bind_algebra(m);
   eigrot_py::bind_rodrigues(m);
