@@ -15,7 +15,7 @@ def _bash_blocks(text: str) -> list[str]:
 def test_ci_runs_the_readme_test_command():
     readme = (ROOT / "README.md").read_text()
     ci = (ROOT / ".ci" / "run").read_text()
-    test_cmd = 'pip install ".[test]" && python -m pytest'
+    test_cmd = 'pip install ".[test]" && python -m pytest -n auto'
     assert any(test_cmd in block for block in _bash_blocks(readme)), "README lost its test command"
     assert test_cmd in ci, ".ci/run no longer runs the README's test command"
 
