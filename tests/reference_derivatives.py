@@ -55,10 +55,11 @@ def elementary_derivative(axis: int, t):
 
 def _factors(angles, seq):
     """The elementary matrices in the order of the product and the angle
-    index of each (intrinsic: R_a1 R_a2 R_a3; extrinsic: R_a3 R_a2 R_a1)."""
+    index of each (intrinsic: R_a1 R_a2 R_a3; extrinsic: R_a3 R_a2 R_a1).
+    Sequences of 1 or 2 axes (scipy's "z", "XY") have as many factors."""
     a = np.asarray(angles)
     axes = [AXES[ch.lower()] for ch in seq]
-    order = [0, 1, 2] if seq.isupper() else [2, 1, 0]
+    order = list(range(len(seq))) if seq.isupper() else list(range(len(seq)))[::-1]
     return [(axes[k], k) for k in order], a
 
 
@@ -72,10 +73,11 @@ def euler_matrix(angles, seq, passive=False):
 
 
 def euler_jacobian(angles, seq, passive=False):
-    """(..., 3, 3, 3): J[..., i, j, k] = dM_ij / d angle_k by the product rule."""
+    """(..., 3, 3, n): J[..., i, j, k] = dM_ij / d angle_k by the product rule
+    (n = len(seq): 3, or 1 and 2 for scipy's short sequences)."""
     facs, a = _factors(np.asarray(angles, float), seq)
     out = []
-    for k in range(3):
+    for k in range(len(seq)):
         m = None
         for ax, kk in facs:
             e = (elementary_derivative if kk == k else elementary)(ax, a[..., kk])

@@ -249,6 +249,54 @@ def test_euler_jacobian(seq, passive, rng):
     np.testing.assert_allclose(J, num, rtol=0, atol=FD_TOL)
 
 
+SHORT = [a for a in "xyz"] + [a + b for a in "xyz" for b in "xyz" if a != b]
+SHORT = SHORT + [s.upper() for s in SHORT]
+
+
+@pytest.mark.parametrize("passive", [False, True], ids=["active", "passive"])
+@pytest.mark.parametrize("seq", SHORT)
+def test_euler_jacobian_short_sequences(seq, passive, rng):
+    # scipy's 1- and 2-axis sequences: J has one column per angle, (..., 3, 3, k)
+    k = len(seq)
+    a = np.concatenate([rng.uniform(-np.pi, np.pi, size=(20, k)),
+                        np.zeros((1, k)), np.full((1, k), np.pi), np.full((1, k), 1e-9)])
+    J = eigrot.euler_jacobian(a, seq, passive=passive)
+    assert J.shape == (len(a), 3, 3, k)
+    np.testing.assert_allclose(J, rd.euler_jacobian(a, seq, passive), rtol=0, atol=1e-15)
+    num = central(lambda x: eigrot.euler_to_matrix(x, seq, passive=passive), a)
+    np.testing.assert_allclose(J, num, rtol=0, atol=FD_TOL)
+    # single rotations; one axis also takes a scalar (scipy's rule for from_euler)
+    np.testing.assert_array_equal(eigrot.euler_jacobian(a[3], seq, passive=passive), J[3])
+    if k == 1:
+        np.testing.assert_array_equal(eigrot.euler_jacobian(a[3, 0], seq, passive=passive),
+                                      J[3])
+    J32 = eigrot.euler_jacobian(a.astype(np.float32), seq, passive=passive)
+    assert J32.dtype == np.float32
+    np.testing.assert_allclose(J32, rd.euler_jacobian(a.astype(np.float32), seq, passive),
+                               atol=2e-6)
+    out = np.empty_like(J)
+    assert eigrot.euler_jacobian(a, seq, passive=passive, out=out) is out
+    np.testing.assert_array_equal(out, J)
+
+
+def test_euler_jacobian_short_sequence_errors():
+    with pytest.raises(ValueError, match=r"^euler_jacobian: argument 'angles' must have shape "
+                                         r"\(\.\.\., 2\) for the 2-axis sequence 'XY'"):
+        eigrot.euler_jacobian([0.1, 0.2, 0.3], "XY")
+    with pytest.raises(ValueError, match=r"^euler_jacobian: argument 'angles' must have shape "
+                                         r"\(\.\.\., 1\) for the 1-axis sequence 'z' \(or be "
+                                         r"a scalar\), got shape \(3,\)"):
+        eigrot.euler_jacobian([0.1, 0.2, 0.3], "z")
+    with pytest.raises(ValueError, match=r"^euler_jacobian: argument 'angles' must have shape"):
+        eigrot.euler_jacobian(0.5, "XY")
+    for bad in ("xx", "xY", "w", "", "xyzx"):
+        with pytest.raises(ValueError, match=r"^euler_jacobian: argument 'seq' must be"):
+            eigrot.euler_jacobian([0.1, 0.2], bad)
+    with pytest.raises(ValueError, match=r"^euler_jacobian: out= "):
+        eigrot.euler_jacobian(np.zeros((4, 2)), "XY", out=np.empty((4, 3, 3, 3)))
+    assert eigrot.euler_jacobian(np.zeros((0, 2)), "xy").shape == (0, 3, 3, 2)
+
+
 def test_euler_jacobian_degrees_and_float32(rng):
     a = rng.uniform(-3, 3, size=(10, 3))
     J = eigrot.euler_jacobian(a, "zyx")

@@ -15,6 +15,11 @@
 
 namespace eigrot_py {
 
+// Sequences of 1 to 3 axes and their angles' shapes (bind_euler.cpp).
+eigrot::EulerAxes parse_axes(const char* fn, py::handle seq);
+py::object short_angles(const char* fn, py::handle angles, const eigrot::EulerAxes& axes,
+                        py::handle seq);
+
 namespace {
 using eigrot::BatchStatus;
 using eigrot::EulerSequence;
@@ -73,9 +78,11 @@ py::object so3_jacobian(const char* fn, So3Jacobian which, py::handle r, py::han
 py::object euler_jacobian(py::handle angles, py::handle seq, py::handle passive_arg,
                           py::handle out) {
   const bool passive = flag_arg(passive_arg, "euler_jacobian", "passive");
-  const EulerSequence q = parse_seq("euler_jacobian", seq);
-  Batch<1> b("euler_jacobian", {{{angles, "angles", {3}}}});
-  return b.run(out, {3, 3, 3}, "", [q, passive](auto* o, const auto& in, const auto&, index_t n) {
+  const eigrot::EulerAxes q = parse_axes("euler_jacobian", seq);
+  const py::object a = short_angles("euler_jacobian", angles, q, seq);
+  Batch<1> b("euler_jacobian", {{{a, "angles", {static_cast<py::ssize_t>(q.count)}}}});
+  return b.run(out, {3, 3, static_cast<py::ssize_t>(q.count)}, "", [q, passive](auto* o, const auto& in, const auto&,
+                                                      index_t n) {
     kb::euler_jacobian(in[0], o, n, q, passive);
     return BatchStatus{};
   });

@@ -13,6 +13,49 @@
 namespace eigrot_py {
 
 namespace {
+constexpr const char* kValidAxes =
+    "one to three letters from x, y, z with no two neighbours equal, all lower case "
+    "(extrinsic: x y z xy yx ..., and the 3-axis xyz xzy yxz yzx zxy zyx xyx xzx yxy yzy "
+    "zxz zyz) or all upper case (intrinsic: X XY ..., and XYZ XZY YXZ YZX ZXY ZYX XYX XZX "
+    "YXY YZY ZXZ ZYZ)";
+}  // namespace
+
+// Sequences of 1 to 3 axes (scipy's from_euler "z", "XY"; eigrot::EulerAxes)
+// for the functions from angles (euler_to_matrix, euler_to_quat,
+// euler_jacobian); declared again in bind_derivatives.cpp.
+eigrot::EulerAxes parse_axes(const char* fn, py::handle seq) {
+  if (py::isinstance<py::str>(seq)) {
+    const std::string s = py::str(seq);
+    if (const auto q = eigrot::parse_axes(s)) return *q;
+    throw py::value_error(std::string(fn) + ": argument 'seq' must be " + kValidAxes + ", got " +
+                          std::string(py::repr(seq)));
+  }
+  throw py::value_error(std::string(fn) + ": argument 'seq' must be a string of " + kValidAxes +
+                        ", got " + std::string(py::repr(seq)));
+}
+
+/// The angles argument for a sequence of `axes.count` axes, as scipy reads it:
+/// shape (..., count), and for one axis also a scalar (one rotation). Three
+/// axes: the argument as it is (Batch checks it). Fewer: read as an array
+/// here, so that the shape error can name the sequence.
+py::object short_angles(const char* fn, py::handle angles, const eigrot::EulerAxes& axes,
+                        py::handle seq) {
+  if (axes.count == 3) return py::reinterpret_borrow<py::object>(angles);
+  Precision p = Precision::f64;
+  py::array a = to_array(angles, fn, "angles", p);
+  const auto k = static_cast<py::ssize_t>(axes.count);
+  if (a.ndim() == 0 && k == 1) return a.reshape({py::ssize_t(1)});
+  if (a.ndim() == 0 || a.shape(a.ndim() - 1) != k) {
+    const shape_t got(a.shape(), a.shape() + a.ndim());
+    throw py::value_error(std::string(fn) + ": argument 'angles' must have shape (..., " +
+                          std::to_string(k) + ") for the " + std::to_string(k) +
+                          "-axis sequence " + std::string(py::repr(seq)) +
+                          (k == 1 ? " (or be a scalar)" : "") + ", got shape " + shape_str(got));
+  }
+  return std::move(a);
+}
+
+namespace {
 using eigrot::BatchStatus;
 using eigrot::EulerSequence;
 using eigrot::index_t;
@@ -48,8 +91,9 @@ py::tuple with_gimbal(const Batch<K>& b, py::object angles, const BatchStatus& g
 py::object euler_to_matrix(py::handle angles, py::handle seq, py::handle passive_arg,
                            py::handle out) {
   const bool passive = flag_arg(passive_arg, "euler_to_matrix", "passive");
-  const EulerSequence q = parse_seq("euler_to_matrix", seq);
-  Batch<1> b("euler_to_matrix", {{{angles, "angles", {3}}}});
+  const eigrot::EulerAxes q = parse_axes("euler_to_matrix", seq);
+  const py::object a = short_angles("euler_to_matrix", angles, q, seq);
+  Batch<1> b("euler_to_matrix", {{{a, "angles", {static_cast<py::ssize_t>(q.count)}}}});
   return b.run(out, {3, 3}, "", [q, passive](auto* o, const auto& in, const auto&, index_t n) {
     kb::euler_to_matrix(in[0], o, n, q, passive);
     return BatchStatus{};
@@ -59,8 +103,9 @@ py::object euler_to_matrix(py::handle angles, py::handle seq, py::handle passive
 py::object euler_to_quat(py::handle angles, py::handle seq, py::handle passive_arg,
                          py::handle out) {
   const bool passive = flag_arg(passive_arg, "euler_to_quat", "passive");
-  const EulerSequence q = parse_seq("euler_to_quat", seq);
-  Batch<1> b("euler_to_quat", {{{angles, "angles", {3}}}});
+  const eigrot::EulerAxes q = parse_axes("euler_to_quat", seq);
+  const py::object a = short_angles("euler_to_quat", angles, q, seq);
+  Batch<1> b("euler_to_quat", {{{a, "angles", {static_cast<py::ssize_t>(q.count)}}}});
   return b.run(out, {4}, "", [q, passive](auto* o, const auto& in, const auto&, index_t n) {
     kb::euler_to_quat(in[0], o, n, q, passive);
     return BatchStatus{};

@@ -312,7 +312,7 @@ def so3_left_jacobian_inverse(r: ArrayLike, *, out: np.ndarray | None = None) ->
 # Euler angles and omega-phi-kappa
 
 
-@core_signature("(3)->(3,3,3)")
+@core_signature("(n)->(3,3,n)")
 def euler_jacobian(
     angles: ArrayLike,
     seq: str,
@@ -329,24 +329,27 @@ def euler_jacobian(
     sequences, intrinsic and extrinsic), active or passive. Computed as
     ``dM/dt_k = [s_k]_x M`` with ``s_k`` the rotation axis of angle ``k`` in
     the space frame (the columns of ``euler_rate_matrix(angles, seq,
-    frame="space")``); passive: the transposes.
+    frame="space")``); passive: the transposes. scipy's 1- and 2-axis
+    sequences (``"z"``, ``"XY"``) have as many angles and parameter columns:
+    ``J`` is ``(..., 3, 3, 1)`` or ``(..., 3, 3, 2)``.
 
     Parameters
     ----------
-    angles : array_like, shape (..., 3)
-        Euler angles in radians (degrees if ``degrees=True``).
+    angles : array_like, shape (..., n)
+        Euler angles in radians (degrees if ``degrees=True``), n = 3, or the
+        number of axes of a short sequence (a scalar for one axis).
     seq : str
         Axis sequence (see :func:`euler_to_matrix`).
     passive : bool, optional
         Differentiate the passive (transposed) matrix.
     degrees : bool, optional
         ``angles`` are in degrees, and the derivatives are per degree.
-    out : ndarray, shape (..., 3, 3, 3), optional
+    out : ndarray, shape (..., 3, 3, n), optional
         Array to write the result into.
 
     Returns
     -------
-    ndarray, shape (..., 3, 3, 3)
+    ndarray, shape (..., 3, 3, n)
 
     Examples
     --------
@@ -357,6 +360,8 @@ def euler_jacobian(
     ...        - eigrot.euler_to_matrix(a - [0, h, 0], "ZYX")) / (2 * h)
     >>> bool(np.abs(J[..., 1] - num).max() < 1e-9)
     True
+    >>> eigrot.euler_jacobian([0.3, -0.4], "XY").shape
+    (3, 3, 2)
     """
     try:
         if degrees is not False:

@@ -38,7 +38,7 @@ from numpy.typing import ArrayLike
 
 from . import _core
 from ._errors import GimbalLockError, GimbalLockWarning
-from ._lazy import any_lazy, core_signature, defer, gimbal_collector
+from ._lazy import core_signature, defer, gimbal_collector
 from ._util import flag as _flag
 from ._util import radians_in
 
@@ -117,47 +117,6 @@ def _angles_out(fn: str, res: tuple[np.ndarray, int, str], gimbal: str, degrees:
     return angles
 
 
-# --- 1- and 2-axis sequences (algebra2) -------------------------------------
-
-
-def _pad_short_sequence(fn: str, angles, seq: str):
-    """scipy's 1- and 2-axis sequences ("z", "XY") as 3-axis ones with zero
-    angles appended: R_a(t) = R_a(t) R_b(0) R_c(0) in either order, so
-    ("XY", [a, b]) is ("XYZ", [a, b, 0]) and ("z", t) is ("zxy", [t, 0, 0]).
-    Angles have shape (..., k) for k axes; one axis also takes a scalar
-    (scipy's rule). Invalid strings go on unchanged for _core's error."""
-    low = seq.lower()
-    if not (all(c in "xyz" for c in low) and (seq.islower() or seq.isupper())
-            and (len(seq) == 1 or low[0] != low[1])):
-        return angles, seq  # _core raises its error about 'seq'
-    k = len(seq)
-    if isinstance(angles, (int, float)) and not isinstance(angles, np.generic):
-        a = np.asarray([angles], np.float64)
-    else:
-        try:
-            a = np.asarray(angles)
-        except (TypeError, ValueError):
-            return angles, "xyz"  # _core reports the unreadable argument
-        if a.dtype.kind not in "biuf":
-            return angles, "xyz"  # _core reports the dtype
-        if a.ndim == 0 and k == 1:
-            a = a[None]
-    if a.ndim == 0 or a.shape[-1] != k:
-        raise ValueError(f"{fn}: argument 'angles' must have shape (..., {k}) for the "
-                         f"{k}-axis sequence {seq!r}{' (or be a scalar)' if k == 1 else ''}, "
-                         f"got shape {a.shape}")
-    rest = [c for c in "xyz" if c != low[-1]]
-    third = rest[0] if k == 2 else rest[0] + [c for c in "xyz" if c not in (low[0], rest[0])][0]
-    full = low + third
-    full = full.upper() if seq.isupper() else full
-    if a.dtype.kind != "f":
-        a = a.astype(np.float64)
-    elif a.dtype.itemsize < 4:
-        a = a.astype(np.float32)
-    pad = np.zeros((*a.shape[:-1], 3 - k), a.dtype)
-    return np.concatenate([a, pad], axis=-1), full
-
-
 @core_signature("(n)->(3,3)")
 def euler_to_matrix(
     angles: ArrayLike,
@@ -173,12 +132,14 @@ def euler_to_matrix(
     ----------
     angles : array_like, shape (..., 3)
         ``[t1, t2, t3]``, the angles of the first, second and third rotation of
-        ``seq``, in radians (degrees if ``degrees=True``).
+        ``seq``, in radians (degrees if ``degrees=True``); ``(..., 1)`` or
+        ``(..., 2)`` for a sequence of one or two axes (one axis: also a scalar).
     seq : str
         Axis sequence, e.g. ``"xyz"`` (extrinsic, lower case) or ``"ZYX"``
         (intrinsic, upper case); any of the 12 sequences in either case.
         Also scipy's 1- and 2-axis sequences (``"z"``, ``"XY"``): ``angles``
-        then has shape ``(..., 1)`` or ``(..., 2)`` (a scalar for one axis).
+        then has shape ``(..., 1)`` or ``(..., 2)`` (a scalar for one axis);
+        the matrix is the product of that many elementary rotations.
     passive : bool, optional
         Return the passive form, the transpose of the active matrix.
     degrees : bool, optional
@@ -212,11 +173,6 @@ def euler_to_matrix(
     try:
         if degrees is not False:
             _flag("euler_to_matrix", "degrees", degrees)
-        if isinstance(seq, str) and len(seq) in (1, 2):  # 1- and 2-axis sequences (algebra2)
-            if any_lazy(angles):  # padding would compute a dask array: chunk by chunk
-                return defer(euler_to_matrix, locals())
-            a3, seq3 = _pad_short_sequence("euler_to_matrix", radians_in(angles, degrees), seq)
-            return _core.euler_to_matrix(a3, seq3, passive, out)
         return _core.euler_to_matrix(radians_in(angles, degrees), seq, passive, out)
     except _core.LazyArrayInput:
         return defer(euler_to_matrix, locals())
@@ -319,9 +275,10 @@ def euler_to_quat(
     Parameters
     ----------
     angles : array_like, shape (..., 3)
-        Angles in radians (degrees if ``degrees=True``).
+        Angles in radians (degrees if ``degrees=True``); ``(..., 1)`` or
+        ``(..., 2)`` for a sequence of one or two axes (one axis: also a scalar).
     seq : str
-        Axis sequence (see :func:`euler_to_matrix`).
+        Axis sequence (see :func:`euler_to_matrix`), also of 1 or 2 axes.
     passive : bool, optional
         The quaternion of the passive (transposed) matrix.
     degrees : bool, optional
@@ -342,11 +299,6 @@ def euler_to_quat(
     try:
         if degrees is not False:
             _flag("euler_to_quat", "degrees", degrees)
-        if isinstance(seq, str) and len(seq) in (1, 2):  # 1- and 2-axis sequences (algebra2)
-            if any_lazy(angles):  # padding would compute a dask array: chunk by chunk
-                return defer(euler_to_quat, locals())
-            a3, seq3 = _pad_short_sequence("euler_to_quat", radians_in(angles, degrees), seq)
-            return _core.euler_to_quat(a3, seq3, passive, out)
         return _core.euler_to_quat(radians_in(angles, degrees), seq, passive, out)
     except _core.LazyArrayInput:
         return defer(euler_to_quat, locals())

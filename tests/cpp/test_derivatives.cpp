@@ -307,3 +307,48 @@ TEST_CASE_TEMPLATE("batch kernels equal the single-rotation functions bit for bi
   CHECK(out[0] == r0[0]);
   CHECK(out[2] == r0[2]);
 }
+
+TEST_CASE_TEMPLATE("euler_jacobian of 1 and 2 axes: central differences, batch == single", T,
+                   EIGROT_SCALARS) {
+  const index_t n = 37;
+  const auto vals = uniform_values<T>(17, 2 * n, -3.0, 3.0);
+  const char* names[] = {"x", "Y", "z", "xy", "YZ", "zx", "XZ", "yx", "ZY"};
+  for (const char* name : names) {
+    const eigrot::EulerAxes ax = *eigrot::parse_axes(name);
+    const int k = ax.count;
+    for (bool passive : {false, true}) {
+      std::vector<T> out(static_cast<std::size_t>(9 * k * n), T(-7));
+      eigrot::batch::euler_jacobian(vals.data(), out.data(), n, ax, passive);
+      for (index_t i = 0; i < n; ++i) {
+        const T* a = vals.data() + k * i;
+        INFO(name, " passive ", passive, " i ", i);
+        // the single function, and central differences of euler_to_matrix (in double)
+        auto jac = [&](int p, int r, int c) -> T {
+          if (k == 1) return eigrot::euler_jacobian(Eigen::Matrix<T, 1, 1>(a[0]), ax, passive)
+              [static_cast<std::size_t>(p)](r, c);
+          return eigrot::euler_jacobian(Eigen::Matrix<T, 2, 1>(a[0], a[1]), ax, passive)
+              [static_cast<std::size_t>(p)](r, c);
+        };
+        auto mat = [&](double d0, double d1) -> Mat3<double> {
+          if (k == 1)
+            return eigrot::euler_to_matrix(Eigen::Matrix<double, 1, 1>(double(a[0]) + d0), ax,
+                                           passive);
+          return eigrot::euler_to_matrix(
+              Eigen::Matrix<double, 2, 1>(double(a[0]) + d0, double(a[1]) + d1), ax, passive);
+        };
+        for (int p = 0; p < k; ++p) {
+          const double h = 1e-5;
+          const Mat3<double> num =
+              (mat(p == 0 ? h : 0, p == 1 ? h : 0) - mat(p == 0 ? -h : 0, p == 1 ? -h : 0)) /
+              (2 * h);
+          for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) {
+              const T got = out[static_cast<std::size_t>(9 * k * i + 3 * k * r + k * c + p)];
+              CHECK(got == jac(p, r, c));
+              CHECK(std::abs(double(got) - num(r, c)) < (std::is_same<T, float>::value ? 2e-6 : 1e-9));
+            }
+        }
+      }
+    }
+  }
+}

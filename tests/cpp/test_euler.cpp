@@ -420,3 +420,80 @@ TEST_CASE_TEMPLATE("quat_to_euler round trip, and equals matrix_to_euler of its 
   CHECK(lock);
   CHECK(rotation_diff(eigrot::euler_to_quat(a, seq_of("xyz")), ql) <= by_type<T>(1e-14, 2e-6));
 }
+
+// ---------------------------------------------------------------------------
+// Sequences of one and two axes (scipy's from_euler "z", "XY": EulerAxes)
+
+static_assert(eigrot::parse_axes("z")->count == 1);
+static_assert(eigrot::parse_axes("XY")->count == 2);
+static_assert(eigrot::parse_axes("XY")->seq.intrinsic);
+static_assert(eigrot::parse_axes("xyz")->count == 3);
+static_assert(!eigrot::parse_axes("xx").has_value());
+static_assert(!eigrot::parse_axes("xY").has_value());
+static_assert(!eigrot::parse_axes("").has_value());
+static_assert(!eigrot::parse_axes("xyzx").has_value());
+static_assert(!eigrot::parse_axes("w").has_value());
+
+TEST_CASE("parse_axes: the 1- and 2-axis sequences are completed to valid 3-axis ones") {
+  const char* names[] = {"x", "y", "z", "X", "Y", "Z", "xy", "xz", "yx", "yz", "zx", "zy",
+                         "XY", "XZ", "YX", "YZ", "ZX", "ZY"};
+  for (const char* name : names) {
+    CAPTURE(name);
+    const auto a = eigrot::parse_axes(name);
+    REQUIRE(a.has_value());
+    const int k = static_cast<int>(std::strlen(name));
+    CHECK(a->count == k);
+    const int ax[3] = {a->seq.i, a->seq.j, a->seq.k};
+    for (int n = 0; n < k; ++n) CHECK(ax[n] == std::tolower(name[n]) - 'x');
+    CHECK(ax[0] != ax[1]);
+    CHECK(ax[1] != ax[2]);
+    CHECK(a->seq.intrinsic == (std::isupper(static_cast<unsigned char>(name[0])) != 0));
+  }
+  // three letters: exactly parse_sequence
+  for (const Form& f : all_forms()) {
+    const auto a = eigrot::parse_axes(f.name);
+    REQUIRE(a.has_value());
+    CHECK(a->count == 3);
+    CHECK(a->seq.i == f.seq.i);
+    CHECK(a->seq.j == f.seq.j);
+    CHECK(a->seq.k == f.seq.k);
+    CHECK(a->seq.intrinsic == f.seq.intrinsic);
+  }
+}
+
+TEST_CASE_TEMPLATE("euler_to_matrix / euler_to_quat of 1 and 2 axes: products of as many "
+                   "elementary rotations", T, EIGROT_SCALARS) {
+  Rng rng = make_rng(163);
+  const char* names[] = {"x", "Y", "z", "xy", "YZ", "zx", "XZ", "yx", "ZY"};
+  for (const char* name : names) {
+    CAPTURE(name);
+    const eigrot::EulerAxes ax = *eigrot::parse_axes(name);
+    for (int n = 0; n < 50; ++n) {
+      const T t1 = uniform<T>(rng, -T(4), T(4)), t2 = uniform<T>(rng, -T(4), T(4));
+      for (bool passive : {false, true}) {
+        // the reference: the literal product, in long double (helpers.hpp)
+        const int a1 = std::tolower(name[0]) - 'x';
+        const LMat3 e1 = ref_elementary_cs(a1, std::cos(static_cast<long double>(t1)),
+                                           std::sin(static_cast<long double>(t1)));
+        LMat3 want = e1;
+        Mat3<T> got, gotq;
+        if (ax.count == 1) {
+          const Eigen::Matrix<T, 1, 1> a(t1);
+          got = eigrot::euler_to_matrix(a, ax, passive);
+          gotq = eigrot::quat_to_matrix(eigrot::euler_to_quat(a, ax, passive));
+        } else {
+          const int a2 = std::tolower(name[1]) - 'x';
+          const LMat3 e2 = ref_elementary_cs(a2, std::cos(static_cast<long double>(t2)),
+                                             std::sin(static_cast<long double>(t2)));
+          want = ax.seq.intrinsic ? LMat3(e1 * e2) : LMat3(e2 * e1);
+          const Eigen::Matrix<T, 2, 1> a(t1, t2);
+          got = eigrot::euler_to_matrix(a, ax, passive);
+          gotq = eigrot::quat_to_matrix(eigrot::euler_to_quat(a, ax, passive));
+        }
+        if (passive) want.transposeInPlace();
+        CHECK(max_abs_diff(got, Mat3<T>(want.cast<T>())) <= tol<T>(8));
+        CHECK(max_abs_diff(gotq, Mat3<T>(want.cast<T>())) <= tol<T>(16));
+      }
+    }
+  }
+}

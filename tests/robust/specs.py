@@ -198,7 +198,7 @@ def _scipy_euler_to_m(angles, seq):
     from scipy.spatial.transform import Rotation
 
     a = np.asarray(angles, float)
-    flat = a.reshape(-1, 3)
+    flat = a.reshape(-1, a.shape[-1])  # 3 angles, or 1-2 for scipy's short sequences
     return Rotation.from_euler(seq, flat).as_matrix().reshape(*a.shape[:-1], 3, 3)
 
 
@@ -624,6 +624,14 @@ SPECS: list[Spec] = [
     Spec("euler_to_quat", (EA,), ((4,),), after=("XZX",), seq=True, quat_out=True,
          verify=lambda inp, res, tol: np.testing.assert_allclose(
              q_to_m(res), euler_to_m(inp[0], "XZX"), atol=tol)),
+    # 1- and 2-axis sequences (scipy's "z", "XY"; issue 15/16)
+    Spec("euler_to_matrix", (Arg("angles", (2,), "angles"),), ((3, 3),), after=("XY",),
+         seq=True, ref=lambda a: euler_to_m(a, "XY")),
+    # (1 axis takes a 0-d scalar as one rotation, which this table's shape rows refuse:
+    # tested in tests/test_davenport.py and tests/test_derivatives.py instead)
+    Spec("euler_to_quat", (Arg("angles", (2,), "angles"),), ((4,),), after=("zy",), seq=True,
+         quat_out=True, verify=lambda inp, res, tol: np.testing.assert_allclose(
+             q_to_m(res), euler_to_m(inp[0], "zy"), atol=tol)),
     Spec("matrix_to_euler", (M,), ((3,),), after=("xyz",), seq=True, gimbal=True,
          has_check=True, refuses="not_rotation", verify=_check_euler("xyz"),
          kwargs={"gimbal": "ignore"}),
@@ -700,6 +708,8 @@ SPECS: list[Spec] = [
          ref=lambda r: d_so3(r, "left_inverse")),
     Spec("euler_jacobian", (EAD,), ((3, 3, 3),), after=("zyx",), seq=True,
          ref=lambda a: _rd().euler_jacobian(a, "zyx")),
+    Spec("euler_jacobian", (Arg("angles", (2,), "angles_d"),), ((3, 3, 2),), after=("zx",),
+         seq=True, ref=lambda a: _rd().euler_jacobian(a, "zx")),
     Spec("opk_jacobian", (Arg("opk", (3,), "angles_d"),), ((3, 3, 3),),
          ref=lambda a: _rd().opk_jacobian_wolf(a)),
     Spec("quat_to_matrix_jacobian", (Q,), ((3, 3, 4),), refuses="zero_quat",
@@ -820,8 +830,9 @@ def param(specs=None, pred=lambda s: True):
 # Valid values of each kind.
 
 
-def values(kind: str, shape: tuple[int, ...], rng) -> np.ndarray:
-    """Valid float64 inputs of a kind with batch shape `shape`."""
+def values(kind: str, shape: tuple[int, ...], rng, n_angles: int = 3) -> np.ndarray:
+    """Valid float64 inputs of a kind with batch shape `shape` (Euler angles:
+    n_angles per rotation, 1 or 2 for scipy's short sequences)."""
     if kind == "quat":
         q = rng.normal(size=(*shape, 4))
         return q * rng.uniform(0.5, 2.0, size=(*shape, 1))  # not unit: kernels must cope
@@ -838,19 +849,20 @@ def values(kind: str, shape: tuple[int, ...], rng) -> np.ndarray:
     if kind == "matrix":
         return random_rotations(rng, shape)
     if kind == "angles":
-        return rng.uniform(-1.4, 1.4, size=(*shape, 3))
+        return rng.uniform(-1.4, 1.4, size=(*shape, n_angles))
     # derivatives (issue #16): inputs like rotation vectors / Euler angles whose
     # outputs are Jacobians or rates, not rotations (own kinds, so that the
     # rotation checks of the "rotvec" / "angles" kinds do not apply)
     if kind == "tangent":
         return rng.uniform(-3, 3, size=(*shape, 3))
     if kind == "angles_d":
-        return rng.uniform(-1.4, 1.4, size=(*shape, 3))
+        return rng.uniform(-1.4, 1.4, size=(*shape, n_angles))
     raise ValueError(kind)
 
 
 def inputs(spec: Spec, shape: tuple[int, ...], rng) -> list[np.ndarray]:
-    return [values(a.kind, shape, rng) for a in spec.args]
+    return [values(a.kind, shape, rng, a.core[-1] if a.kind in ("angles", "angles_d") else 3)
+            for a in spec.args]
 
 
 def outputs(res, spec: Spec) -> tuple:

@@ -260,6 +260,21 @@ inline EulerJacobian<T> euler_jacobian(const Vec3<T>& angles, const EulerSequenc
   return j;
 }
 
+/// dM/d angle_k, k < K, of M = euler_to_matrix(angles, axes, passive) for a
+/// sequence of K = 1, 2 or 3 axes (scipy's "z", "XY"; see EulerAxes): the
+/// first K of the three-axis derivatives at the angles with zeros appended
+/// (M(t1, t2) = M(t1, t2, 0) for all t1, t2, so their partials by t1 and t2
+/// agree). Precondition: axes.count == K.
+template <class T, int K>
+inline std::array<Mat3<T>, static_cast<std::size_t>(K)> euler_jacobian(
+    const Eigen::Matrix<T, K, 1>& angles, const EulerAxes& axes, bool passive = false) noexcept {
+  eigen_assert(axes.count == K);
+  const EulerJacobian<T> j3 = euler_jacobian(detail::pad_angles(angles), axes.seq, passive);
+  std::array<Mat3<T>, static_cast<std::size_t>(K)> j;
+  for (std::size_t k = 0; k < static_cast<std::size_t>(K); ++k) j[k] = j3[k];
+  return j;
+}
+
 /// dM/d(omega, phi, kappa) of Wolf's M = M_z(kappa) M_y(phi) M_x(omega)
 /// (euler_jacobian(opk, "XYZ", passive = true)). It reproduces the partial
 /// derivatives of Wolf, Elements of Photogrammetry (linearised collinearity):

@@ -78,6 +78,65 @@ constexpr std::optional<EulerSequence> parse_sequence(std::string_view s) noexce
   return EulerSequence{ax[0], ax[1], ax[2], upper == 3};
 }
 
+/// A sequence of one, two or three axes, as scipy's from_euler takes them
+/// ("z", "XY", "xyz"): `count` axes, completed to the three-axis sequence
+/// `seq` whose remaining angles are 0. Since R_c(0) = I,
+///   R_a(t) = R_a(t) R_b(0) R_c(0),   R_a(t1) R_b(t2) = R_a(t1) R_b(t2) R_c(0)
+/// (extrinsic likewise, in the other order), so the conversions of 1 and 2
+/// axes are those of three with zero angles appended, and the derivatives
+/// by the given angles are the first `count` of the three-axis ones. The
+/// completion takes the axes not yet used in the order x, y, z, a
+/// Tait-Bryan sequence ("z" -> "zxy", "XY" -> "XYZ"); which one does not
+/// matter for the rotation. (Conversions to angles keep three axes, as
+/// scipy's as_euler does.)
+struct EulerAxes {
+  EulerSequence seq;
+  int count = 3;
+};
+
+/// Parse scipy's sequence string of one to three axes: letters from "xyz"
+/// (extrinsic) or "XYZ" (intrinsic), no mixed case, no two neighbours equal.
+/// Returns std::nullopt for anything else ("xx", "xY", "", "xyzx").
+constexpr std::optional<EulerAxes> parse_axes(std::string_view s) noexcept {
+  if (s.size() == 3) {
+    const auto q = parse_sequence(s);
+    if (!q) return std::nullopt;
+    return EulerAxes{*q, 3};
+  }
+  if (s.size() != 1 && s.size() != 2) return std::nullopt;
+  int ax[3] = {-1, -1, -1};
+  int upper = 0;
+  for (std::size_t n = 0; n < s.size(); ++n) {
+    const char c = s[n];
+    if (c >= 'x' && c <= 'z') {
+      ax[n] = c - 'x';
+    } else if (c >= 'X' && c <= 'Z') {
+      ax[n] = c - 'X';
+      ++upper;
+    } else {
+      return std::nullopt;
+    }
+  }
+  const int k = static_cast<int>(s.size());
+  if (upper != 0 && upper != k) return std::nullopt;
+  if (k == 2 && ax[0] == ax[1]) return std::nullopt;
+  for (int n = k, a = 0; n < 3; ++a) {  // the unused axes, in the order x, y, z
+    if (a != ax[0] && a != ax[1]) ax[n++] = a;
+  }
+  return EulerAxes{EulerSequence{ax[0], ax[1], ax[2], upper == k}, k};
+}
+
+namespace detail {
+/// Angles of a K-axis sequence with 3 - K zeros appended (EulerAxes).
+template <class T, int K>
+inline Vec3<T> pad_angles(const Eigen::Matrix<T, K, 1>& a) noexcept {
+  static_assert(K >= 1 && K <= 3, "eigrot: 1, 2 or 3 Euler angles");
+  Vec3<T> p = Vec3<T>::Zero();
+  for (int k = 0; k < K; ++k) p[k] = a[k];
+  return p;
+}
+}  // namespace detail
+
 /// Band around gimbal lock, in radians of the middle angle, inside which
 /// matrix_to_euler reports a rotation (Python: GIMBAL_ATOL, the same value).
 ///
@@ -133,6 +192,17 @@ inline Mat3<T> euler_to_matrix(const Vec3<T>& angles, const EulerSequence& seq,
   T c[3], s[3];
   for (int k = 0; k < 3; ++k) detail::sincos(angles[k], s[k], c[k]);
   return detail::euler_to_matrix_cs(c, s, seq, passive);
+}
+
+/// Rotation matrix of K = 1, 2 or 3 angles in a sequence of as many axes
+/// (scipy's from_euler("z", t), from_euler("XY", [t1, t2]); see EulerAxes):
+/// the three-axis matrix of the angles with zeros appended, bit for bit.
+/// Precondition: axes.count == K.
+template <class T, int K>
+inline Mat3<T> euler_to_matrix(const Eigen::Matrix<T, K, 1>& angles, const EulerAxes& axes,
+                               bool passive = false) noexcept {
+  eigen_assert(axes.count == K);
+  return euler_to_matrix(detail::pad_angles(angles), axes.seq, passive);
 }
 
 /// Euler angles [t1, t2, t3] of a rotation matrix in sequence `seq`, in the
@@ -207,6 +277,16 @@ inline Quat<T> euler_to_quat(const Vec3<T>& angles, const EulerSequence& seq,
   T c[3], s[3];
   for (int k = 0; k < 3; ++k) detail::sincos(T(0.5) * angles[k], s[k], c[k]);
   return detail::euler_to_quat_cs(c, s, seq, passive);
+}
+
+/// Unit quaternion (canonical sign) of K = 1, 2 or 3 angles in a sequence of
+/// as many axes (see EulerAxes): that of the angles with zeros appended.
+/// Precondition: axes.count == K.
+template <class T, int K>
+inline Quat<T> euler_to_quat(const Eigen::Matrix<T, K, 1>& angles, const EulerAxes& axes,
+                             bool passive = false) noexcept {
+  eigen_assert(axes.count == K);
+  return euler_to_quat(detail::pad_angles(angles), axes.seq, passive);
 }
 
 /// Euler angles of a quaternion (any q != 0; non-unit q are the rotation of

@@ -321,3 +321,44 @@ TEST_CASE_TEMPLATE("batch::matrix_to_euler: a short batch (element by element) a
     }
   }
 }
+
+TEST_CASE_TEMPLATE("batch::euler_to_matrix / euler_to_quat of 1 and 2 axes equal the single "
+                   "functions", T, EIGROT_SCALARS) {
+  Rng rng = make_rng(167);
+  constexpr index_t N = 37;  // more than one block, and a partial one
+  std::vector<T> ang(static_cast<std::size_t>(2 * N));
+  for (auto& x : ang) x = uniform<T>(rng, -T(4), T(4));
+  const char* names[] = {"x", "Z", "xy", "YZ", "zx", "XZ"};
+  for (const char* name : names) {
+    CAPTURE(name);
+    const eigrot::EulerAxes ax = *eigrot::parse_axes(name);
+    for (bool passive : {false, true}) {
+      std::vector<T> m(static_cast<std::size_t>(9 * N), T(-7));
+      std::vector<T> q(static_cast<std::size_t>(4 * N), T(-7));
+      kb::euler_to_matrix(ang.data(), m.data(), N, ax, passive);
+      kb::euler_to_quat(ang.data(), q.data(), N, ax, passive);
+      for (index_t i = 0; i < N; ++i) {
+        const T* a = ang.data() + ax.count * i;
+        Mat3<T> ms;
+        Quat<T> qs;
+        if (ax.count == 1) {
+          ms = eigrot::euler_to_matrix(Eigen::Matrix<T, 1, 1>(a[0]), ax, passive);
+          qs = eigrot::euler_to_quat(Eigen::Matrix<T, 1, 1>(a[0]), ax, passive);
+        } else {
+          ms = eigrot::euler_to_matrix(Eigen::Matrix<T, 2, 1>(a[0], a[1]), ax, passive);
+          qs = eigrot::euler_to_quat(Eigen::Matrix<T, 2, 1>(a[0], a[1]), ax, passive);
+        }
+        CHECK(std::memcmp(eigrot::load_mat(m.data() + 9 * i).data(), ms.data(),
+                          9 * sizeof(T)) == 0);
+        CHECK(eigrot::load_quat(q.data() + 4 * i).coeffs() == qs.coeffs());
+      }
+      // and the three-axis kernel of the completed sequence with zeros appended
+      std::vector<T> a3(static_cast<std::size_t>(3 * N), T(0)), m3(static_cast<std::size_t>(9 * N));
+      for (index_t i = 0; i < N; ++i)
+        for (int k = 0; k < ax.count; ++k)
+          a3[static_cast<std::size_t>(3 * i + k)] = ang[static_cast<std::size_t>(ax.count * i + k)];
+      kb::euler_to_matrix(a3.data(), m3.data(), N, ax.seq, passive);
+      CHECK(m3 == m);
+    }
+  }
+}

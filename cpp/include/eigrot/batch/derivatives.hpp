@@ -51,15 +51,26 @@ inline void fill_nan(T* p, index_t k) noexcept {
 /// relabelled derivatives in one vectorised loop (euler_jacobian_entries),
 /// stored through the relabelling's index table by a BlockWriter (streaming
 /// for large outputs). Per element exactly eigrot::euler_jacobian.
-template <class T>
-void euler_jacobian(const T* angles, T* out, index_t n, EulerSequence seq, bool passive) noexcept {
+/// NA = 1 or 2 (eigrot::EulerAxes): NA angles per element in, the first NA
+/// of the 27 derivatives' parameter columns out (9 NA per element).
+template <index_t NA, class T>
+void euler_jacobian_n(const T* angles, T* out, index_t n, EulerSequence seq,
+                      bool passive) noexcept {
   constexpr index_t B = detail::kBlock;
+  constexpr int NO = 9 * static_cast<int>(NA);  // outputs per element
+  constexpr std::size_t NOs = static_cast<std::size_t>(NO);
   const eigrot::detail::AngleForm f = eigrot::detail::angle_form(seq);
   const T sg = T(f.r.s);
   int dst[27];
   eigrot::detail::euler_jacobian_targets(seq, passive, dst);
-  detail::BlockWriter<T> wr(out, 27 * n);
-  euler_detail::for_each_sincos_block(angles, n, T(1), [&](index_t i0, index_t cnt, const T* c,
+  // dst[m] = 9 row + 3 col + k (k the angle): in the (3, 3, NA) output
+  // NA (3 row + col) + k, or -1 for the angles k >= NA that are not there.
+  for (int m = 0; m < 27; ++m) {
+    const int k = dst[m] % 3, rc = dst[m] / 3;
+    dst[m] = k < NA ? static_cast<int>(NA) * rc + k : -1;
+  }
+  detail::BlockWriter<T> wr(out, NO * n);
+  euler_detail::for_each_sincos_block<NA>(angles, n, T(1), [&](index_t i0, index_t cnt, const T* c,
                                                            const T* s) {
     const T *c1 = c + f.k1 * B, *s1 = s + f.k1 * B, *c2 = c + B, *s2 = s + B;
     const T *c3 = c + f.k3 * B, *s3 = s + f.k3 * B;
@@ -79,13 +90,33 @@ void euler_jacobian(const T* angles, T* out, index_t n, EulerSequence seq, bool 
         for (int m = 0; m < 27; ++m) d[m][j] = e[m];
       }
     }
-    const T* src[27];
-    for (int m = 0; m < 27; ++m) src[dst[m]] = d[m];
-    wr.template write<27>(i0, cnt, [&](T* o) {
+    const T* src[NOs];
+    for (int m = 0; m < 27; ++m)
+      if (dst[m] >= 0) src[dst[m]] = d[m];
+    wr.template write<NOs>(i0, cnt, [&](T* o) {
       for (index_t j = 0; j < cnt; ++j)
-        for (int m = 0; m < 27; ++m) o[27 * j + m] = src[m][j];
+        for (int m = 0; m < NO; ++m) o[NO * j + m] = src[m][j];
     });
   });
+}
+
+template <class T>
+void euler_jacobian(const T* angles, T* out, index_t n, EulerSequence seq, bool passive) noexcept {
+  euler_jacobian_n<3>(angles, out, n, seq, passive);
+}
+
+/// Sequences of 1, 2 or 3 axes (eigrot::EulerAxes): `axes.count` angles in,
+/// (3, 3, axes.count) out per element; per element exactly
+/// eigrot::euler_jacobian of them.
+template <class T>
+void euler_jacobian(const T* angles, T* out, index_t n, const EulerAxes& axes,
+                    bool passive) noexcept {
+  if (axes.count == 1)
+    euler_jacobian_n<1>(angles, out, n, axes.seq, passive);
+  else if (axes.count == 2)
+    euler_jacobian_n<2>(angles, out, n, axes.seq, passive);
+  else
+    euler_jacobian_n<3>(angles, out, n, axes.seq, passive);
 }
 
 template <class T>

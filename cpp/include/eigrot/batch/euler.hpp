@@ -41,16 +41,24 @@ namespace euler_detail {
 /// 3 kBlock angles, then f(cnt, c, s) with c[k * kBlock + j] = cos of angle
 /// k of element j (s: sin), which computes and stores the block. The block's
 /// angles are all loaded before f stores anything (in-place safety).
-template <class T, class F>
+/// NA: angles per element in the input (1 or 2 for scipy's short sequences,
+/// eigrot::EulerAxes): the missing ones are 0, as the single-rotation
+/// functions pad them.
+template <index_t NA = 3, class T, class F>
 inline void for_each_sincos_block(const T* angles, index_t n, T scale, F&& f) noexcept {
+  static_assert(NA >= 1 && NA <= 3, "1, 2 or 3 angles per element");
   constexpr index_t B = detail::kBlock;
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T a[3 * B], s[3 * B], c[3 * B];
-    const T* in = angles + 3 * i0;
-    detail::prefetch_ahead<3>(in);
+    const T* in = angles + NA * i0;
+    detail::prefetch_ahead<NA>(in);
     for (index_t j = 0; j < cnt; ++j)
-      for (index_t k = 0; k < 3; ++k) a[k * B + j] = scale * in[3 * j + k];
+      for (index_t k = 0; k < NA; ++k) a[k * B + j] = scale * in[NA * j + k];
+    if constexpr (NA < 3) {
+      for (index_t k = NA; k < 3; ++k)
+        for (index_t j = 0; j < B; ++j) a[k * B + j] = T(0);
+    }
     if (cnt < B) {  // the last block: pad it
       for (index_t j = cnt; j < B; ++j)
         for (index_t k = 0; k < 3; ++k) a[k * B + j] = T(0);
@@ -64,9 +72,10 @@ inline void for_each_sincos_block(const T* angles, index_t n, T scale, F&& f) no
 /// Per element exactly eigrot::euler_to_matrix (the same closed form and
 /// sincos), a block at a time: the entries of the relabelled matrix A in one
 /// vectorised loop, then stored through the relabelling's index table.
-template <class T>
-void euler_to_matrix(const T* angles, T* out, index_t n, EulerSequence seq,
-                     bool passive) noexcept {
+/// (NA angles per element: see euler_detail::for_each_sincos_block.)
+template <index_t NA, class T>
+void euler_to_matrix_n(const T* angles, T* out, index_t n, EulerSequence seq,
+                       bool passive) noexcept {
   constexpr index_t B = detail::kBlock;
   const eigrot::detail::AngleForm f = eigrot::detail::angle_form(seq);
   const T sg = T(f.r.s);
@@ -76,7 +85,7 @@ void euler_to_matrix(const T* angles, T* out, index_t n, EulerSequence seq,
     for (int col = 0; col < 3; ++col)
       dst[3 * row + col] = passive ? 3 * f.r.p[col] + f.r.p[row] : 3 * f.r.p[row] + f.r.p[col];
   detail::BlockWriter<T> wr(out, 9 * n);
-  euler_detail::for_each_sincos_block(angles, n, T(1), [&](index_t i0, index_t cnt, const T* c,
+  euler_detail::for_each_sincos_block<NA>(angles, n, T(1), [&](index_t i0, index_t cnt, const T* c,
                                                            const T* s) {
     const T *c1 = c + f.k1 * B, *s1 = s + f.k1 * B, *c2 = c + B, *s2 = s + B;
     const T *c3 = c + f.k3 * B, *s3 = s + f.k3 * B;
@@ -104,14 +113,15 @@ void euler_to_matrix(const T* angles, T* out, index_t n, EulerSequence seq,
 }
 
 /// Per element exactly eigrot::euler_to_quat, a block at a time.
-template <class T>
-void euler_to_quat(const T* angles, T* out, index_t n, EulerSequence seq, bool passive) noexcept {
+template <index_t NA, class T>
+void euler_to_quat_n(const T* angles, T* out, index_t n, EulerSequence seq,
+                     bool passive) noexcept {
   constexpr index_t B = detail::kBlock;
   const eigrot::detail::AngleForm f = eigrot::detail::angle_form(seq);
   const T sg = T(f.r.s);
   const T sv = passive ? -sg : sg;  // passive: the conjugate
   detail::BlockWriter<T> wr(out, 4 * n);
-  euler_detail::for_each_sincos_block(angles, n, T(0.5), [&](index_t i0, index_t cnt, const T* c,
+  euler_detail::for_each_sincos_block<NA>(angles, n, T(0.5), [&](index_t i0, index_t cnt, const T* c,
                                                              const T* s) {
     const T *c1 = c + f.k1 * B, *s1 = s + f.k1 * B, *c2 = c + B, *s2 = s + B;
     const T *c3 = c + f.k3 * B, *s3 = s + f.k3 * B;
@@ -129,6 +139,42 @@ void euler_to_quat(const T* angles, T* out, index_t n, EulerSequence seq, bool p
     detail::canonical_block(o[0], o[1], o[2], o[3]);
     wr.write(i0, cnt, o);
   });
+}
+
+template <class T>
+void euler_to_matrix(const T* angles, T* out, index_t n, EulerSequence seq,
+                     bool passive) noexcept {
+  euler_to_matrix_n<3>(angles, out, n, seq, passive);
+}
+
+/// Sequences of 1, 2 or 3 axes (eigrot::EulerAxes): `axes.count` angles per
+/// element in the input; per element exactly eigrot::euler_to_matrix of them.
+template <class T>
+void euler_to_matrix(const T* angles, T* out, index_t n, const EulerAxes& axes,
+                     bool passive) noexcept {
+  if (axes.count == 1)
+    euler_to_matrix_n<1>(angles, out, n, axes.seq, passive);
+  else if (axes.count == 2)
+    euler_to_matrix_n<2>(angles, out, n, axes.seq, passive);
+  else
+    euler_to_matrix_n<3>(angles, out, n, axes.seq, passive);
+}
+
+template <class T>
+void euler_to_quat(const T* angles, T* out, index_t n, EulerSequence seq, bool passive) noexcept {
+  euler_to_quat_n<3>(angles, out, n, seq, passive);
+}
+
+/// Sequences of 1, 2 or 3 axes (eigrot::EulerAxes), as euler_to_matrix.
+template <class T>
+void euler_to_quat(const T* angles, T* out, index_t n, const EulerAxes& axes,
+                   bool passive) noexcept {
+  if (axes.count == 1)
+    euler_to_quat_n<1>(angles, out, n, axes.seq, passive);
+  else if (axes.count == 2)
+    euler_to_quat_n<2>(angles, out, n, axes.seq, passive);
+  else
+    euler_to_quat_n<3>(angles, out, n, axes.seq, passive);
 }
 
 namespace euler_detail {
