@@ -783,6 +783,130 @@ def check_deriv_targets(records):
 
 
 # ---------------------------------------------------------------------------
+# N = 1 of the wave's algebra functions (issue #15: "N = 1 each at most 1 us per
+# call"), each next to scipy's equivalent where scipy has one (--algebra-n1).
+
+
+def algebra_n1_rows():
+    """(name, eigrot call, scipy call or None, note) for one rotation each."""
+    g = np.random.default_rng(5)
+    p, q = _unit_quats(2, np.float64, g)
+    q = np.where(q[:1] < 0, -q, q)
+    A, B = _matrices(2, np.float64, g)
+    u, v = g.normal(size=(2, 3))
+    mrp, gib = np_quat_to_mrp(q), np_quat_to_gibbs(q)
+    ang = np.array([0.3, -0.4, 1.1])
+    axes = np.eye(3)[[2, 1, 0]]
+    dav = eigrot.quat_to_davenport(q, axes)
+    series = np.array([[0.1, 0.2, 3.1], [0.1, 0.2, -3.1]])
+    rng = np.random.default_rng(1)
+    rows = [
+        ("quat_slerp", lambda: eigrot.quat_slerp(p, q, 0.3), lambda: _sp_slerp(p, q, 0.3),
+         "scipy: p * from_rotvec(t (p^-1 q).as_rotvec())"),
+        ("quat_power", lambda: eigrot.quat_power(q, 0.37),
+         lambda: (R.from_quat(q, scalar_first=True) ** 0.37).as_quat(scalar_first=True), ""),
+        ("quat_exp", lambda: eigrot.quat_exp(p), None, "no scipy equivalent"),
+        ("quat_log", lambda: eigrot.quat_log(p), None, "no scipy equivalent"),
+        ("quat_angle", lambda: eigrot.quat_angle(p, q),
+         lambda: (R.from_quat(p, scalar_first=True).inv()
+                  * R.from_quat(q, scalar_first=True)).magnitude(), ""),
+        ("matrix_angle", lambda: eigrot.matrix_angle(A, B),
+         lambda: (R.from_matrix(A).inv() * R.from_matrix(B)).magnitude(), ""),
+        ("quat_between", lambda: eigrot.quat_between(u, v),
+         lambda: R.align_vectors(v, u)[0].as_quat(scalar_first=True),
+         "scipy: align_vectors of the one pair"),
+        ("quat_canonical", lambda: eigrot.quat_canonical(p),
+         lambda: R.from_quat(p, scalar_first=True).as_quat(canonical=True), ""),
+        ("quat_to_mrp", lambda: eigrot.quat_to_mrp(q),
+         lambda: R.from_quat(q, scalar_first=True).as_mrp(), ""),
+        ("mrp_to_quat", lambda: eigrot.mrp_to_quat(mrp),
+         lambda: R.from_mrp(mrp).as_quat(scalar_first=True), ""),
+        ("matrix_to_mrp", lambda: eigrot.matrix_to_mrp(A), lambda: R.from_matrix(A).as_mrp(), ""),
+        ("mrp_to_matrix", lambda: eigrot.mrp_to_matrix(mrp), lambda: R.from_mrp(mrp).as_matrix(),
+         ""),
+        ("quat_to_gibbs", lambda: eigrot.quat_to_gibbs(q), lambda: _sp_gibbs(q), ""),
+        ("gibbs_to_quat", lambda: eigrot.gibbs_to_quat(gib),
+         lambda: R.from_quat(np.append(gib, 1.0)).as_quat(scalar_first=True), ""),
+        ("matrix_to_gibbs", lambda: eigrot.matrix_to_gibbs(A),
+         lambda: _sp_gibbs(R.from_matrix(A).as_quat(scalar_first=True)), ""),
+        ("gibbs_to_matrix", lambda: eigrot.gibbs_to_matrix(gib),
+         lambda: R.from_quat(np.append(gib, 1.0)).as_matrix(), ""),
+        ("davenport_to_quat", lambda: eigrot.davenport_to_quat(axes, dav),
+         lambda: R.from_davenport(axes, "extrinsic", dav).as_quat(scalar_first=True), ""),
+        ("quat_to_davenport", lambda: eigrot.quat_to_davenport(q, axes),
+         lambda: R.from_quat(q, scalar_first=True).as_davenport(axes, "extrinsic"), ""),
+        ("davenport_to_matrix", lambda: eigrot.davenport_to_matrix(axes, dav),
+         lambda: R.from_davenport(axes, "extrinsic", dav).as_matrix(), ""),
+        ("matrix_to_davenport", lambda: eigrot.matrix_to_davenport(A, axes),
+         lambda: R.from_matrix(A).as_davenport(axes, "extrinsic"), ""),
+        ("euler_to_matrix[z]", lambda: eigrot.euler_to_matrix(0.3, "z"),
+         lambda: R.from_euler("z", 0.3).as_matrix(), "1-axis sequence"),
+        ("euler_to_quat[XY]", lambda: eigrot.euler_to_quat(ang[:2], "XY"),
+         lambda: R.from_euler("XY", ang[:2]).as_quat(scalar_first=True), "2-axis sequence"),
+        ("euler_jacobian[XY]", lambda: eigrot.euler_jacobian(ang[:2], "XY"), None, ""),
+        ("quat_mean", lambda: eigrot.quat_mean(q),
+         lambda: R.from_quat(q, scalar_first=True).mean().as_quat(scalar_first=True),
+         "of one quaternion"),
+        ("align_vectors", lambda: eigrot.align_vectors(u, v),
+         lambda: R.align_vectors(u, v), "one pair"),
+        ("unwrap_euler", lambda: eigrot.unwrap_euler(series, "xyz"), None,
+         "a series of 2 triples"),
+        ("quat_continuous", lambda: eigrot.quat_continuous(q), None, ""),
+        ("random_quat", lambda: eigrot.random_quat(rng=rng),
+         lambda: R.random(rng=rng).as_quat(scalar_first=True), "rng a Generator"),
+    ]
+    return rows
+
+
+def run_algebra_n1(repeats, min_time, use_scipy):
+    """Print and return the N = 1 table of algebra_n1_rows (us per call)."""
+    print("\n## N = 1, the wave's algebra functions: us per call, median (min); "
+          "target <= 1 us (issue #15)")
+    # Controls, timed before and after the rows: on a loaded machine every call is
+    # slower, and e/ctl (eigrot over the wave-1 quat_to_matrix of one quaternion,
+    # a thin binding) says how far a row is from the cost of the call machinery.
+    q1 = np.array([0.5, 0.5, 0.5, 0.5])
+    ctl = {"control: np.add(q, q)": lambda: np.add(q1, q1),
+           "control: quat_to_matrix": lambda: eigrot.quat_to_matrix(q1)}
+    c0 = timeit_many(ctl, repeats, min_time)
+    print(f"{'operation':22s} {'eigrot':>15s} {'scipy':>15s} {'scipy/e':>8s} {'e/ctl':>6s}  "
+          "target  note")
+    recs = []
+    rows = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for name, fe, fs, note in algebra_n1_rows():
+            cand = {"eigrot": fe}
+            if use_scipy and fs is not None:
+                cand["scipy"] = fs
+            res = timeit_many(cand, repeats, min_time)
+            e = res["eigrot"]
+            sp = res.get("scipy")
+            rec = {"op": name, "eigrot": {"median": e[0] * 1e6, "min": e[1] * 1e6}, "note": note}
+            sps = "-"
+            ratio = "-"
+            if sp is not None:
+                rec["scipy"] = {"median": sp[0] * 1e6, "min": sp[1] * 1e6}
+                sps = f"{sp[0] * 1e6:6.2f} ({sp[1] * 1e6:5.2f})"
+                ratio = f"{sp[0] / e[0]:7.1f}x"
+            met = e[0] * 1e6 <= 1.0
+            rec["met"] = met
+            rows.append((name, e, sps, ratio, met, note))
+            recs.append(rec)
+    c1 = timeit_many(ctl, repeats, min_time)
+    ctl_t = (c0["control: quat_to_matrix"][0] + c1["control: quat_to_matrix"][0]) / 2
+    for (name, e, sps, ratio, met, note), rec in zip(rows, recs):
+        rec["e_over_control"] = e[0] / ctl_t
+        print(f"{name:22s} {e[0] * 1e6:6.2f} ({e[1] * 1e6:5.2f}) {sps:>15s} {ratio:>8s} "
+              f"{e[0] / ctl_t:6.1f}  {'met' if met else 'NOT MET':7s} {note}")
+    for k in ctl:
+        m = (c0[k][0] + c1[k][0]) / 2
+        print(f"{k:22s} {m * 1e6:6.2f} (before {c0[k][0] * 1e6:.2f}, after {c1[k][0] * 1e6:.2f})")
+        recs.append({"op": k, "eigrot": {"median": m * 1e6}})
+    return recs
+
+
+# ---------------------------------------------------------------------------
 # Timing
 
 
@@ -939,12 +1063,23 @@ def main(argv=None):
     ap.add_argument("--simd", choices=("default", "generic", "avx2"), default="default",
                     help="the instruction set of eigrot's kernels: the best this CPU has "
                          "(default), or force the portable SSE2 build (generic) or AVX2")
+    ap.add_argument("--algebra-n1", action="store_true",
+                    help="only the N = 1 table of the wave's algebra functions next to scipy "
+                         "(issue #15's 1 us target)")
     args = ap.parse_args(argv)
     if args.markdown:
         return markdown(json.loads(Path(args.markdown).read_text()))
 
     repeats = args.repeats or (3 if args.quick else 7)
     min_time = 0.02 if args.quick else 0.05
+    if args.algebra_n1:
+        recs = run_algebra_n1(repeats, min_time, R is not None and not args.no_scipy)
+        if args.json:
+            p = Path(args.json)
+            p.parent.mkdir(parents=True, exist_ok=True)
+            p.write_text(json.dumps({"machine": machine_info(), "algebra_n1": recs,
+                                     "date": time.strftime("%Y-%m-%d %H:%M:%S %z")}, indent=1))
+        return None
     sizes = ([int(float(s)) for s in args.sizes.split(",")] if args.sizes
              else [1, 1000, 100_000] if args.quick else [1, 1000, 1_000_000])
     dtypes = [np.dtype(d) for d in args.dtypes.split(",")]

@@ -78,10 +78,13 @@ def unwrap_euler(angles: ArrayLike, seq: str, *, axis: int = 0, degrees: bool = 
         raise np.exceptions.AxisError(
             f"{fn}: axis {ax} is out of bounds for the batch shape {a.shape[:-1]} of 'angles'")
     ax %= nb
-    moved = np.moveaxis(a, ax, -2)  # (..., time, 3)
-    res = _core._unwrap_euler(moved, seq)
-    res = np.moveaxis(res, -2, ax)
-    res = np.ascontiguousarray(res)
+    if ax == nb - 1:  # time is the last batch axis already (a (T, 3) series): no moves
+        res = _core._unwrap_euler(a, seq)
+    else:
+        moved = np.moveaxis(a, ax, -2)  # (..., time, 3)
+        res = _core._unwrap_euler(moved, seq)
+        res = np.moveaxis(res, -2, ax)
+        res = np.ascontiguousarray(res)
     if degrees:
         np.rad2deg(res, out=res)
     return res
