@@ -346,16 +346,8 @@ class Rotation:
                 f"number of axes of {seq!r} ({n}), got shape {a.shape}")
         if degrees:
             a = np.deg2rad(a)
-        # pad to a three-axis sequence with zero angles: R_a(0) = I, so the
-        # product is that of the given axes, in the same order
-        last = seq[-1].lower()
-        pad = [c for c in "xyz" if c != last]
-        full = seq + (pad[0] if n == 2 else pad[0] + last)
-        if seq.isupper():
-            full = full.upper()
-        a3 = np.zeros(a.shape[:-1] + (3,), dtype=a.dtype)
-        a3[..., :n] = a
-        return _new(_e2q(a3, full, False, None))
+        # the kernels take 1- and 2-axis sequences (eigrot::EulerAxes)
+        return _new(_e2q(a, seq, False, None))
 
     @staticmethod
     def from_davenport(axes: ArrayLike, order: str, angles: ArrayLike | float,
