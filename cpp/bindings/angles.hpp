@@ -1,6 +1,7 @@
 // angles.hpp - what the bindings of angle conversions share (bind_euler.cpp,
 // bind_derivatives.cpp, bind_photogrammetry.cpp, bind_camera.cpp): the `seq`
-// argument (scipy's sequence string, one rule and one message), the
+// argument (scipy's sequence string, one rule and one message; 1 to 3 axes for the
+// functions from angles), the
 // (angles, n_gimbal, first_gimbal_index) result of conversions to angles, and
 // the scalar type of a kernel argument.
 #pragma once
@@ -36,6 +37,13 @@ inline eigrot::EulerSequence parse_seq(const char* fn, py::handle seq) {
   throw py::value_error(std::string(fn) + ": argument 'seq' must be a string of " + kValidSeq +
                         ", got " + std::string(py::repr(seq)));
 }
+
+/// Sequences of 1 to 3 axes (scipy's from_euler "z", "XY"; eigrot::EulerAxes) for the
+/// functions from angles, and their angles argument read as scipy does (shape (..., k),
+/// a scalar for one axis; the shape error names the sequence). Defined in bind_euler.cpp.
+eigrot::EulerAxes parse_axes(const char* fn, py::handle seq);
+py::object short_angles(const char* fn, py::handle angles, const eigrot::EulerAxes& axes,
+                        py::handle seq);
 
 /// (angles, count, first index as a string) for conversions to angles: the
 /// Python wrappers turn the count of rotations inside the gimbal-lock band into

@@ -157,7 +157,3 @@ TEST_CASE("quat_integrate: 1e6 steps keep |q| = 1 to rounding and match the clos
     CHECK(d < 1e-10);
   }
 }
-
-// ---------------------------------------------------------------------------
-// Batch kernels
-
