@@ -260,7 +260,7 @@ def _align_vectors_sums(a: ArrayLike, b: ArrayLike, weights: ArrayLike | None = 
     return _core._align_vectors_sums(aa, ba, weights)
 
 
-def _align_sums_ok(v: list, return_sensitivity: bool) -> bool:
+def _align_sums_ok(v: list[float], return_sensitivity: bool) -> bool:
     """Whether the sums of one set (as a list) pass every test of
     :func:`_check_align_sums`: the same tests on Python floats (NaN included),
     which for one set cost a fraction of the numpy calls'."""
