@@ -96,13 +96,3 @@ foreach(t IN ITEMS
   doctest_discover_tests(${_exe} TEST_PREFIX "${t}: ")
 endforeach()
 
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  # GCC warns that batch/euler.hpp's matrix_to_euler may read dist[] before it
-  # is set: for a short block (cnt < kBlock / 2) extract_block writes dist[j]
-  # only where use[j], and store_block's first loop reads dist[j] for every
-  # j < cnt (harmless: the value is not used then, as all_used is false; the
-  # extension's build shows the same warning). This test's inlining exposes it;
-  # kept visible, not fatal, until the kernel header is fixed.
-  set_source_files_properties(batch/test_photogrammetry.cpp PROPERTIES
-                              COMPILE_OPTIONS -Wno-error=maybe-uninitialized)
-endif()

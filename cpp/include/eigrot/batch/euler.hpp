@@ -274,7 +274,7 @@ inline void store_block(const T (&ang)[3][detail::kBlock], const T (&dist)[detai
   bool all_used = true, any_lock = false;
   for (index_t j = 0; j < cnt; ++j) {
     all_used &= use[j];
-    any_lock |= dist[j] <= atol;
+    any_lock |= use[j] && dist[j] <= atol;  // dist[j] is set only where use[j]
   }
   if (all_used && !any_lock) {  // the common case, without a branch per element
     detail::store_aos(out + 3 * i0, cnt, ang);
