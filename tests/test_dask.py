@@ -9,6 +9,7 @@ distributed cluster of two worker processes started here (loopback only).
 
 from __future__ import annotations
 
+import re
 import warnings
 
 import eigrot
@@ -56,7 +57,18 @@ def test_every_array_function_has_its_core_signature(spec):
         core = sig.ins[sig.args.index(arg.name)]
         assert len(core) == len(arg.core)
         assert all(c is None or c == a for c, a in zip(core, arg.core)), (spec.name, core)
-    assert sig.outs == spec.out, spec.name
+    # the results' core shapes, with the signature's named sizes ("(n)->(3,3,n)": n is
+    # the angles' count) bound from the battery's arguments
+    lhs, rhs = sig.text.replace(" ", "").split("->")
+    groups = [[d for d in g.split(",") if d] for g in re.findall(r"\(([^()]*)\)", lhs)]
+    sizes: dict[str, int] = {}
+    for arg in spec.args:
+        for d, a in zip(groups[sig.args.index(arg.name)], arg.core):
+            if not d.isdigit():
+                sizes[d] = a
+    outs = tuple(tuple(int(d) if d.isdigit() else sizes[d] for d in g.split(",") if d)
+                 for g in re.findall(r"\(([^()]*)\)", rhs))
+    assert outs == spec.out, spec.name
     assert eigrot._lazy.signatures()[spec.name] is sig
 
 
