@@ -92,7 +92,7 @@ if [ -f tests/cpp/CMakeLists.txt ]; then
   PREFIX="$("$PY" -m cmeel cmake)"
   "$VENV/bin/cmake" -S . -B build/asan-cpp -G Ninja -DCMAKE_MAKE_PROGRAM="$VENV/bin/ninja" \
     -DEIGROT_BUILD_TESTS=ON -DEIGROT_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE="$CPP_BT" \
-    -DCMAKE_CXX_COMPILER="$CPP_CXX" -DEIGROT_WERROR=ON \
+    -DCMAKE_CXX_COMPILER="$CPP_CXX" -DEIGROT_WERROR=ON -DEIGROT_TEST_LAYERING=OFF \
     -DCMAKE_CXX_FLAGS="$SAN -O0 -g" -DCMAKE_EXE_LINKER_FLAGS="$SAN" \
     -DCMAKE_PREFIX_PATH="$PREFIX" -DPython_EXECUTABLE="$PY"
   "$VENV/bin/cmake" --build build/asan-cpp -j "$(nproc)"

@@ -20,8 +20,12 @@ endif()
 # layer, a header of eigrot/detail/ neither the batch layer nor the
 # single-rotation API (only types.hpp). A violation is a compile error.
 # (The umbrellas eigrot.hpp and batch.hpp include everything.)
+# EIGROT_TEST_LAYERING=OFF skips these compile-time checks (the sanitizer build of
+# .ci/sanitize.sh does: they run no code, and CI checks them in its g++ build).
+option(EIGROT_TEST_LAYERING "Check that every header is self-contained and layered" ON)
 file(GLOB_RECURSE _eigrot_headers RELATIVE "${PROJECT_SOURCE_DIR}/cpp/include"
      CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/cpp/include/eigrot/*.hpp")
+if(EIGROT_TEST_LAYERING)
 set(_eigrot_selfcontained_sources "")
 foreach(h IN LISTS _eigrot_headers)
   string(REGEX REPLACE "\\.hpp$" "" _name "${h}")
@@ -65,6 +69,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
                      -P "${CMAKE_CURRENT_SOURCE_DIR}/check_include_tree.cmake")
   endforeach()
 endif()
+endif()  # EIGROT_TEST_LAYERING
 
 add_library(eigrot_test_main OBJECT test_main.cpp)
 target_link_libraries(eigrot_test_main PUBLIC eigrot::eigrot doctest::doctest)
