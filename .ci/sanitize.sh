@@ -34,7 +34,7 @@ if [ ! -x "$VENV/bin/python" ]; then
   "$BASE_PY" -m venv "$VENV"
 fi
 PY="$VENV/bin/python"
-"$PY" -m pip install -q numpy scipy pytest hypothesis mpmath pybind11 scikit-build-core cmeel-eigen \
+"$PY" -m pip install -q numpy scipy pytest pytest-xdist hypothesis mpmath pybind11 scikit-build-core cmeel-eigen \
   ninja cmake
 "$PY" -m pip install -q --no-build-isolation -Cbuild-dir=build/asan \
   -Ccmake.build-type=Sanitize \
@@ -68,12 +68,13 @@ if [ "${NSYM:-0}" -eq 0 ]; then
 fi
 
 # --- 2. Python suite and fuzzing under the sanitizers ------------------------
-# Run from a directory that does not shadow the installed package.
+# Run from a directory that does not shadow the installed package; on every core
+# (pytest-xdist: its workers inherit LD_PRELOAD).
 cd "$ROOT/build"
 LD_PRELOAD="$PRELOAD" "$PY" -m pytest "$ROOT/tests/robust" "$ROOT/tests/test_behaviour.py" \
   "$ROOT/tests/test_batching.py" -q -p no:cacheprovider \
   --rootdir="$ROOT" -c "$ROOT/pyproject.toml" \
-  -o addopts="" -rfE --ignore="$ROOT/tests/robust/test_robust_leaks.py" \
+  -o addopts="" -rfE -n auto --ignore="$ROOT/tests/robust/test_robust_leaks.py" \
   --ignore="$ROOT/tests/robust/test_robust_simd.py" -x
 t2=$(date +%s)
 echo "sanitize.sh: Python suite clean under ASan/UBSan in $((t2 - t1)) s"
