@@ -3,6 +3,7 @@ exactly the single-threaded results (the GIL is released inside the kernels)."""
 
 from __future__ import annotations
 
+import os
 import threading
 
 import numpy as np
@@ -11,6 +12,9 @@ from specs import inputs, outputs, param
 
 N_THREADS = 8
 N_CALLS = 40
+# a thread still running after this long counts as hung (.ci/sanitize.sh raises it: at
+# -O0 under ASan the kernels are tens of times slower)
+HANG_SECONDS = float(os.environ.get("EIGROT_TEST_HANG_SECONDS", "120"))
 
 
 def _run_threads(target):
@@ -28,7 +32,7 @@ def _run_threads(target):
     for t in ts:
         t.start()
     for t in ts:
-        t.join(timeout=120)
+        t.join(timeout=HANG_SECONDS)
         assert not t.is_alive(), "a thread hung"
     if errors:
         raise errors[0]
