@@ -58,7 +58,7 @@ PRELOAD="$LIBASAN $LIBSTDCXX"
 export ASAN_OPTIONS="detect_leaks=0:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export PYTHONMALLOC=malloc  # let ASan see the Python objects' memory too
-export EIGROT_TEST_HANG_SECONDS=900  # threads tests: -O0 under ASan is slow, not hung
+export EIGROT_TEST_HANG_SECONDS=900 EIGROT_TEST_THREAD_CALLS=8  # threads tests: -O0 under ASan is slow
 
 # The extension really is instrumented (else the run below proves nothing).
 SO="$(cd /tmp && LD_PRELOAD="$PRELOAD" "$PY" -c 'import eigrot._core as c; print(c.__file__)')"

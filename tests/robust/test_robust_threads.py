@@ -11,7 +11,8 @@ import pytest
 from specs import inputs, outputs, param
 
 N_THREADS = 8
-N_CALLS = 40
+# calls per thread (.ci/sanitize.sh lowers it: at -O0 under ASan each call is slow)
+N_CALLS = int(os.environ.get("EIGROT_TEST_THREAD_CALLS", "40"))
 # a thread still running after this long counts as hung (.ci/sanitize.sh raises it: at
 # -O0 under ASan the kernels are tens of times slower)
 HANG_SECONDS = float(os.environ.get("EIGROT_TEST_HANG_SECONDS", "120"))
