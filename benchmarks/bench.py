@@ -979,15 +979,22 @@ def machine_info():
 
 
 def import_time(runs):
-    """Seconds that `import mod` adds after numpy, median over fresh interpreters."""
+    """Seconds that `import mod` adds after numpy, median over fresh interpreters.
+
+    As a user's installed package imports: from bytecode caches. A first, untimed
+    import writes them (PYTHONDONTWRITEBYTECODE is lifted for the children: with it
+    set and an editable install, every run would compile eigrot's sources again,
+    ~100 ms that no installed wheel pays)."""
     code = ("import time, numpy; t = time.perf_counter(); import {m}; "
             "print(time.perf_counter() - t)")
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     res = {}
     for mod in ("eigrot", "scipy.spatial.transform"):
         ts = []
+        subprocess.run([sys.executable, "-c", f"import {mod}"], capture_output=True, env=env)
         for _ in range(runs):
             out = subprocess.run([sys.executable, "-c", code.format(m=mod)],
-                                 capture_output=True, text=True)
+                                 capture_output=True, text=True, env=env)
             if out.returncode == 0:
                 ts.append(float(out.stdout.strip().splitlines()[-1]))
         res[mod] = {"median": statistics.median(ts), "min": min(ts)} if ts else None

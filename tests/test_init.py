@@ -73,6 +73,16 @@ def test_import_eigrot_does_not_import_the_subpackages_or_their_dependencies():
          "assert not heavy, heavy\n")
 
 
+def test_import_eigrot_imports_nothing_but_eigrot_after_numpy():
+    # The import-time budget (issue #17: at most 20 ms after numpy): no module of the
+    # standard library or numpy that numpy itself does not load (numpy.typing: ~5 ms).
+    _run("import sys, numpy\n"
+         "before = set(sys.modules)\n"
+         "import eigrot\n"
+         "extra = sorted(m for m in set(sys.modules) - before if m.split('.')[0] != 'eigrot')\n"
+         "assert not extra, extra\n")
+
+
 def test_eigrot_io_is_lazy_like_photogrammetry():
     _run("import sys, eigrot\n"
          "assert 'eigrot.io' not in sys.modules\n"

@@ -23,8 +23,9 @@ order="e")`` (design.md), and ``eigrot.Rotation`` keeps scipy's.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-from numpy.typing import ArrayLike
 
 from . import _core
 from ._euler import GIMBAL_ATOL, Gimbal, _check_gimbal
@@ -32,6 +33,9 @@ from ._euler import _angles_out as _euler_angles_out
 from ._lazy import core_signature, defer
 from ._util import flag as _flag
 from ._util import radians_in
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "davenport_to_matrix",

@@ -34,10 +34,9 @@ from __future__ import annotations
 
 import math
 import warnings
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-from numpy.typing import ArrayLike
 
 from . import _core
 from ._errors import GimbalLockError, GimbalLockWarning
@@ -45,6 +44,9 @@ from ._euler import GIMBAL_ATOL, Gimbal, _check_gimbal
 from ._lazy import core_signature, defer, gimbal_collector
 from ._util import flag as _flag
 from ._util import radians_in
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "so3_hat",

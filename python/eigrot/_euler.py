@@ -31,16 +31,18 @@ reported according to ``gimbal``: ``"warn"`` (default) emits one
 from __future__ import annotations
 
 import warnings
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-from numpy.typing import ArrayLike
 
 from . import _core
 from ._errors import GimbalLockError, GimbalLockWarning
 from ._lazy import core_signature, defer, gimbal_collector
 from ._util import flag as _flag
 from ._util import radians_in
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "GIMBAL_ATOL",

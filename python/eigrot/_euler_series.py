@@ -3,14 +3,17 @@
 from __future__ import annotations
 
 import operator
+from typing import TYPE_CHECKING
 
 import numpy as np
-from numpy.typing import ArrayLike
 
 from . import _core
 from ._lazy import any_lazy, scan_call
 from ._util import flag as _flag
 from ._util import radians_in
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["unwrap_euler"]
 

@@ -38,7 +38,6 @@ dask's own functions are untyped (``untyped_calls_exclude`` in pyproject.toml).
 from __future__ import annotations
 
 import functools
-import inspect
 import re
 import threading
 from collections.abc import Mapping
@@ -105,10 +104,10 @@ def core_signature(text: str, args: tuple[str, ...] | None = None,
     def deco(fn: F) -> F:
         names = args
         if names is None:
-            params = list(inspect.signature(fn).parameters.values())
-            pos = [p.name for p in params if p.kind in (p.POSITIONAL_ONLY,
-                                                        p.POSITIONAL_OR_KEYWORD)]
-            names = tuple(pos[: len(ins)])
+            # The leading positional parameters, read off the code object: at import
+            # time, for every public function (``inspect`` alone costs milliseconds).
+            code = getattr(fn, "__wrapped__", fn).__code__
+            names = tuple(code.co_varnames[: min(code.co_argcount, len(ins))])
         if len(names) != len(ins):
             raise ValueError(f"core_signature: {fn.__name__} has {len(ins)} core inputs in "
                              f"{text!r} but names {names!r}")
@@ -197,6 +196,8 @@ def _gate(block: Any, _total: Any) -> Any:
 
 @functools.cache
 def _parameters(fn: Callable[..., Any]) -> tuple[str, ...]:
+    import inspect  # only on the lazy path (dask arrays): slow to import
+
     return tuple(inspect.signature(fn).parameters)
 
 
