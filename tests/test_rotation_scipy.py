@@ -156,6 +156,35 @@ def test_from_matrix_not_orthogonal_is_nearest_rotation(kind):
     same(E.from_matrix(m[0]), S.from_matrix(m[0]), atol=1e-10)
 
 
+@pytest.mark.parametrize("bad_at", [0, 255, 256, 299])
+def test_from_matrix_one_non_orthogonal_matrix_in_a_batch(bad_at):
+    # Rotation.from_matrix first tries one kernel call that converts only when every
+    # matrix is a rotation (tested 256 at a time); one that is not, anywhere in the
+    # batch, takes the nearest-rotation path for it and leaves the others as they are.
+    m = S.random(300, rng=np.random.default_rng(bad_at)).as_matrix()
+    m[bad_at] *= 1.5
+    same(E.from_matrix(m), S.from_matrix(m), atol=1e-12)
+
+
+def test_matrix_to_quat_if_rotation():
+    f = eigrot._core.matrix_to_quat_if_rotation
+    m = S.random(40, rng=np.random.default_rng(3)).as_matrix()
+    np.testing.assert_array_equal(f(m, 1e-12, 1e-6), eigrot.matrix_to_quat(m))
+    np.testing.assert_array_equal(f(m[7], 1e-12, 1e-6), eigrot.matrix_to_quat(m[7]))
+    assert f(np.zeros((0, 3, 3)), 1e-12, 1e-6).shape == (0, 4)
+    off = m.copy()
+    off[39, 0, 0] += 1e-9
+    assert f(off, 1e-12, 1e-6) is None
+    assert f(off, 1e-8, 1e-6) is not None  # the float64 tolerance applies to float64
+    m32 = m.astype(np.float32)
+    q32 = f(m32, 0.0, 1e-6)  # float32: its own tolerance
+    assert q32 is not None and q32.dtype == np.float32
+    np.testing.assert_array_equal(q32, eigrot.matrix_to_quat(m32))
+    assert f(m32, 0.0, 0.0) is None  # float32 rounding exceeds a zero tolerance
+    with pytest.raises(ValueError, match=r"Rotation.from_matrix: argument 'matrix' must have"):
+        f(np.zeros((2, 3)), 1e-12, 1e-6)
+
+
 def test_from_matrix_non_positive_determinant():
     for m in (np.diag([1.0, 1.0, -1.0]), np.zeros((3, 3)), np.stack([np.eye(3), -np.eye(3)])):
         e, s = both(lambda m=m: E.from_matrix(m), lambda m=m: S.from_matrix(m))

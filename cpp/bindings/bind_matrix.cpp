@@ -1,8 +1,12 @@
-// bind_matrix.cpp - elementary matrices, is_rotation_matrix, orthonormalize.
+// bind_matrix.cpp - elementary matrices, is_rotation_matrix, orthonormalize, and
+// Rotation.from_matrix's matrix_to_quat_if_rotation.
+#include <algorithm>
 #include <string>
+#include <type_traits>
 
 #include "batching.hpp"
 #include "eigrot/batch/matrix.hpp"
+#include "eigrot/batch/quaternion.hpp"
 
 namespace eigrot_py {
 
@@ -54,6 +58,32 @@ py::object orthonormalize(py::handle M, py::handle out) {
   });
 }
 
+/// Rotation.from_matrix in one call: the quaternions of M (matrix_to_quat,
+/// check=False) when every matrix is a rotation to atol (is_rotation_matrix;
+/// atol64 for float64 input, atol32 for float32), else None: the caller then
+/// replaces the others by their nearest rotations (scipy's answer).
+py::object matrix_to_quat_if_rotation(py::handle M, double atol64, double atol32) {
+  Batch<1> b("Rotation.from_matrix", {{{M, "matrix", {3, 3}}}});
+  bool all_rotations = true;
+  py::object q = b.run(py::none(), {4}, "",
+                       [&all_rotations, atol64, atol32](auto* o, const auto& in, const auto&,
+                                                        index_t n) {
+    using T = std::remove_pointer_t<decltype(o)>;
+    const T atol = static_cast<T>(std::is_same_v<T, float> ? atol32 : atol64);
+    constexpr index_t C = 256;  // the test's results, a chunk at a time
+    for (index_t i0 = 0; i0 < n && all_rotations; i0 += C) {
+      bool ok[C];
+      const index_t c = std::min(C, n - i0);
+      kb::is_rotation_matrix(in[0] + 9 * i0, ok, c, atol);
+      for (index_t j = 0; j < c; ++j) all_rotations &= ok[j];
+    }
+    if (all_rotations) kb::matrix_to_quat(in[0], o, n, false);
+    return BatchStatus{};
+  });
+  if (!all_rotations) return py::none();
+  return q;
+}
+
 }  // namespace
 
 void bind_matrix(py::module_& m) {
@@ -63,6 +93,8 @@ void bind_matrix(py::module_& m) {
         arg("passive") = false, arg("out") = none);
   m.def("is_rotation_matrix", &is_rotation_matrix, arg("M"), arg("atol"), arg("out") = none);
   m.def("orthonormalize", &orthonormalize, arg("M"), arg("out") = none);
+  m.def("matrix_to_quat_if_rotation", &matrix_to_quat_if_rotation, arg("M"), arg("atol64"),
+        arg("atol32"));
 }
 
 }  // namespace eigrot_py

@@ -70,6 +70,7 @@ _rv2q = _core.rotvec_to_quat
 _e2q = _core.euler_to_quat
 _q2e = _core.quat_to_euler
 _is_rot = _core.is_rotation_matrix
+_m2q_if_rot = _core.matrix_to_quat_if_rotation
 _q2aa = _core.quat_to_axis_angle
 _canon = _core.quat_canonical  # algebra1
 _q2mrp = _core.quat_to_mrp
@@ -230,11 +231,20 @@ class Rotation:
         >>> Rotation.from_quat([0, 0, 1, 1]).as_rotvec().round(6)
         array([0.      , 0.      , 1.570796])
         """
-        a = _as_float(quat, "Rotation.from_quat", "quat")
-        if a.ndim == 0 or a.shape[-1] != 4:
-            raise _shape_error("Rotation.from_quat", "quat", "(..., 4)", a)
+        q = None
+        if scalar_first is False:
+            try:  # the kernel takes what _as_float does; else the checks below
+                q = _xyzw_to_wxyz(quat)
+            except (TypeError, ValueError):
+                pass
+        if q is None:
+            a = _as_float(quat, "Rotation.from_quat", "quat")
+            if a.ndim == 0 or a.shape[-1] != 4:
+                raise _shape_error("Rotation.from_quat", "quat", "(..., 4)", a)
         try:
-            if scalar_first is False:
+            if q is not None:
+                _normalize(q, q)
+            elif scalar_first is False:
                 q = _xyzw_to_wxyz(a)
                 _normalize(q, q)
             else:
@@ -264,6 +274,17 @@ class Rotation:
                [0., 1., 0.],
                [0., 0., 1.]])
         """
+        if assume_valid is False:
+            # One kernel call for the common case, matrices that are rotations; for
+            # bad input (the kernel raises) and the others, the checks below.
+            try:
+                q = _m2q_if_rot(matrix, 1e-12, 1e-6)
+            except (TypeError, ValueError):
+                q = None
+            if q is not None:
+                r = _object_new(Rotation)
+                r._q = q
+                return r
         m = _as_float(matrix, "Rotation.from_matrix", "matrix")
         if m.ndim < 2 or m.shape[-2:] != (3, 3):
             raise _shape_error("Rotation.from_matrix", "matrix", "(..., 3, 3)", m)
@@ -336,6 +357,17 @@ class Rotation:
                [ 0.,  0.,  1.]])
         """
         if type(seq) is str and seq in _SEQ3:
+            if degrees is False:
+                # The kernel takes what _as_float does (lists, ints, float32 kept);
+                # for what it refuses, the checks below raise scipy's exception.
+                try:
+                    q = _e2q(angles, seq, False, None)
+                except (TypeError, ValueError):
+                    pass
+                else:
+                    r = _object_new(Rotation)
+                    r._q = q
+                    return r
             a = _as_float(angles, "Rotation.from_euler", "angles")
             if a.ndim == 0 or a.shape[-1] != 3:
                 raise ValueError(
@@ -693,10 +725,14 @@ class Rotation:
         >>> r.apply([1, 0, 0], inverse=True).round(12) + 0.0
         array([ 0., -1.,  0.])
         """
+        q = _conjugate(self._q, None) if inverse else self._q
+        try:  # the kernel takes what _as_float does; else the checks below
+            return _rotate(q, vectors, None)
+        except (TypeError, ValueError):
+            pass
         v = _as_float(vectors, "Rotation.apply", "vectors")
         if v.ndim == 0 or v.shape[-1] != 3:
             raise _shape_error("Rotation.apply", "vectors", "(..., 3)", v)
-        q = _conjugate(self._q, None) if inverse else self._q
         try:
             return _rotate(q, v, None)
         except ValueError:

@@ -362,3 +362,54 @@ TEST_CASE_TEMPLATE("batch::euler_to_matrix / euler_to_quat of 1 and 2 axes equal
     }
   }
 }
+
+TEST_CASE_TEMPLATE("batch::euler_to_quat (1 to 3 axes) / quat_to_euler: short batches (element by "
+                   "element) equal long ones bit for bit, statuses included", T, EIGROT_SCALARS) {
+  Rng rng = make_rng(263);
+  constexpr index_t N = 23;
+  const index_t short_n = eigrot::batch::detail::kBlock / 2 - 1;
+  std::vector<T> ang(static_cast<std::size_t>(3 * N));
+  for (auto& x : ang) x = uniform<T>(rng, -T(4), T(4));
+  ang[3 * 2 + 1] = eigrot::nan_v<T>;
+  std::vector<T> q(static_cast<std::size_t>(4 * N));
+  for (index_t i = 0; i < N; ++i) eigrot::store_quat(random_quat<T>(rng), q.data() + 4 * i);
+  std::fill(q.begin() + 4 * 1, q.begin() + 4 * 2, T(0));  // zero at 1
+  for (std::size_t k = 0; k < 4; ++k) q[4 * 2 + k] *= std::numeric_limits<T>::max() / T(2);  // rescaled
+  q[4 * 3 + 2] = eigrot::nan_v<T>;                                                   // NaN at 3
+  const int xyz[3] = {0, 1, 2};
+  eigrot::store_quat(ref_euler_quat(Vec3<T>(T(0.4), pi<T>() / 2, T(0.3)), xyz, true, true),
+                     q.data() + 4 * 5);  // XYZ passive (OPK) at phi = 90 degrees: locked
+  for (const char* name : {"x", "ZY", "xyz", "XYZ", "ZXZ", "YXZ"}) {
+    CAPTURE(name);
+    const eigrot::EulerAxes ax = *eigrot::parse_axes(name);
+    const auto k = static_cast<std::size_t>(ax.count);
+    for (bool passive : {false, true}) {
+      for (index_t n = 1; n <= short_n; ++n) {
+        const auto un = static_cast<std::size_t>(n);
+        std::vector<T> s(4 * un, T(-7)), l(4 * static_cast<std::size_t>(N), T(-7));
+        std::vector<T> a(k * static_cast<std::size_t>(N));
+        for (std::size_t i = 0; i < a.size(); ++i) a[i] = ang[i];
+        kb::euler_to_quat(a.data(), s.data(), n, ax, passive);
+        kb::euler_to_quat(a.data(), l.data(), N, ax, passive);
+        CHECK(std::memcmp(s.data(), l.data(), 4 * un * sizeof(T)) == 0);
+        if (ax.count != 3) continue;
+        std::vector<T> es(3 * un, T(-7)), el(3 * static_cast<std::size_t>(N), T(-7));
+        BatchStatus gs, gl;
+        const BatchStatus ss = kb::quat_to_euler(q.data(), es.data(), n, ax.seq, passive,
+                                                 eigrot::gimbal_atol<T>, gs);
+        const BatchStatus sl = kb::quat_to_euler(q.data(), el.data(), N, ax.seq, passive,
+                                                 eigrot::gimbal_atol<T>, gl);
+        CHECK(std::memcmp(es.data(), el.data(), 3 * un * sizeof(T)) == 0);
+        CHECK(ss.count == (n > 1 ? 1 : 0));
+        CHECK(ss.first == (n > 1 ? 1 : -1));
+        CHECK(sl.first == 1);
+        if (std::string(name) == "XYZ" && passive) CHECK(gl.first == 5);  // the locked one
+        if (gl.first >= 0 && gl.first < n) {
+          CHECK(gs.first == gl.first);
+        } else {
+          CHECK(gs.count == 0);
+        }
+      }
+    }
+  }
+}

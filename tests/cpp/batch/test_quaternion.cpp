@@ -218,3 +218,60 @@ TEST_CASE_TEMPLATE("quat_to_matrix and matrix_to_quat batches: zero q and non-ro
   CHECK_FALSE(std::isnan(at(back, 4 * 4)));
   CHECK_FALSE(std::isnan(at(back, 4 * 9)));
 }
+
+// ---------------------------------------------------------------------------
+// Short batches (n < kBlock / 2) run element by element: the same bits and
+// statuses as the same elements inside a long (blocked) batch.
+
+namespace {
+template <class T>
+bool same_prefix(const std::vector<T>& a, const std::vector<T>& b, std::size_t k) {
+  return std::memcmp(a.data(), b.data(), k * sizeof(T)) == 0;
+}
+}  // namespace
+
+TEST_CASE_TEMPLATE("quat_rotate / quat_to_matrix / matrix_to_quat: short batches equal long ones",
+                   T, EIGROT_SCALARS) {
+  Rng rng = make_rng(211);
+  std::vector<T> q = random_quats<T>(rng, N, true), v = random_vecs<T>(rng, N, T(3));
+  std::vector<T> m = random_matrices<T>(rng, N);
+  // the odd elements among the first few: a zero quaternion, a huge and a tiny
+  // one (rescaled), NaN; a matrix that is no rotation
+  for (std::size_t k = 0; k < 4; ++k) q[4 * 1 + k] = T(0);
+  for (std::size_t k = 0; k < 4; ++k) q[4 * 2 + k] *= std::numeric_limits<T>::max() / T(4);
+  for (std::size_t k = 0; k < 4; ++k) q[4 * 3 + k] *= std::numeric_limits<T>::min();
+  q[4 * 4 + 2] = std::numeric_limits<T>::quiet_NaN();
+  for (std::size_t k = 0; k < 9; ++k) m[9 * 2 + k] *= T(2);
+  const index_t short_n = eigrot::batch::detail::kBlock / 2 - 1;
+  for (index_t n = 1; n <= short_n; ++n) {
+    const auto un = static_cast<std::size_t>(n);
+    std::vector<T> rs = buffer<T>(n, 3), rl = buffer<T>(N, 3);
+    const BatchStatus a = kb::quat_rotate(q.data(), 4, v.data(), 3, rs.data(), n);
+    const BatchStatus b = kb::quat_rotate(q.data(), 4, v.data(), 3, rl.data(), N);
+    CHECK(same_prefix(rs, rl, 3 * un));
+    CHECK(a.count == (n > 1 ? 1 : 0));
+    CHECK(a.first == (n > 1 ? 1 : -1));
+    CHECK(b.first == 1);
+    // broadcast quaternion (step 0)
+    std::vector<T> bs = buffer<T>(n, 3), bl = buffer<T>(N, 3);
+    kb::quat_rotate(q.data(), 0, v.data(), 3, bs.data(), n);
+    kb::quat_rotate(q.data(), 0, v.data(), 3, bl.data(), N);
+    CHECK(same_prefix(bs, bl, 3 * un));
+
+    std::vector<T> ms = buffer<T>(n, 9), ml = buffer<T>(N, 9);
+    const BatchStatus c = kb::quat_to_matrix(q.data(), ms.data(), n);
+    kb::quat_to_matrix(q.data(), ml.data(), N);
+    CHECK(same_prefix(ms, ml, 9 * un));
+    CHECK(c.count == (n > 1 ? 1 : 0));
+
+    for (bool check : {true, false}) {
+      std::vector<T> qs = buffer<T>(n, 4), ql = buffer<T>(N, 4);
+      const BatchStatus d = kb::matrix_to_quat(m.data(), qs.data(), n, check);
+      const BatchStatus e = kb::matrix_to_quat(m.data(), ql.data(), N, check);
+      CHECK(same_prefix(qs, ql, 4 * un));
+      CHECK(d.count == (check && n > 2 ? 1 : 0));
+      CHECK(d.first == (check && n > 2 ? 2 : -1));
+      CHECK(e.count == (check ? 1 : 0));
+    }
+  }
+}

@@ -221,6 +221,9 @@ BatchStatus quat_rotate_blocked(const T* q, index_t q_step, const T* v, index_t 
 template <class T>
 BatchStatus quat_rotate(const T* q, index_t q_step, const T* v, index_t v_step, T* out,
                         index_t n) noexcept {
+  // A short batch (one rotation, typically): element by element, the same
+  // results without a block padded to kBlock elements.
+  if (n < detail::kBlock / 2) return detail::quat_rotate_each(q, q_step, v, v_step, out, n);
   return detail::quat_rotate_blocked(q, q_step, v, v_step, out, n);
 }
 
@@ -285,6 +288,7 @@ BatchStatus quat_to_matrix_blocked(const T* q, T* out, index_t n) noexcept {
 /// float: blocked and vectorised 4-wide; double: element by element (faster there).
 template <class T>
 BatchStatus quat_to_matrix(const T* q, T* out, index_t n) noexcept {
+  if (n < detail::kBlock / 2) return detail::quat_to_matrix_each(q, out, n);  // short: as quat_rotate
   return detail::quat_to_matrix_blocked(q, out, n);
 }
 
@@ -315,6 +319,18 @@ template <class T>
 BatchStatus matrix_to_quat(const T* m, T* out, index_t n, bool check = true) noexcept {
   BatchStatus st;
   constexpr index_t B = detail::kBlock;
+  if (n < B / 2) {  // a short batch: element by element (as quat_rotate), the same results
+    for (index_t i = 0; i < n; ++i) {
+      const Mat3<T> M = load_mat(m + 9 * i);
+      if (check && !acceptable_rotation(M)) {
+        st.flag(i);
+        detail::store_nan(out + 4 * i, 4);
+        continue;
+      }
+      store_quat(eigrot::matrix_to_quat(M), out + 4 * i);
+    }
+    return st;
+  }
   detail::BlockWriter<T> wr(out, 4 * n);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
