@@ -336,31 +336,31 @@ BatchStatus quat_to_euler(const T* q, T* out, index_t n, EulerSequence seq, bool
                           BatchStatus& gimbal) noexcept {
   BatchStatus st;
   constexpr index_t B = detail::kBlock;
-  const eigrot::detail::EulerPlan pl = eigrot::detail::euler_plan(seq, passive);
   if (n < B / 2) {
-    // A short batch: element by element (extract_block does so below B / 2
-    // too), without the padded block's vectorised passes; the same arithmetic.
-    // (zero-initialised: the compiler cannot see that only the first n are read)
-    T mats[9 * (B / 2)] = {}, ang[3][B], dist[B];
-    const T unused[9][B] = {};  // the block layout, not read below B / 2
-    bool nonzero[B] = {};
+    // A short batch: element by element, as extract_block and store_block do
+    // below B / 2, without the padded block's vectorised passes; the same
+    // arithmetic (quat_to_matrix_entries, then detail::extract_euler).
     for (index_t j = 0; j < n; ++j) {
       const T* qj = q + 4 * j;
       T e[9];
       const T n2 = eigrot::detail::quat_to_matrix_entries(qj[0], qj[1], qj[2], qj[3], e);
-      nonzero[j] = true;
+      Mat3<T> M = load_mat(e);
       if (!((n2 >= detail::sq_low<T>) & (n2 <= detail::sq_high<T>))) {
         const Quat<T> a = detail::load_quat_scaled(qj);
-        nonzero[j] = quat_squared_norm(a) != T(0);
-        const Mat3<T> mj = nonzero[j] ? eigrot::quat_to_matrix(a) : Mat3<T>::Identity().eval();
-        for (int k = 0; k < 9; ++k) e[k] = mj(k / 3, k % 3);
+        if (quat_squared_norm(a) == T(0)) {  // reported, NaN out
+          st.flag(j);
+          detail::store_nan(out + 3 * j, 3);
+          continue;
+        }
+        M = eigrot::quat_to_matrix(a);
       }
-      for (int k = 0; k < 9; ++k) mats[9 * j + k] = e[k];
+      T dist;
+      store_vec(eigrot::detail::extract_euler(M, seq, passive, dist), out + 3 * j);
+      if (dist <= atol) gimbal.flag(j);
     }
-    euler_detail::extract_block<true>(pl, seq, passive, unused, mats, n, nonzero, ang, dist);
-    euler_detail::store_block(ang, dist, nonzero, 0, n, atol, out, st, gimbal);
     return st;
   }
+  const eigrot::detail::EulerPlan pl = eigrot::detail::euler_plan(seq, passive);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T qw[B], qx[B], qy[B], qz[B];
