@@ -363,7 +363,7 @@ TEST_CASE_TEMPLATE("batch::euler_to_matrix / euler_to_quat of 1 and 2 axes equal
   }
 }
 
-TEST_CASE_TEMPLATE("batch::euler_to_quat (1 to 3 axes) / quat_to_euler: short batches (element by "
+TEST_CASE_TEMPLATE("batch::euler_to_quat / euler_to_matrix (1 to 3 axes) / quat_to_euler: short batches (element by "
                    "element) equal long ones bit for bit, statuses included", T, EIGROT_SCALARS) {
   Rng rng = make_rng(263);
   constexpr index_t N = 23;
@@ -392,6 +392,10 @@ TEST_CASE_TEMPLATE("batch::euler_to_quat (1 to 3 axes) / quat_to_euler: short ba
         kb::euler_to_quat(a.data(), s.data(), n, ax, passive);
         kb::euler_to_quat(a.data(), l.data(), N, ax, passive);
         CHECK(std::memcmp(s.data(), l.data(), 4 * un * sizeof(T)) == 0);
+        std::vector<T> ms(9 * un, T(-7)), ml(9 * static_cast<std::size_t>(N), T(-7));
+        kb::euler_to_matrix(a.data(), ms.data(), n, ax, passive);
+        kb::euler_to_matrix(a.data(), ml.data(), N, ax, passive);
+        CHECK(std::memcmp(ms.data(), ml.data(), 9 * un * sizeof(T)) == 0);
         if (ax.count != 3) continue;
         std::vector<T> es(3 * un, T(-7)), el(3 * static_cast<std::size_t>(N), T(-7));
         BatchStatus gs, gl;

@@ -77,6 +77,14 @@ template <index_t NA, class T>
 void euler_to_matrix_n(const T* angles, T* out, index_t n, EulerSequence seq,
                        bool passive) noexcept {
   constexpr index_t B = detail::kBlock;
+  if (n < B / 2) {  // a short batch: element by element, as euler_to_quat_n
+    for (index_t i = 0; i < n; ++i) {
+      Vec3<T> a = Vec3<T>::Zero();
+      for (index_t k = 0; k < NA; ++k) a[k] = angles[NA * i + k];
+      store_mat(eigrot::euler_to_matrix(a, seq, passive), out + 9 * i);
+    }
+    return;
+  }
   const eigrot::detail::AngleForm f = eigrot::detail::angle_form(seq);
   const T sg = T(f.r.s);
   // A(row, col) is M(p[row], p[col]) (passive: M(p[col], p[row])).
