@@ -16,12 +16,6 @@
 namespace eigrot_test {
 using eigrot::EulerSequence;
 
-/// A tolerance given for double and for float.
-template <class T>
-T by_type(double for_double, double for_float) {
-  return T(std::is_same_v<T, double> ? for_double : for_float);
-}
-
 /// All 24 forms: the 12 sequences, extrinsic (lower case) then intrinsic.
 struct Form {
   std::string name;

@@ -17,6 +17,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 #include "eigrot/types.hpp"
@@ -29,6 +30,12 @@ using eigrot::Vec3;
 
 /// Both scalar types every test runs in.
 #define EIGROT_SCALARS float, double
+
+/// A tolerance given for double and for float.
+template <class T>
+T by_type(double for_double, double for_float) {
+  return T(std::is_same_v<T, double> ? for_double : for_float);
+}
 
 /// n values uniform in [lo, hi) (drawn in double, rounded to T), seeded.
 template <class T>

@@ -14,11 +14,6 @@
 namespace eigrot_test::photo_test {
 using eigrot::index_t;
 
-template <class T>
-T by_type(double for_double, double for_float) {
-  return T(std::is_same_v<T, double> ? for_double : for_float);
-}
-
 /// S = [[0,1,0],[1,0,0],[0,0,-1]] (design.md), typed in.
 template <class T>
 Mat3<T> S() {

@@ -24,7 +24,7 @@ using eigrot::index_t;
 namespace kbd = eigrot::batch::detail;
 
 namespace {
-constexpr std::size_t kB = static_cast<std::size_t>(kbd::kBlock);
+constexpr std::size_t kBlockLen = static_cast<std::size_t>(kbd::kBlock);
 
 /// Largest |component|.
 template <class V>
@@ -196,15 +196,15 @@ TEST_CASE_TEMPLATE("canonical_block: the first non-zero component positive, no -
     for (T b : vals)
       for (T c : vals)
         for (T d : {T(0), -T(0), T(1), T(-1)}) qs.emplace_back(a, b, c, d);
-  while (qs.size() % kB != 0) qs.push_back(random_quat<T>(rng));
-  for (std::size_t b0 = 0; b0 < qs.size(); b0 += kB) {
-    T w[kB], x[kB], y[kB], z[kB];
-    for (std::size_t j = 0; j < kB; ++j) {
+  while (qs.size() % kBlockLen != 0) qs.push_back(random_quat<T>(rng));
+  for (std::size_t b0 = 0; b0 < qs.size(); b0 += kBlockLen) {
+    T w[kBlockLen], x[kBlockLen], y[kBlockLen], z[kBlockLen];
+    for (std::size_t j = 0; j < kBlockLen; ++j) {
       const Quat<T>& q = qs[b0 + j];
       w[j] = q.w(), x[j] = q.x(), y[j] = q.y(), z[j] = q.z();
     }
     kbd::canonical_block(w, x, y, z);
-    for (std::size_t j = 0; j < kB; ++j) {
+    for (std::size_t j = 0; j < kBlockLen; ++j) {
       const Quat<T>& q = qs[b0 + j];
       const T in[4] = {q.w(), q.x(), q.y(), q.z()};
       const T got[4] = {w[j], x[j], y[j], z[j]};
@@ -267,16 +267,16 @@ TEST_CASE_TEMPLATE("fast_accept_block never accepts what acceptable_rotation ref
   bad(1, 2) = std::numeric_limits<T>::infinity();
   ms.push_back(bad), kind.push_back(2);
   ms.push_back(Mat3<T>::Zero()), kind.push_back(1);
-  while (ms.size() % kB != 0) ms.push_back(Mat3<T>::Identity()), kind.push_back(0);
+  while (ms.size() % kBlockLen != 0) ms.push_back(Mat3<T>::Identity()), kind.push_back(0);
 
   int unsound = 0, rotations_refused = 0, clear_accepted = 0;
-  for (std::size_t b0 = 0; b0 < ms.size(); b0 += kB) {
-    T a[9][kB];
-    for (std::size_t j = 0; j < kB; ++j)
+  for (std::size_t b0 = 0; b0 < ms.size(); b0 += kBlockLen) {
+    T a[9][kBlockLen];
+    for (std::size_t j = 0; j < kBlockLen; ++j)
       for (int k = 0; k < 9; ++k) a[k][j] = ms[b0 + j](k / 3, k % 3);
-    bool accept[kB];
+    bool accept[kBlockLen];
     kbd::fast_accept_block(a, accept);
-    for (std::size_t j = 0; j < kB; ++j) {
+    for (std::size_t j = 0; j < kBlockLen; ++j) {
       const Mat3<T>& m = ms[b0 + j];
       unsound += accept[j] && !(eigrot::rotation_deviation(m) <= tolerance);
       rotations_refused += kind[b0 + j] == 0 && !accept[j];
@@ -292,8 +292,8 @@ TEST_CASE_TEMPLATE("load_checked_block: entries relabelled, identity padding, ex
                    EIGROT_SCALARS) {
   Rng rng = make_rng(907);
   const T tolerance = eigrot::matrix_check_tolerance<T>;
-  std::vector<T> m(9 * kB);
-  for (std::size_t j = 0; j < kB; ++j) {
+  std::vector<T> m(9 * kBlockLen);
+  for (std::size_t j = 0; j < kBlockLen; ++j) {
     Mat3<T> r = eigrot::quat_to_matrix(random_quat<T>(rng));
     if (j % 4 == 1) r = -r;                                        // refused
     if (j % 4 == 2) r(0, 1) += T(0.5) * tolerance;                 // inside: accepted
@@ -304,8 +304,8 @@ TEST_CASE_TEMPLATE("load_checked_block: entries relabelled, identity padding, ex
   const auto transpose = [](int k) { return 3 * (k % 3) + k / 3; };
   for (index_t cnt : {index_t(0), index_t(1), index_t(7), kbd::kBlock}) {
     for (bool check : {false, true}) {
-      T a[9][kB], b[9][kB];
-      bool acc[kB], acc_t[kB];
+      T a[9][kBlockLen], b[9][kBlockLen];
+      bool acc[kBlockLen], acc_t[kBlockLen];
       kbd::load_checked_block(m.data(), cnt, check, a, acc);
       kbd::load_checked_block(m.data(), cnt, check, b, acc_t, transpose);
       int wrong = 0;

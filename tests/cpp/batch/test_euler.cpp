@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "eigrot/euler.hpp"
+#include "batch_helpers.hpp"
 #include "euler_helpers.hpp"
 #include "helpers.hpp"
 
@@ -32,12 +33,6 @@ std::vector<T> rotations(Rng& rng, index_t n) {
   for (index_t i = 0; i < n; ++i)
     eigrot::store_mat(eigrot::quat_to_matrix(random_quat<T>(rng)), v.data() + 9 * i);
   return v;
-}
-template <class T>
-bool all_nan(const T* p, int k) {
-  for (int i = 0; i < k; ++i)
-    if (!std::isnan(p[i])) return false;
-  return true;
 }
 template <class T>
 bool all_finite(const T* p, int k) {
@@ -111,7 +106,7 @@ TEST_CASE_TEMPLATE("batch::matrix_to_euler: non-rotations with check, gimbal cou
     CHECK(gimbal.first == 3);
     for (index_t i : {2, 5, 6, 8, 9}) {
       CAPTURE(i);
-      CHECK(all_nan(out.data() + 3 * i, 3));
+      CHECK(batch_test::all_nan(out.data() + 3 * i, 3));
     }
     for (index_t i : {0, 1, 3, 4, 7, 10, 11, 12, 13, 14, 15}) {
       CAPTURE(i);
@@ -126,7 +121,7 @@ TEST_CASE_TEMPLATE("batch::matrix_to_euler: non-rotations with check, gimbal cou
     CHECK(st2.count == 0);
     CHECK(st2.first == -1);
     for (index_t i : {2, 5, 6}) CHECK(all_finite(out.data() + 3 * i, 3));
-    for (index_t i : {8, 9}) CHECK(all_nan(out.data() + 3 * i, 3));
+    for (index_t i : {8, 9}) CHECK(batch_test::all_nan(out.data() + 3 * i, 3));
     // is_gimbal_lock over the batch
     bool mask[N];
     kb::is_gimbal_lock(m.data(), mask, N, f.seq, false, eigrot::gimbal_atol<T>);
@@ -153,13 +148,13 @@ TEST_CASE_TEMPLATE("batch::matrix_to_euler: NaN in any entry gives three NaN, no
                                                  eigrot::gimbal_atol<T>, gimbal);
       CHECK(st.count == 0);
       CHECK(gimbal.count == 0);
-      CHECK(all_nan(out.data(), 27));
+      CHECK(batch_test::all_nan(out.data(), 27));
     }
     BatchStatus gimbal;
     std::fill(out.begin(), out.end(), T(-7));
     CHECK(kb::matrix_to_opk(m.data(), out.data(), 9, true, eigrot::gimbal_atol<T>, gimbal)
               .count == 0);
-    CHECK(all_nan(out.data(), 27));
+    CHECK(batch_test::all_nan(out.data(), 27));
   }
 }
 
@@ -193,8 +188,8 @@ TEST_CASE_TEMPLATE("batch::quat_to_euler / quat_to_opk: zero quaternion reported
     CAPTURE(i);
     if (i == 9) continue;  // (1e-30, 0, 0, 0): checked below
     if (i == 4 || i == 7 || i == 6) {
-      CHECK(all_nan(out.data() + 3 * i, 3));
-      CHECK(all_nan(out2.data() + 3 * i, 3));
+      CHECK(batch_test::all_nan(out.data() + 3 * i, 3));
+      CHECK(batch_test::all_nan(out2.data() + 3 * i, 3));
       continue;
     }
     const Quat<T> qi = eigrot::load_quat(q.data() + 4 * i);
@@ -313,7 +308,7 @@ TEST_CASE_TEMPLATE("batch::matrix_to_euler: a short batch (element by element) a
       for (index_t i = 0; i < 6; ++i) {
         CAPTURE(i);
         const bool nan_expected = i == 5 || (check && (i == 1 || i == 3));
-        CHECK(all_nan(short_out.data() + 3 * i, 3) == nan_expected);
+        CHECK(batch_test::all_nan(short_out.data() + 3 * i, 3) == nan_expected);
         if (!nan_expected)
           CHECK(std::memcmp(short_out.data() + 3 * i, long_out.data() + 3 * i, 3 * sizeof(T)) ==
                 0);

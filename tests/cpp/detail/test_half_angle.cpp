@@ -50,12 +50,12 @@ bool at_half_turn(T n2) {
 /// Max errors of c and f over n2s, in ulps of T (ulp_error against long
 /// double); every value must be in the range, those at a half turn flagged.
 template <class T>
-struct Errors {
+struct HalfAngleErrors {
   long double c = 0, f = 0;
   T c_at = 0, f_at = 0;
 };
 template <class T>
-void measure(const std::vector<T>& n2s, Errors<T>& e) {
+void measure_half_angle(const std::vector<T>& n2s, HalfAngleErrors<T>& e) {
   for (const T n2 : n2s) {
     T c = 0, f = 0;
     if (at_half_turn(n2)) {
@@ -92,8 +92,8 @@ TEST_CASE_TEMPLATE("half_angle: c and f within 3 ulp of cosl / sinl over [0, kMa
                          Range{"below the limit", ha::kMaxN2 - 1e-3, ha::kMaxN2}}) {
     const std::string name = r.name;
     CAPTURE(name);
-    Errors<T> e;
-    measure(uniform_values<T>(29, 400000, r.lo, r.hi), e);
+    HalfAngleErrors<T> e;
+    measure_half_angle(uniform_values<T>(29, 400000, r.lo, r.hi), e);
     MESSAGE(name << ": max ulp c " << double(e.c) << " (n2 = " << e.c_at << "), f " << double(e.f)
                  << " (n2 = " << e.f_at << ")");
     CHECK(e.c < 3.0L);
@@ -108,8 +108,8 @@ TEST_CASE_TEMPLATE("half_angle: c and f within 3 ulp of cosl / sinl over [0, kMa
     for (int k = 0; k < 9; ++k, y = std::nextafter(y, max_n2 + 1))
       if (y <= max_n2) edges.push_back(y);
   }
-  Errors<T> e;
-  measure(edges, e);
+  HalfAngleErrors<T> e;
+  measure_half_angle(edges, e);
   MESSAGE("edges: max ulp c " << double(e.c) << " (n2 = " << e.c_at << "), f " << double(e.f)
                               << " (n2 = " << e.f_at << ")");
   CHECK(e.c < 3.0L);

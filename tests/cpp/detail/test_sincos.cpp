@@ -20,23 +20,23 @@ using eigrot_test::wide_long_double;
 
 namespace {
 
-constexpr std::size_t B = 16;
+constexpr std::size_t kSincosBlock = 16;
 
 /// Max ulp errors of sin and cos over xs (run through the block version,
 /// and checked bit for bit against the single-value version).
 template <class T>
-struct Errors {
+struct SincosErrors {
   long double sin = 0, cos = 0;
   T sin_at = 0, cos_at = 0;
   std::size_t mismatches = 0;
 };
 template <class T>
-void measure(const std::vector<T>& xs, Errors<T>& err) {
-  for (std::size_t i0 = 0; i0 + B <= xs.size(); i0 += B) {
-    T x[B], s[B], c[B];
-    for (std::size_t j = 0; j < B; ++j) x[j] = xs[i0 + j];
+void measure_sincos(const std::vector<T>& xs, SincosErrors<T>& err) {
+  for (std::size_t i0 = 0; i0 + kSincosBlock <= xs.size(); i0 += kSincosBlock) {
+    T x[kSincosBlock], s[kSincosBlock], c[kSincosBlock];
+    for (std::size_t j = 0; j < kSincosBlock; ++j) x[j] = xs[i0 + j];
     eigrot::detail::sincos(x, s, c);
-    for (std::size_t j = 0; j < B; ++j) {
+    for (std::size_t j = 0; j < kSincosBlock; ++j) {
       const long double xl = x[j];
       const long double es = ulp_error(s[j], std::sin(xl));
       const long double ec = ulp_error(c[j], std::cos(xl));
@@ -51,7 +51,7 @@ void measure(const std::vector<T>& xs, Errors<T>& err) {
 
 /// Special values: zeros, tiny and subnormal, the doubles nearest to k pi/2
 /// (the worst cancellation in the reduction), around the range limit and
-/// beyond it, padded to a multiple of B.
+/// beyond it, padded to a multiple of kSincosBlock.
 template <class T>
 std::vector<T> special_values() {
   using L = std::numeric_limits<T>;
@@ -72,7 +72,7 @@ std::vector<T> special_values() {
       v.push_back(y);
       v.push_back(-y);
     }
-  while (v.size() % B != 0) v.push_back(T(0.25));
+  while (v.size() % kSincosBlock != 0) v.push_back(T(0.25));
   return v;
 }
 
@@ -94,16 +94,16 @@ TEST_CASE("sincos<double>: within 1 ulp of sinl / cosl, block = single value") {
                          Range{"[-1e-3, 1e-3]", 250000, -1e-3, 1e-3}}) {
     const std::string range_name = r.name;
     CAPTURE(range_name);
-    Errors<double> e;
-    measure(uniform_values<double>(17, r.n, r.lo, r.hi), e);
+    SincosErrors<double> e;
+    measure_sincos(uniform_values<double>(17, r.n, r.lo, r.hi), e);
     MESSAGE(range_name << ": max ulp sin " << double(e.sin) << " (x = " << e.sin_at << "), cos "
                    << double(e.cos) << " (x = " << e.cos_at << ")");
     CHECK(e.sin < 1.0L);
     CHECK(e.cos < 1.0L);
     CHECK(e.mismatches == 0);
   }
-  Errors<double> e;
-  measure(special_values<double>(), e);
+  SincosErrors<double> e;
+  measure_sincos(special_values<double>(), e);
   MESSAGE("special values: max ulp sin " << double(e.sin) << " (x = " << e.sin_at << "), cos "
                                          << double(e.cos) << " (x = " << e.cos_at << ")");
   CHECK(e.sin < 1.0L);
@@ -118,16 +118,16 @@ TEST_CASE("sincos<float>: computed in double, within 0.5 ulp (+ rounding of the 
   }
   for (double hi : {3.2, 1e5}) {
     CAPTURE(hi);
-    Errors<float> e;
-    measure(uniform_values<float>(19, 1000000, -hi, hi), e);
+    SincosErrors<float> e;
+    measure_sincos(uniform_values<float>(19, 1000000, -hi, hi), e);
     MESSAGE("float [-" << hi << ", " << hi << "]: max ulp sin " << double(e.sin) << ", cos "
                        << double(e.cos));
     CHECK(e.sin <= 0.5001L);
     CHECK(e.cos <= 0.5001L);
     CHECK(e.mismatches == 0);
   }
-  Errors<float> e;
-  measure(special_values<float>(), e);
+  SincosErrors<float> e;
+  measure_sincos(special_values<float>(), e);
   CHECK(e.sin <= 0.5001L);
   CHECK(e.cos <= 0.5001L);
   CHECK(e.mismatches == 0);
@@ -137,10 +137,10 @@ TEST_CASE_TEMPLATE("sincos: signed zeros, NaN, infinities, fall-back beyond the 
                    double) {
   using L = std::numeric_limits<T>;
   const T big = T(2) * T(eigrot::detail::sincos_impl::kMax);
-  T x[B] = {T(0), -T(0), L::quiet_NaN(), -L::quiet_NaN(), L::infinity(), -L::infinity(),
+  T x[kSincosBlock] = {T(0), -T(0), L::quiet_NaN(), -L::quiet_NaN(), L::infinity(), -L::infinity(),
             big, -big, L::max(), T(0.5), T(-0.5), T(1), L::denorm_min(), -L::denorm_min(),
             T(3), T(-3)};
-  T s[B], c[B];
+  T s[kSincosBlock], c[kSincosBlock];
   eigrot::detail::sincos(x, s, c);
   CHECK(same_bits(s[0], T(0)));
   CHECK(same_bits(s[1], -T(0)));  // sin(-0) = -0
@@ -156,7 +156,7 @@ TEST_CASE_TEMPLATE("sincos: signed zeros, NaN, infinities, fall-back beyond the 
   }
   CHECK(same_bits(s[12], L::denorm_min()));
   CHECK(same_bits(s[13], -L::denorm_min()));
-  for (std::size_t j = 0; j < B; ++j) {
+  for (std::size_t j = 0; j < kSincosBlock; ++j) {
     T s1, c1;
     eigrot::detail::sincos(x[j], s1, c1);
     CHECK((same_bits(s1, s[j]) || (std::isnan(s1) && std::isnan(s[j]))));
