@@ -45,16 +45,16 @@ bool all_finite(const T* p, int k) {
 TEST_CASE_TEMPLATE("batch::euler_to_matrix / euler_to_quat / opk equal the single functions", T,
                    EIGROT_SCALARS) {
   Rng rng = make_rng(157);
-  constexpr index_t N = 23;
-  std::vector<T> ang(static_cast<std::size_t>(3 * N));
+  constexpr index_t num = 23;
+  std::vector<T> ang(static_cast<std::size_t>(3 * num));
   for (auto& x : ang) x = uniform<T>(rng, -T(4), T(4));
   for (const Form& f : all_forms()) {
     for (bool passive : {false, true}) {
-      std::vector<T> m(static_cast<std::size_t>(9 * N), T(-7));
-      std::vector<T> q(static_cast<std::size_t>(4 * N), T(-7));
-      kb::euler_to_matrix(ang.data(), m.data(), N, f.seq, passive);
-      kb::euler_to_quat(ang.data(), q.data(), N, f.seq, passive);
-      for (index_t i = 0; i < N; ++i) {
+      std::vector<T> m(static_cast<std::size_t>(9 * num), T(-7));
+      std::vector<T> q(static_cast<std::size_t>(4 * num), T(-7));
+      kb::euler_to_matrix(ang.data(), m.data(), num, f.seq, passive);
+      kb::euler_to_quat(ang.data(), q.data(), num, f.seq, passive);
+      for (index_t i = 0; i < num; ++i) {
         const Vec3<T> a = eigrot::load_vec(ang.data() + 3 * i);
         CHECK(eigrot::load_mat(m.data() + 9 * i) == eigrot::euler_to_matrix(a, f.seq, passive));
         CHECK(eigrot::load_quat(q.data() + 4 * i).coeffs() ==
@@ -62,10 +62,10 @@ TEST_CASE_TEMPLATE("batch::euler_to_matrix / euler_to_quat / opk equal the singl
       }
     }
   }
-  std::vector<T> m(static_cast<std::size_t>(9 * N)), q(static_cast<std::size_t>(4 * N));
-  kb::opk_to_matrix(ang.data(), m.data(), N);
-  kb::opk_to_quat(ang.data(), q.data(), N);
-  for (index_t i = 0; i < N; ++i) {
+  std::vector<T> m(static_cast<std::size_t>(9 * num)), q(static_cast<std::size_t>(4 * num));
+  kb::opk_to_matrix(ang.data(), m.data(), num);
+  kb::opk_to_quat(ang.data(), q.data(), num);
+  for (index_t i = 0; i < num; ++i) {
     const Vec3<T> a = eigrot::load_vec(ang.data() + 3 * i);
     CHECK(eigrot::load_mat(m.data() + 9 * i) == eigrot::opk_to_matrix(a));
     CHECK(eigrot::load_quat(q.data() + 4 * i).coeffs() == eigrot::opk_to_quat(a).coeffs());
@@ -79,10 +79,10 @@ TEST_CASE_TEMPLATE("batch::euler_to_matrix / euler_to_quat / opk equal the singl
 TEST_CASE_TEMPLATE("batch::matrix_to_euler: non-rotations with check, gimbal count, NaN", T,
                    EIGROT_SCALARS) {
   Rng rng = make_rng(163);
-  constexpr index_t N = 16;
+  constexpr index_t num = 16;
   for (const Form& f : all_forms()) {
     CAPTURE(f.name);
-    std::vector<T> m = rotations<T>(rng, N);
+    std::vector<T> m = rotations<T>(rng, num);
     // non-rotations at 2 (reflection), 5 (scaled), 6 (garbage)
     Mat3<T> refl = Mat3<T>::Identity();
     refl(2, 2) = T(-1);
@@ -96,9 +96,9 @@ TEST_CASE_TEMPLATE("batch::matrix_to_euler: non-rotations with check, gimbal cou
     std::fill(m.begin() + 9 * 9, m.begin() + 9 * 10, eigrot::nan_v<T>);
     m[9 * 8 + 4] = eigrot::nan_v<T>;
 
-    std::vector<T> out(static_cast<std::size_t>(3 * N), T(-7));
+    std::vector<T> out(static_cast<std::size_t>(3 * num), T(-7));
     BatchStatus gimbal;
-    const BatchStatus st = kb::matrix_to_euler(m.data(), out.data(), N, f.seq, false, true,
+    const BatchStatus st = kb::matrix_to_euler(m.data(), out.data(), num, f.seq, false, true,
                                                eigrot::gimbal_atol<T>, gimbal);
     CHECK(st.count == 3);
     CHECK(st.first == 2);
@@ -116,15 +116,15 @@ TEST_CASE_TEMPLATE("batch::matrix_to_euler: non-rotations with check, gimbal cou
     CHECK(out[3 * 3 + 2] == T(0));  // locked: third angle 0
     // check = false lets the non-rotations through (finite, meaningless)
     BatchStatus g2;
-    const BatchStatus st2 = kb::matrix_to_euler(m.data(), out.data(), N, f.seq, false, false,
+    const BatchStatus st2 = kb::matrix_to_euler(m.data(), out.data(), num, f.seq, false, false,
                                                 eigrot::gimbal_atol<T>, g2);
     CHECK(st2.count == 0);
     CHECK(st2.first == -1);
     for (index_t i : {2, 5, 6}) CHECK(all_finite(out.data() + 3 * i, 3));
     for (index_t i : {8, 9}) CHECK(batch_test::all_nan(out.data() + 3 * i, 3));
     // is_gimbal_lock over the batch
-    bool mask[N];
-    kb::is_gimbal_lock(m.data(), mask, N, f.seq, false, eigrot::gimbal_atol<T>);
+    bool mask[num];
+    kb::is_gimbal_lock(m.data(), mask, num, f.seq, false, eigrot::gimbal_atol<T>);
     CHECK(mask[3]);
     CHECK(mask[11]);
     CHECK_FALSE(mask[0]);
@@ -161,9 +161,9 @@ TEST_CASE_TEMPLATE("batch::matrix_to_euler: NaN in any entry gives three NaN, no
 TEST_CASE_TEMPLATE("batch::quat_to_euler / quat_to_opk: zero quaternion reported, NaN, gimbal",
                    T, EIGROT_SCALARS) {
   Rng rng = make_rng(167);
-  constexpr index_t N = 10;
-  std::vector<T> q(static_cast<std::size_t>(4 * N));
-  for (index_t i = 0; i < N; ++i) eigrot::store_quat(random_quat<T>(rng), q.data() + 4 * i);
+  constexpr index_t num = 10;
+  std::vector<T> q(static_cast<std::size_t>(4 * num));
+  for (index_t i = 0; i < num; ++i) eigrot::store_quat(random_quat<T>(rng), q.data() + 4 * i);
   std::fill(q.begin() + 4 * 4, q.begin() + 4 * 5, T(0));  // zero at 4
   std::fill(q.begin() + 4 * 7, q.begin() + 4 * 8, T(0));  // and 7
   q[4 * 6 + 2] = eigrot::nan_v<T>;                          // NaN at 6
@@ -173,10 +173,10 @@ TEST_CASE_TEMPLATE("batch::quat_to_euler / quat_to_opk: zero quaternion reported
                      q.data() + 4 * 2);
   // a tiny but non-zero one at 9: not a zero quaternion
   eigrot::store_quat(Quat<T>(T(1e-30), T(0), T(0), T(0)), q.data() + 4 * 9);
-  std::vector<T> out(static_cast<std::size_t>(3 * N), T(-7)), out2 = out;
+  std::vector<T> out(static_cast<std::size_t>(3 * num), T(-7)), out2 = out;
   BatchStatus gimbal, gimbal2;
-  const BatchStatus st = kb::quat_to_opk(q.data(), out.data(), N, eigrot::gimbal_atol<T>, gimbal);
-  const BatchStatus st2 = kb::quat_to_euler(q.data(), out2.data(), N, seq_of("XYZ"), true,
+  const BatchStatus st = kb::quat_to_opk(q.data(), out.data(), num, eigrot::gimbal_atol<T>, gimbal);
+  const BatchStatus st2 = kb::quat_to_euler(q.data(), out2.data(), num, seq_of("XYZ"), true,
                                             eigrot::gimbal_atol<T>, gimbal2);
   CHECK(st.count == 2);
   CHECK(st.first == 4);
@@ -184,7 +184,7 @@ TEST_CASE_TEMPLATE("batch::quat_to_euler / quat_to_opk: zero quaternion reported
   CHECK(gimbal.first == 2);
   CHECK(st2.count == 2);
   CHECK(gimbal2.count == 1);
-  for (index_t i = 0; i < N; ++i) {
+  for (index_t i = 0; i < num; ++i) {
     CAPTURE(i);
     if (i == 9) continue;  // (1e-30, 0, 0, 0): checked below
     if (i == 4 || i == 7 || i == 6) {
@@ -211,12 +211,12 @@ TEST_CASE_TEMPLATE("batch::matrix_to_euler, check = false: any finite matrix, ti
           ? std::vector<T>{T(1), T(1e-3), T(1e3), T(1e-170), T(1e170), T(1e-300), T(1e300),
                            T(1e-310), L::max() / T(4)}
           : std::vector<T>{T(1), T(1e-3), T(1e3), T(1e-20), T(1e20), T(1e-40), L::max() / T(4)};
-  constexpr index_t N = 40;
+  constexpr index_t num = 40;
   for (const Form& f : all_forms()) {
     CAPTURE(f.name);
     for (T scale : scales) {
       CAPTURE(scale);
-      std::vector<T> m(9 * N);
+      std::vector<T> m(9 * num);
       for (auto& x : m) x = scale * uniform<T>(rng, -T(1), T(1));
       // a rotation with one huge or tiny entry, and a scaled rotation
       eigrot::store_mat(eigrot::quat_to_matrix(random_quat<T>(rng)), m.data() + 9 * 3);
@@ -224,13 +224,13 @@ TEST_CASE_TEMPLATE("batch::matrix_to_euler, check = false: any finite matrix, ti
       eigrot::store_mat(Mat3<T>(scale * eigrot::quat_to_matrix(random_quat<T>(rng))),
                         m.data() + 9 * 7);
       for (bool passive : {false, true})
-        for (index_t n : {N, index_t(5)}) {  // whole blocks, and a short batch
-          std::vector<T> out(3 * N);
+        for (index_t n : {num, index_t(5)}) {  // whole blocks, and a short batch
+          std::vector<T> out(3 * num);
           BatchStatus gimbal;
           const BatchStatus st = kb::matrix_to_euler(m.data(), out.data(), n, f.seq, passive,
                                                      false, eigrot::gimbal_atol<T>, gimbal);
           CHECK(st.count == 0);
-          bool mask[N];
+          bool mask[num];
           kb::is_gimbal_lock(m.data(), mask, n, f.seq, passive, eigrot::gimbal_atol<T>);
           index_t n_lock = 0;
           for (index_t i = 0; i < n; ++i) {
@@ -253,17 +253,17 @@ TEST_CASE_TEMPLATE("batch::matrix_to_euler: blocks of every length, odd ones too
                    "angles of one-element calls (the block load's relabelling and its tail)",
                    T, EIGROT_SCALARS) {
   Rng rng = make_rng(211);
-  constexpr index_t N = 2 * eigrot::batch::detail::kBlock;
-  const std::vector<T> m = rotations<T>(rng, N);
+  constexpr index_t num = 2 * eigrot::batch::detail::kBlock;
+  const std::vector<T> m = rotations<T>(rng, num);
   for (const Form& f : all_forms()) {
     CAPTURE(f.name);
-    std::vector<T> one(3 * N);
-    for (index_t i = 0; i < N; ++i) {
+    std::vector<T> one(3 * num);
+    for (index_t i = 0; i < num; ++i) {
       BatchStatus g;
       kb::matrix_to_euler(m.data() + 9 * i, one.data() + 3 * i, 1, f.seq, false, true,
                           eigrot::gimbal_atol<T>, g);
     }
-    for (index_t n = eigrot::batch::detail::kBlock / 2; n <= N; ++n) {
+    for (index_t n = eigrot::batch::detail::kBlock / 2; n <= num; ++n) {
       CAPTURE(n);
       std::vector<T> out(static_cast<std::size_t>(3 * n), T(-7));
       BatchStatus g;
@@ -277,10 +277,10 @@ TEST_CASE_TEMPLATE("batch::matrix_to_euler: a short batch (element by element) a
                    "matrices in a whole block give the same angles and statuses",
                    T, EIGROT_SCALARS) {
   Rng rng = make_rng(197);
-  constexpr index_t N = 16;
+  constexpr index_t num = 16;
   for (const Form& f : all_forms()) {
     CAPTURE(f.name);
-    std::vector<T> m = rotations<T>(rng, N);
+    std::vector<T> m = rotations<T>(rng, num);
     Mat3<T> refl = Mat3<T>::Identity();
     refl(1, 1) = T(-1);
     eigrot::store_mat(refl, m.data() + 9 * 1);                                // rejected
@@ -289,11 +289,11 @@ TEST_CASE_TEMPLATE("batch::matrix_to_euler: a short batch (element by element) a
     m[9 * 5 + 7] = eigrot::nan_v<T>;                                           // NaN
     for (bool check : {true, false}) {
       CAPTURE(check);
-      std::vector<T> short_out(3 * 6, T(-7)), long_out(3 * N, T(-7));
+      std::vector<T> short_out(3 * 6, T(-7)), long_out(3 * num, T(-7));
       BatchStatus g_short, g_long;
       const BatchStatus s_short = kb::matrix_to_euler(m.data(), short_out.data(), 6, f.seq, false,
                                                       check, eigrot::gimbal_atol<T>, g_short);
-      const BatchStatus s_long = kb::matrix_to_euler(m.data(), long_out.data(), N, f.seq, false,
+      const BatchStatus s_long = kb::matrix_to_euler(m.data(), long_out.data(), num, f.seq, false,
                                                      check, eigrot::gimbal_atol<T>, g_long);
       CHECK(s_short.count == (check ? 2 : 0));
       CHECK(s_long.count == s_short.count);
@@ -320,19 +320,19 @@ TEST_CASE_TEMPLATE("batch::matrix_to_euler: a short batch (element by element) a
 TEST_CASE_TEMPLATE("batch::euler_to_matrix / euler_to_quat of 1 and 2 axes equal the single "
                    "functions", T, EIGROT_SCALARS) {
   Rng rng = make_rng(167);
-  constexpr index_t N = 37;  // more than one block, and a partial one
-  std::vector<T> ang(static_cast<std::size_t>(2 * N));
+  constexpr index_t num = 37;  // more than one block, and a partial one
+  std::vector<T> ang(static_cast<std::size_t>(2 * num));
   for (auto& x : ang) x = uniform<T>(rng, -T(4), T(4));
   const char* names[] = {"x", "Z", "xy", "YZ", "zx", "XZ"};
   for (const char* name : names) {
     CAPTURE(name);
     const eigrot::EulerAxes ax = *eigrot::parse_axes(name);
     for (bool passive : {false, true}) {
-      std::vector<T> m(static_cast<std::size_t>(9 * N), T(-7));
-      std::vector<T> q(static_cast<std::size_t>(4 * N), T(-7));
-      kb::euler_to_matrix(ang.data(), m.data(), N, ax, passive);
-      kb::euler_to_quat(ang.data(), q.data(), N, ax, passive);
-      for (index_t i = 0; i < N; ++i) {
+      std::vector<T> m(static_cast<std::size_t>(9 * num), T(-7));
+      std::vector<T> q(static_cast<std::size_t>(4 * num), T(-7));
+      kb::euler_to_matrix(ang.data(), m.data(), num, ax, passive);
+      kb::euler_to_quat(ang.data(), q.data(), num, ax, passive);
+      for (index_t i = 0; i < num; ++i) {
         const T* a = ang.data() + ax.count * i;
         Mat3<T> ms;
         Quat<T> qs;
@@ -348,11 +348,12 @@ TEST_CASE_TEMPLATE("batch::euler_to_matrix / euler_to_quat of 1 and 2 axes equal
         CHECK(eigrot::load_quat(q.data() + 4 * i).coeffs() == qs.coeffs());
       }
       // and the three-axis kernel of the completed sequence with zeros appended
-      std::vector<T> a3(static_cast<std::size_t>(3 * N), T(0)), m3(static_cast<std::size_t>(9 * N));
-      for (index_t i = 0; i < N; ++i)
+      std::vector<T> a3(static_cast<std::size_t>(3 * num), T(0)),
+          m3(static_cast<std::size_t>(9 * num));
+      for (index_t i = 0; i < num; ++i)
         for (int k = 0; k < ax.count; ++k)
           a3[static_cast<std::size_t>(3 * i + k)] = ang[static_cast<std::size_t>(ax.count * i + k)];
-      kb::euler_to_matrix(a3.data(), m3.data(), N, ax.seq, passive);
+      kb::euler_to_matrix(a3.data(), m3.data(), num, ax.seq, passive);
       CHECK(m3 == m);
     }
   }
