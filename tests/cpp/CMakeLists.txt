@@ -1,7 +1,6 @@
 # C++ unit tests of the header-only library (cmake -DEIGROT_BUILD_TESTS=ON).
 # doctest comes from the system (Debian: apt-get install doctest-dev).
 find_package(doctest 2.4 CONFIG REQUIRED)
-include(doctest)  # doctest_discover_tests: one ctest test per TEST_CASE
 
 set(_eigrot_test_warnings "")
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
@@ -75,9 +74,19 @@ add_library(eigrot_test_main OBJECT test_main.cpp)
 target_link_libraries(eigrot_test_main PUBLIC eigrot::eigrot doctest::doctest)
 target_compile_options(eigrot_test_main PRIVATE ${_eigrot_test_warnings})
 
-# One executable per header: tests/cpp mirrors cpp/include/eigrot, test file
+# One test file per header: tests/cpp mirrors cpp/include/eigrot, test file
 # <dir>/test_<name>.cpp for the header eigrot/<dir>/<name>.hpp; the tests are
-# named after the header ("batch/euler: ...").
+# named after the header ("batch/euler: ..."). All of them make one executable,
+# eigrot_tests, compiled as a unity build (CMake's UNITY_BUILD: a few files per
+# translation unit, so Eigen and doctest are parsed a few times, not once per
+# file, and there is one link): hence no two files may define the same name at
+# namespace scope, anonymous namespaces included (give a file's helpers names of
+# their own; shared ones go in the *_helpers.hpp headers). EIGROT_TEST_UNITY=OFF
+# compiles each file alone (to check that one still compiles by itself).
+option(EIGROT_TEST_UNITY "Compile the C++ test files as a unity build" ON)
+set(EIGROT_TEST_UNITY_BATCH_SIZE 6 CACHE STRING "Test files per unity translation unit")
+set(_eigrot_test_sources "")
+set(_eigrot_test_files "")
 foreach(t IN ITEMS
     types quaternion axis_angle matrix euler euler_series photogrammetry camera
     algebra rodrigues statistics davenport so3 derivatives
@@ -93,11 +102,34 @@ foreach(t IN ITEMS
   else()
     set(_file "test_${_name}.cpp")
   endif()
-  string(REPLACE "/" "_" _exe "test_${t}")
-  add_executable(${_exe} ${_file})
-  target_include_directories(${_exe} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")  # helpers.hpp
-  target_link_libraries(${_exe} PRIVATE eigrot_test_main eigrot::eigrot doctest::doctest)
-  target_compile_options(${_exe} PRIVATE ${_eigrot_test_warnings})
-  doctest_discover_tests(${_exe} TEST_PREFIX "${t}: ")
+  list(APPEND _eigrot_test_sources "${_file}")
+  list(APPEND _eigrot_test_files "${_file}=${t}")
 endforeach()
+add_executable(eigrot_tests ${_eigrot_test_sources})
+target_include_directories(eigrot_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")  # helpers.hpp
+target_link_libraries(eigrot_tests PRIVATE eigrot_test_main eigrot::eigrot doctest::doctest)
+target_compile_options(eigrot_tests PRIVATE ${_eigrot_test_warnings})
+set_target_properties(eigrot_tests PROPERTIES UNITY_BUILD ${EIGROT_TEST_UNITY}
+                      UNITY_BUILD_BATCH_SIZE ${EIGROT_TEST_UNITY_BATCH_SIZE})
 
+# One ctest test per TEST_CASE (as doctest_discover_tests, which serves one test
+# file per executable), listed after each build by discover_tests.cmake.
+list(JOIN _eigrot_test_files "|" _eigrot_test_files)
+set(_ctest_tests_file "${CMAKE_CURRENT_BINARY_DIR}/eigrot_tests_tests.cmake")
+add_custom_command(
+  TARGET eigrot_tests POST_BUILD
+  BYPRODUCTS "${_ctest_tests_file}"
+  COMMAND "${CMAKE_COMMAND}" "-DTEST_EXECUTABLE=$<TARGET_FILE:eigrot_tests>"
+          "-DTEST_WORKING_DIR=${CMAKE_CURRENT_BINARY_DIR}"
+          "-DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}" "-DFILES=${_eigrot_test_files}"
+          "-DCTEST_FILE=${_ctest_tests_file}"
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/discover_tests.cmake"
+  VERBATIM)
+file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/eigrot_tests_include.cmake"
+  "if(EXISTS \"${_ctest_tests_file}\")\n"
+  "  include(\"${_ctest_tests_file}\")\n"
+  "else()\n"
+  "  add_test(eigrot_tests_NOT_BUILT eigrot_tests_NOT_BUILT)\n"
+  "endif()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+             "${CMAKE_CURRENT_BINARY_DIR}/eigrot_tests_include.cmake")
