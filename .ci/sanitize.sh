@@ -59,6 +59,9 @@ export ASAN_OPTIONS="detect_leaks=0:abort_on_error=1:strict_string_checks=1:dete
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export PYTHONMALLOC=malloc  # let ASan see the Python objects' memory too
 export EIGROT_TEST_HANG_SECONDS=900 EIGROT_TEST_THREAD_CALLS=8  # threads tests: -O0 under ASan is slow
+# hypothesis: 10 examples per test instead of 40-60 (tests/conftest.py; the same tests,
+# the optimised suite runs the full number)
+export EIGROT_HYPOTHESIS_PROFILE=sanitize
 
 # The extension really is instrumented (else the run below proves nothing).
 SO="$(cd /tmp && LD_PRELOAD="$PRELOAD" "$PY" -c 'import eigrot._core as c; print(c.__file__)')"

@@ -30,7 +30,12 @@ try:  # hypothesis: modest and deterministic, so the suite stays fast
         derandomize=True,
         suppress_health_check=[HealthCheck.too_slow],
     )
-    settings.load_profile("eigrot")
+    # EIGROT_HYPOTHESIS_PROFILE=sanitize (.ci/sanitize.sh): the same tests on fewer
+    # examples, each call at -O0 under ASan/UBSan being tens of times slower (the
+    # optimised suite runs the full number).
+    settings.register_profile("sanitize", parent=settings.get_profile("eigrot"),
+                              max_examples=10)
+    settings.load_profile(os.environ.get("EIGROT_HYPOTHESIS_PROFILE", "eigrot"))
 except ImportError:  # pragma: no cover - hypothesis is a test dependency
     pass
 

@@ -10,7 +10,8 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 from specs import assert_matches, call_checked, expected_shapes, outputs, param, result_dtype
 
-SETTINGS = settings(max_examples=40, deadline=None, derandomize=True,
+# 40 examples, or the profile's number if smaller (conftest.py: the sanitizer run's).
+SETTINGS = settings(max_examples=min(40, settings().max_examples), deadline=None, derandomize=True,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 DTYPES = [np.float64, np.float32, np.float16, np.int32, np.int8, np.bool_, np.longdouble,
