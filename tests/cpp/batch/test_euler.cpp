@@ -362,13 +362,13 @@ TEST_CASE_TEMPLATE("batch::euler_to_matrix / euler_to_quat of 1 and 2 axes equal
 TEST_CASE_TEMPLATE("batch::euler_to_quat / euler_to_matrix (1 to 3 axes) / quat_to_euler: short batches (element by "
                    "element) equal long ones bit for bit, statuses included", T, EIGROT_SCALARS) {
   Rng rng = make_rng(263);
-  constexpr index_t N = 23;
+  constexpr index_t num = 23;
   const index_t short_n = eigrot::batch::detail::kBlock / 2 - 1;
-  std::vector<T> ang(static_cast<std::size_t>(3 * N));
+  std::vector<T> ang(static_cast<std::size_t>(3 * num));
   for (auto& x : ang) x = uniform<T>(rng, -T(4), T(4));
   ang[3 * 2 + 1] = eigrot::nan_v<T>;
-  std::vector<T> q(static_cast<std::size_t>(4 * N));
-  for (index_t i = 0; i < N; ++i) eigrot::store_quat(random_quat<T>(rng), q.data() + 4 * i);
+  std::vector<T> q(static_cast<std::size_t>(4 * num));
+  for (index_t i = 0; i < num; ++i) eigrot::store_quat(random_quat<T>(rng), q.data() + 4 * i);
   std::fill(q.begin() + 4 * 1, q.begin() + 4 * 2, T(0));  // zero at 1
   for (std::size_t k = 0; k < 4; ++k) q[4 * 2 + k] *= std::numeric_limits<T>::max() / T(2);  // rescaled
   q[4 * 3 + 2] = eigrot::nan_v<T>;                                                   // NaN at 3
@@ -382,22 +382,22 @@ TEST_CASE_TEMPLATE("batch::euler_to_quat / euler_to_matrix (1 to 3 axes) / quat_
     for (bool passive : {false, true}) {
       for (index_t n = 1; n <= short_n; ++n) {
         const auto un = static_cast<std::size_t>(n);
-        std::vector<T> s(4 * un, T(-7)), l(4 * static_cast<std::size_t>(N), T(-7));
-        std::vector<T> a(k * static_cast<std::size_t>(N));
+        std::vector<T> s(4 * un, T(-7)), l(4 * static_cast<std::size_t>(num), T(-7));
+        std::vector<T> a(k * static_cast<std::size_t>(num));
         for (std::size_t i = 0; i < a.size(); ++i) a[i] = ang[i];
         kb::euler_to_quat(a.data(), s.data(), n, ax, passive);
-        kb::euler_to_quat(a.data(), l.data(), N, ax, passive);
+        kb::euler_to_quat(a.data(), l.data(), num, ax, passive);
         CHECK(std::memcmp(s.data(), l.data(), 4 * un * sizeof(T)) == 0);
-        std::vector<T> ms(9 * un, T(-7)), ml(9 * static_cast<std::size_t>(N), T(-7));
+        std::vector<T> ms(9 * un, T(-7)), ml(9 * static_cast<std::size_t>(num), T(-7));
         kb::euler_to_matrix(a.data(), ms.data(), n, ax, passive);
-        kb::euler_to_matrix(a.data(), ml.data(), N, ax, passive);
+        kb::euler_to_matrix(a.data(), ml.data(), num, ax, passive);
         CHECK(std::memcmp(ms.data(), ml.data(), 9 * un * sizeof(T)) == 0);
         if (ax.count != 3) continue;
-        std::vector<T> es(3 * un, T(-7)), el(3 * static_cast<std::size_t>(N), T(-7));
+        std::vector<T> es(3 * un, T(-7)), el(3 * static_cast<std::size_t>(num), T(-7));
         BatchStatus gs, gl;
         const BatchStatus ss = kb::quat_to_euler(q.data(), es.data(), n, ax.seq, passive,
                                                  eigrot::gimbal_atol<T>, gs);
-        const BatchStatus sl = kb::quat_to_euler(q.data(), el.data(), N, ax.seq, passive,
+        const BatchStatus sl = kb::quat_to_euler(q.data(), el.data(), num, ax.seq, passive,
                                                  eigrot::gimbal_atol<T>, gl);
         CHECK(std::memcmp(es.data(), el.data(), 3 * un * sizeof(T)) == 0);
         CHECK(ss.count == (n > 1 ? 1 : 0));
