@@ -80,6 +80,9 @@ _qangle = _core.quat_angle
 #: scipy's gimbal-lock band for ``as_euler`` (radians of the middle angle):
 #: ``Rotation.as_euler`` warns where scipy warns.
 SCIPY_GIMBAL_EPS = 1e-7
+#: from_matrix: matrices within this of a rotation (is_rotation_matrix's atol, float64 /
+#: float32) are converted as they are; the others become their nearest rotation.
+_ORTHO_ATOL64, _ORTHO_ATOL32 = 1e-12, 1e-6
 
 _SEQ3 = frozenset(
     a + b + c for a in "xyz" for b in "xyz" for c in "xyz" if a != b and b != c
@@ -278,7 +281,7 @@ class Rotation:
             # One kernel call for the common case, matrices that are rotations; for
             # bad input (the kernel raises) and the others, the checks below.
             try:
-                q = _m2q_if_rot(matrix, 1e-12, 1e-6)
+                q = _m2q_if_rot(matrix, _ORTHO_ATOL64, _ORTHO_ATOL32)
             except (TypeError, ValueError):
                 q = None
             if q is not None:
@@ -290,7 +293,7 @@ class Rotation:
             raise _shape_error("Rotation.from_matrix", "matrix", "(..., 3, 3)", m)
         if assume_valid is True:
             return _new(_m2q(m, False, None))
-        ok = _is_rot(m, 1e-12 if m.dtype is _f64 else 1e-6, None)
+        ok = _is_rot(m, _ORTHO_ATOL64 if m.dtype is _f64 else _ORTHO_ATOL32, None)
         if (ok if m.ndim == 2 else ok.all()):  # a numpy bool for one matrix
             r = _object_new(Rotation)
             r._q = _m2q(m, False, None)
