@@ -67,6 +67,15 @@ inline void for_each_sincos_block(const T* angles, index_t n, T scale, F&& f) no
     f(i0, cnt, c, s);
   }
 }
+
+/// The NA angles at p as three, zeros appended (the short batches' input to the
+/// single-rotation functions, as for_each_sincos_block pads the block's).
+template <index_t NA, class T>
+inline Vec3<T> padded_angles(const T* p) noexcept {
+  Vec3<T> a = Vec3<T>::Zero();
+  for (index_t k = 0; k < NA; ++k) a[k] = p[k];
+  return a;
+}
 }  // namespace euler_detail
 
 /// Per element exactly eigrot::euler_to_matrix (the same closed form and
@@ -79,8 +88,7 @@ void euler_to_matrix_n(const T* angles, T* out, index_t n, EulerSequence seq,
   constexpr index_t B = detail::kBlock;
   if (n < B / 2) {  // a short batch: element by element, as euler_to_quat_n
     for (index_t i = 0; i < n; ++i) {
-      Vec3<T> a = Vec3<T>::Zero();
-      for (index_t k = 0; k < NA; ++k) a[k] = angles[NA * i + k];
+      const Vec3<T> a = euler_detail::padded_angles<NA>(angles + NA * i);
       store_mat(eigrot::euler_to_matrix(a, seq, passive), out + 9 * i);
     }
     return;
@@ -130,8 +138,7 @@ void euler_to_quat_n(const T* angles, T* out, index_t n, EulerSequence seq,
     // element by element (the same results: its sincos and closed form are
     // the block's), instead of a block padded to B elements (3 B sincos).
     for (index_t i = 0; i < n; ++i) {
-      Vec3<T> a = Vec3<T>::Zero();
-      for (index_t k = 0; k < NA; ++k) a[k] = angles[NA * i + k];
+      const Vec3<T> a = euler_detail::padded_angles<NA>(angles + NA * i);
       store_quat(eigrot::euler_to_quat(a, seq, passive), out + 4 * i);
     }
     return;
