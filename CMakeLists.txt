@@ -90,23 +90,22 @@ if(EIGROT_BUILD_PYTHON)
   if(NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)
     set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
   endif()
+  # The units in the order of their compile time at -O3, longest first (one build's ninja
+  # log: about 220, 210, 130 and 90 s, the others far less): ninja starts them in this
+  # order, so the short ones fill the cores at the end instead of one long unit alone.
   pybind11_add_module(_core MODULE
+    cpp/bindings/bind_euler.cpp
+    cpp/bindings/bind_photogrammetry.cpp
+    cpp/bindings/bind_camera.cpp
+    cpp/bindings/bind_derivatives.cpp
+    cpp/bindings/bind_statistics.cpp
     cpp/bindings/module.cpp
     cpp/bindings/bind_quaternion.cpp
     cpp/bindings/bind_axis_angle.cpp
     cpp/bindings/bind_matrix.cpp
-    cpp/bindings/bind_euler.cpp
-    # statistics (algebra2)
-    cpp/bindings/bind_statistics.cpp
-    # photogrammetry
-    cpp/bindings/bind_photogrammetry.cpp
-    cpp/bindings/bind_camera.cpp
-    # algebra (issue 15, algebra1)
     cpp/bindings/bind_algebra.cpp
     cpp/bindings/bind_rodrigues.cpp
-    cpp/bindings/bind_davenport.cpp
-    # derivatives (issue #16)
-    cpp/bindings/bind_derivatives.cpp)
+    cpp/bindings/bind_davenport.cpp)
   target_link_libraries(_core PRIVATE eigrot::eigrot)
   target_compile_definitions(_core PRIVATE EIGEN_NO_DEBUG)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

@@ -57,7 +57,7 @@ for config in $configs; do
     -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE="$bt" \
     -DEIGROT_BUILD_TESTS=ON -DEIGROT_WERROR=ON -DEIGROT_BUILD_PYTHON=OFF
   "$CMAKE" --build "$dir" --parallel
-  "$CTEST" --test-dir "$dir" --output-on-failure --no-tests=error
+  "$CTEST" --test-dir "$dir" --output-on-failure --no-tests=error -j "$(nproc)"
   ran=$((ran + 1))
 done
 if [[ $ran -eq 0 ]]; then echo "cpp-tests: nothing ran" >&2; exit 1; fi

@@ -23,10 +23,27 @@ export PIP_DISABLE_PIP_VERSION_CHECK=1
 BASE_PY="${PYTHON:-python3}"
 VENV="${ASAN_VENV:-$ROOT/build/asan-venv}"
 SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
-# Build type "Sanitize" adds no flags of its own, so -O0 -g below is what the
+# Build type "Sanitize" adds no flags of its own, so -O0 -g1 below is what the
 # compiler sees (RelWithDebInfo would append -O2). -O0 compiles the Eigen-heavy
-# bindings about 2.5x faster than -O1 and hides nothing from the sanitizers.
-CXX="${CXX:-c++}"
+# bindings about 2.5x faster than -O1 and hides nothing from the sanitizers. -g1
+# (line tables only; clang's -gline-tables-only) is all the sanitizers' reports use
+# for file:line in their stack traces, and compiles 18% faster than -g (bind_camera:
+# 36 vs 44 s) with a third less object code to link.
+# The compiler: clang++ when installed (as the C++ tests' run below), else c++ (GCC).
+# clang++ compiles these units 1.75x faster than g++ at -O0 -g1 under the sanitizers
+# (bind_camera: 19 vs 34 s of CPU); the extension then needs clang's shared ASan
+# runtime (-shared-libasan), preloaded into the uninstrumented interpreter as GCC's
+# libasan is.
+if [ -z "${CXX:-}" ]; then
+  if command -v clang++ >/dev/null 2>&1; then CXX=clang++; else CXX=c++; fi
+fi
+if "$CXX" --version 2>/dev/null | grep -qi clang; then
+  SAN_LINK="$SAN -shared-libasan"
+  LIBASAN="$("$CXX" -print-file-name=libclang_rt.asan-x86_64.so)"
+else
+  SAN_LINK="$SAN"
+  LIBASAN="$("$CXX" -print-file-name=libasan.so)"
+fi
 t0=$(date +%s)
 
 # --- 1. build --------------------------------------------------------------
@@ -38,16 +55,16 @@ PY="$VENV/bin/python"
   ninja cmake
 "$PY" -m pip install -q --no-build-isolation -Cbuild-dir=build/asan \
   -Ccmake.build-type=Sanitize \
-  -Ccmake.define.CMAKE_CXX_FLAGS="$SAN -O0 -g" \
-  -Ccmake.define.CMAKE_MODULE_LINKER_FLAGS="$SAN" \
-  -Ccmake.define.CMAKE_SHARED_LINKER_FLAGS="$SAN" \
+  -Ccmake.define.CMAKE_CXX_COMPILER="$CXX" \
+  -Ccmake.define.CMAKE_CXX_FLAGS="$SAN -O0 -g1" \
+  -Ccmake.define.CMAKE_MODULE_LINKER_FLAGS="$SAN_LINK" \
+  -Ccmake.define.CMAKE_SHARED_LINKER_FLAGS="$SAN_LINK" \
   .
 t1=$(date +%s)
-echo "sanitize.sh: built the ASan/UBSan extension in $((t1 - t0)) s"
+echo "sanitize.sh: built the ASan/UBSan extension with $CXX in $((t1 - t0)) s"
 
-LIBASAN="$("$CXX" -print-file-name=libasan.so)"
 if [ ! -e "$LIBASAN" ]; then
-  echo "sanitize.sh: libasan.so not found (looked for $LIBASAN)" >&2
+  echo "sanitize.sh: the ASan runtime was not found (looked for $LIBASAN)" >&2
   exit 1
 fi
 # libstdc++ must be loaded before ASan initialises, else its __cxa_throw
@@ -98,7 +115,7 @@ if [ -f tests/cpp/CMakeLists.txt ]; then
   "$VENV/bin/cmake" -S . -B build/asan-cpp -G Ninja -DCMAKE_MAKE_PROGRAM="$VENV/bin/ninja" \
     -DEIGROT_BUILD_TESTS=ON -DEIGROT_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE="$CPP_BT" \
     -DCMAKE_CXX_COMPILER="$CPP_CXX" -DEIGROT_WERROR=ON -DEIGROT_TEST_LAYERING=OFF \
-    -DCMAKE_CXX_FLAGS="$SAN -O0 -g" -DCMAKE_EXE_LINKER_FLAGS="$SAN" \
+    -DCMAKE_CXX_FLAGS="$SAN -O0 -g1" -DCMAKE_EXE_LINKER_FLAGS="$SAN" \
     -DCMAKE_PREFIX_PATH="$PREFIX" -DPython_EXECUTABLE="$PY"
   "$VENV/bin/cmake" --build build/asan-cpp -j "$(nproc)"
   (cd build/asan-cpp && "$VENV/bin/ctest" --output-on-failure -j "$(nproc)" --timeout 300)

@@ -154,22 +154,41 @@ def test_avx2_is_the_default_where_available():
 # chunks) and the bytes around the output untouched.
 
 
+def _streamed(s):
+    return s.takes_out and not s.out_bool and s.elementwise
+
+
+# The writer's handling of lines (batch/block.hpp) depends on the scalars per element
+# and the output's offset within a line, not on the function: every offset is tried on
+# the first function of each output size, the aligned and the worst-straddling offset on
+# the others (each still runs its fresh, chunked and out= paths).
+_ALL_OFFSETS: dict[int, str] = {}
+for _p in param(pred=_streamed):
+    _ALL_OFFSETS.setdefault(int(np.prod(_p.values[0].out[0], dtype=int)), _p.values[0].name)
+
+# Inputs repeat a random block of this many elements (not a multiple of the kernels'
+# 16-element blocks): generating millions of random rotations took longer than the calls.
+_TILE = 4099
+
+
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
-@pytest.mark.parametrize("spec", param(pred=lambda s: s.takes_out and not s.out_bool and
-                                       s.elementwise))
+@pytest.mark.parametrize("spec", param(pred=_streamed))
 def test_streamed_out_equals_plain(spec, dtype):
     itemsize = np.dtype(dtype).itemsize
-    per = int(np.prod(spec.out[0], dtype=int)) * itemsize
+    scalars = int(np.prod(spec.out[0], dtype=int))
+    per = scalars * itemsize
     n = (9 << 20) // per + 7  # over the 8 MiB threshold, and a partial last block
     rng = np.random.default_rng(3)
-    x = [v.astype(dtype) for v in inputs(spec, (n,), rng)]
+    x = [np.resize(v.astype(dtype), (n, *v.shape[1:])) for v in inputs(spec, (_TILE,), rng)]
+    offsets = ((0, itemsize, 16, 48 + itemsize, 64 - itemsize)
+               if _ALL_OFFSETS[scalars] == spec.name else (0, 64 - itemsize))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         chunks = np.array_split(np.arange(n), 4)  # each below the threshold: plain stores
         plain = np.concatenate([spec.call(*[v[c[0]:c[-1] + 1] for v in x]) for c in chunks])
         _same(("ok", (plain,)), ("ok", (spec.call(*x),)), spec.name + " (fresh)")
         nbytes = n * per
-        for off in (0, itemsize, 16, 48 + itemsize, 64 - itemsize):
+        for off in offsets:
             buf = np.empty(nbytes + 256, np.uint8)
             start = (-buf.ctypes.data) % 64 + 64 + off  # off bytes into a line, 64 after buf
             buf[:] = 0xA5
