@@ -9,7 +9,8 @@
 #
 # Usage: PYTHON=/path/to/venv/bin/python .ci/cpp-tests.sh [build-root]
 # Environment: PYTHON (default python3), CMAKE (default: cmake on PATH, else the
-# one next to $PYTHON), CONFIGS (default "g++:Release clang++:Debug"; all four:
+# one next to $PYTHON), RELEASE_FLAGS (default "-O2 -DNDEBUG"), CONFIGS (default
+# "g++:Release clang++:Debug"; all four:
 # "g++:Debug g++:Release clang++:Debug clang++:Release"). g++ must exist; a
 # missing clang++ is reported and skipped. Exits non-zero on the first failure.
 set -euo pipefail
@@ -53,8 +54,13 @@ for config in $configs; do
   fi
   dir="$build_root/$cxx-$bt"
   echo "=== cpp-tests: $cxx ($("$cxx" --version | head -n1)), $bt, in $dir"
+  # Release at -O2 (RELEASE_FLAGS), not CMake's -O3: GCC's flow-based warnings and
+  # its vectoriser are on at -O2 too, and the tests compile in 27% less CPU
+  # (tests/cpp/batch/test_euler.cpp: 28.5 vs 38.9 s). The kernels' -O3 code is
+  # what the Python extension is built with, and the Python suite runs it.
   "$CMAKE" -S "$here" -B "$dir" "${generator[@]}" "${eigen_args[@]}" \
     -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE="$bt" \
+    -DCMAKE_CXX_FLAGS_RELEASE="${RELEASE_FLAGS:--O2 -DNDEBUG}" \
     -DEIGROT_BUILD_TESTS=ON -DEIGROT_WERROR=ON -DEIGROT_BUILD_PYTHON=OFF
   "$CMAKE" --build "$dir" --parallel
   "$CTEST" --test-dir "$dir" --output-on-failure --no-tests=error -j "$(nproc)"

@@ -109,7 +109,7 @@ def _find_project(tmp_path: Path, request: str) -> Path:
     src.mkdir(exist_ok=True)
     (src / "CMakeLists.txt").write_text(
         "cmake_minimum_required(VERSION 3.18...3.31)\n"
-        "project(find_eigrot LANGUAGES CXX)\n"
+        "project(find_eigrot LANGUAGES NONE)\n"  # find_package alone: no compiler checks
         f"find_package(eigrot {request} CONFIG REQUIRED)\n"
         'message(STATUS "eigrot_VERSION=${eigrot_VERSION}")\n'
         'message(STATUS "Eigen3_DIR=${Eigen3_DIR}")\n'
