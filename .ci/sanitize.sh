@@ -39,7 +39,7 @@ if [ -z "${CXX:-}" ]; then
 fi
 if "$CXX" --version 2>/dev/null | grep -qi clang; then
   SAN_LINK="$SAN -shared-libasan"
-  LIBASAN="$("$CXX" -print-file-name=libclang_rt.asan-x86_64.so)"
+  LIBASAN="$("$CXX" -print-file-name="libclang_rt.asan-$(uname -m).so")"
 else
   SAN_LINK="$SAN"
   LIBASAN="$("$CXX" -print-file-name=libasan.so)"

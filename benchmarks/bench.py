@@ -45,6 +45,7 @@ none of the timed numpy code uses); they are printed with the machine info.
 from __future__ import annotations
 
 import argparse
+import functools
 import gc
 import json
 import os
@@ -1377,6 +1378,34 @@ def _timeit_many_cpu(fs, repeats, min_time, raw=False):
 OBJECT_N1_PASSES = 5
 
 
+def _time_objects_n1(rows, repeats, min_time):
+    """{name: ({candidate: (median, min)}, quiet estimate)} in seconds per call for
+    the N = 1 rows [(name, {candidate: callable})], timed in OBJECT_N1_PASSES passes.
+
+    Every round also times a fixed control (np.dot of two 4-vectors), which measures
+    the host's speed at that moment. The quiet estimate is the median of the eigrot
+    method's time over the control's in the same round, times the control's fastest
+    time anywhere in the run: the method's cost at the host's quietest speed."""
+    c4 = np.array([0.1, 0.2, 0.3, 0.9])
+    control = functools.partial(np.dot, c4, c4)
+    raw = {name: {k: [] for k in (*cands, "control")} for name, cands in rows}
+    for _ in range(OBJECT_N1_PASSES):
+        for name, cands in rows:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                got = _timeit_many_cpu({**cands, "control": control}, repeats, min_time,
+                                       raw=True)
+            for k, v in got.items():
+                raw[name][k] += v
+    c_min = min(min(t["control"]) for t in raw.values())
+    out = {}
+    for name, t in raw.items():
+        ctrl = t.pop("control")
+        est = statistics.median(e / c for e, c in zip(t["eigrot"], ctrl)) * c_min
+        out[name] = ({k: (statistics.median(v), min(v)) for k, v in t.items()}, est)
+    return out
+
+
 def run_objects(sizes, dtypes, repeats, min_time, use_scipy):
     """Print and return the Rotation-object rows and their targets (issue 17).
 
@@ -1392,34 +1421,15 @@ def run_objects(sizes, dtypes, repeats, min_time, use_scipy):
                   f" {'scipy/obj':>9s} {'obj/func':>9s}" + ("  quiet est." if n == 1 else ""))
             per = 1e6 if n == 1 else 1e9 / n
             rows = []
-            c4 = np.array([0.1, 0.2, 0.3, 0.9])
             for name, fe, fs, ff in object_rows(n, dt, rng):
                 cands = {"eigrot": fe, "functional": ff}
                 if use_scipy and fs is not None:
                     cands["scipy"] = fs
-                if n == 1:
-                    cands["control"] = lambda: np.dot(c4, c4)  # noqa: B023 (c4 is fixed)
                 rows.append((name, cands))
-            if n == 1:
-                raw = {name: {k: [] for k in cands} for name, cands in rows}
-                for _ in range(OBJECT_N1_PASSES):
-                    for name, cands in rows:
-                        with warnings.catch_warnings():
-                            warnings.simplefilter("ignore")
-                            got = _timeit_many_cpu(cands, repeats, min_time, raw=True)
-                        for k, v in got.items():
-                            raw[name][k] += v
-                # The host's speed drifts by up to 2x over seconds; the control (a fixed
-                # numpy call, timed in the same rounds) measures it. "quiet est." is the
-                # median of a method's time over the control's in the same round, times
-                # the control's fastest time anywhere in the run: the method's cost at
-                # the speed the host had at its quietest.
-                c_min = min(min(raw[name]["control"]) for name, _ in rows)
+            timed = _time_objects_n1(rows, repeats, min_time) if n == 1 else {}
             for name, cands in rows:
                 if n == 1:
-                    res = {k: (statistics.median(v), min(v)) for k, v in raw[name].items()}
-                    est = statistics.median(e / c for e, c in
-                                            zip(raw[name]["eigrot"], raw[name]["control"])) * c_min
+                    res, est = timed[name]
                 else:
                     with warnings.catch_warnings():
                         warnings.simplefilter("ignore")
@@ -1443,11 +1453,8 @@ def run_objects(sizes, dtypes, repeats, min_time, use_scipy):
             continue
         e, f = r["eigrot"]["median"], r["functional"]["median"]
         if r["N"] == 1 and r["op"] in OBJECT_TARGETS:
-            # The absolute target is judged on the quiet-host estimate: on this shared
-            # host the same call measures 1.0 us in one second and 2.6 us in the next
-            # (other guests hold the physical core; thread CPU time counts it). The
-            # median and fastest repeat are printed beside it; the ratios to scipy
-            # stay median to median, both timed in the same rounds.
+            # The absolute target on the quiet-host estimate (_time_objects_n1); the
+            # ratios to scipy stay median to median, timed in the same rounds.
             q = r["eigrot"]["quiet_estimate"]
             targets.append({"what": f"objects N=1: {r['op']} <= 1.5 us (quiet-host estimate)",
                             "met": q <= 1.5,
