@@ -75,7 +75,9 @@ PRELOAD="$LIBASAN $LIBSTDCXX"
 export ASAN_OPTIONS="detect_leaks=0:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export PYTHONMALLOC=malloc  # let ASan see the Python objects' memory too
-export EIGROT_TEST_HANG_SECONDS=900 EIGROT_TEST_THREAD_CALLS=8  # threads tests: -O0 under ASan is slow
+# threads tests: -O0 under ASan is slow (8 calls per thread instead of 40, of 400 elements
+# instead of 2000: the threads test of quat_mean and align_vectors took 70-80 s each)
+export EIGROT_TEST_HANG_SECONDS=900 EIGROT_TEST_THREAD_CALLS=8 EIGROT_TEST_THREAD_BATCH=400
 # hypothesis: 10 examples per test instead of 40-60 (tests/conftest.py; the same tests,
 # the optimised suite runs the full number)
 export EIGROT_HYPOTHESIS_PROFILE=sanitize

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -63,6 +64,30 @@ long double ulp_error(T got, long double want) {
   }
   return std::fabs(static_cast<long double>(got) - want) / u;
 }
+
+/// Whether this build is instrumented by AddressSanitizer (.ci/sanitize.sh builds the
+/// C++ tests with clang++ in Debug at -O0 under ASan and UBSan). GCC defines
+/// __SANITIZE_ADDRESS__, clang answers __has_feature(address_sanitizer).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
+/// The sample count of an accuracy sweep of n samples: n in the optimised builds, a
+/// tenth of it under the sanitizers. The sweeps of millions of samples measure ulp
+/// errors, which the optimised g++ run measures over the full counts; under ASan at -O0
+/// they took 85 of the C++ tests' 171 s (CPU), and a memory or UB error shows on the
+/// first sample that reaches the code, not among millions of the same path.
+/// (A multiple of 64 under the sanitizers, so that sweeps measured in whole blocks keep
+/// every sample.)
+constexpr std::size_t sweep(std::size_t n) { return kSanitized ? n / 640 * 64 : n; }
 
 /// long double must be wider than double for it to be a reference of double.
 constexpr bool wide_long_double = std::numeric_limits<long double>::digits >= 64;

@@ -141,7 +141,9 @@ TEST_CASE("quat_integrate: 1e6 steps keep |q| = 1 to rounding and match the clos
   const Quat<double> q0 = Quat<double>(0.9, 0.1, -0.3, 0.2).normalized();
   const Vec3<double> w(0.3, -1.1, 0.7);
   const double dt = 1e-4;
-  const int n = 1000000;
+  // a tenth of the steps under the sanitizers (sweep): the drift of |q| is measured over
+  // the full 1e6 in the optimised run
+  const int n = static_cast<int>(sweep(1000000));
   for (Frame fr : {Frame::body, Frame::space}) {
     Quat<double> q = q0;
     double worst = 0;

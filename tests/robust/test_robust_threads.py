@@ -16,6 +16,10 @@ N_CALLS = int(os.environ.get("EIGROT_TEST_THREAD_CALLS", "40"))
 # a thread still running after this long counts as hung (.ci/sanitize.sh raises it: at
 # -O0 under ASan the kernels are tens of times slower)
 HANG_SECONDS = float(os.environ.get("EIGROT_TEST_HANG_SECONDS", "120"))
+# elements per call of test_threads_shared_inputs (.ci/sanitize.sh lowers it: at -O0 under
+# ASan 2000 elements of quat_mean or align_vectors took 70-80 s per test, and a fifth of
+# them still keeps every kernel running while the other threads start)
+N_BATCH = int(os.environ.get("EIGROT_TEST_THREAD_BATCH", "2000"))
 
 
 def _run_threads(target):
@@ -42,14 +46,16 @@ def _run_threads(target):
 @pytest.mark.parametrize("spec", param())
 def test_threads_shared_inputs(spec):
     rng = np.random.default_rng(3)
-    x = inputs(spec, (2000,), rng)  # big enough that kernels run while others start
+    x = inputs(spec, (N_BATCH,), rng)  # big enough that kernels run while others start
     x_ro = []
     for v in x:
         v = v.copy()
         v.setflags(write=False)
         x_ro.append(v)
     # one broadcasting variant too (exercises the broadcast-copy path)
-    xb = [v[:, None][:50] if i == 0 else v[None, :40] for i, v in enumerate(x_ro)]
+    # (50 x 40 elements for the default N_BATCH of 2000)
+    xb = [v[:, None][: N_BATCH // 40] if i == 0 else v[None, : N_BATCH // 50]
+          for i, v in enumerate(x_ro)]
     expect = [np.array(o, copy=True) for o in outputs(spec.call(*x_ro), spec)]
     expect_b = [np.array(o, copy=True) for o in outputs(spec.call(*xb), spec)]
     f32 = [v.astype(np.float32) for v in x_ro]

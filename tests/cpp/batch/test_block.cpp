@@ -234,7 +234,12 @@ TEST_CASE_TEMPLATE("BlockWriter, streamed outputs: exact at every offset in a ca
   // a length that ends mid-block and mid-line, in blocks of kBlock.
   const index_t n = index_t(kbd::BlockWriter<T>::kStreamBytes / (9 * sizeof(T))) + 21;
   REQUIRE(std::size_t(9 * n) * sizeof(T) >= kbd::BlockWriter<T>::kStreamBytes);
-  for (int s : {0, 1, 2, 3, 5, 7, 8, 13, 15}) {
+  // Under the sanitizers (at -O0, where each offset takes seconds) the aligned one, the
+  // one element past a line start and the last element of a line: the held-back partial
+  // lines at both ends, where an out-of-bounds write would be; every offset elsewhere.
+  const std::vector<int> offsets =
+      kSanitized ? std::vector<int>{0, 1, 7, 15} : std::vector<int>{0, 1, 2, 3, 5, 7, 8, 13, 15};
+  for (int s : offsets) {
     const auto shift = static_cast<std::size_t>(s);
     if (shift >= 64 / sizeof(T)) continue;  // (a line holds 8 doubles)
     CAPTURE(shift);

@@ -16,6 +16,7 @@
 #include "helpers.hpp"
 
 using eigrot_test::same_bits;
+using eigrot_test::sweep;
 using eigrot_test::ulp_error;
 using eigrot_test::wide_long_double;
 
@@ -137,17 +138,17 @@ TEST_CASE("atan2<double>: within 2 ulp of atan2l, block = single value") {
                          Range{"args near 2^1000", 9, 250000, 1000, 20}}) {
     const std::string range_name = r.name;
     CAPTURE(range_name);
-    random_pairs(r.seed, r.n, r.center, r.range, ys, xs);
+    random_pairs(r.seed, sweep(r.n), r.center, r.range, ys, xs);
     Errors<double> e;
     measure(ys, xs, e);
     MESSAGE(range_name << ": max ulp " << double(e.max) << " (y = " << e.y_at << ", x = " << e.x_at
                        << ")");
-    CHECK(e.count == r.n);
+    CHECK(e.count == sweep(r.n));
     CHECK(e.max < 2.0L);
     CHECK(e.mismatches == 0);
     worst = std::max(worst, e.max);
   }
-  uniform_pairs(10, 2000000, ys, xs);
+  uniform_pairs(10, sweep(2000000), ys, xs);
   Errors<double> e;
   measure(ys, xs, e);
   MESSAGE("uniform in [-1, 1]^2: max ulp " << double(e.max) << " (y = " << e.y_at << ", x = "
@@ -175,14 +176,14 @@ TEST_CASE("atan2<float>: computed in double, within 0.5 ulp (+ rounding of the d
   std::vector<float> ys, xs;
   for (int range : {2, 30, 60}) {
     CAPTURE(range);
-    random_pairs(11u + unsigned(range), 1000000, 0, range, ys, xs);
+    random_pairs(11u + unsigned(range), sweep(1000000), 0, range, ys, xs);
     Errors<float> e;
     measure(ys, xs, e);
     MESSAGE("float, y/x within 2^+-" << 2 * range << ": max ulp " << double(e.max));
     CHECK(e.max <= 0.5001L);
     CHECK(e.mismatches == 0);
   }
-  uniform_pairs(12, 1000000, ys, xs);
+  uniform_pairs(12, sweep(1000000), ys, xs);
   Errors<float> e;
   measure(ys, xs, e);
   MESSAGE("float, uniform in [-1, 1]^2: max ulp " << double(e.max));
@@ -231,7 +232,7 @@ TEST_CASE_TEMPLATE("atan2: IEEE signed zeros, exact octant values, inf, NaN, fal
 TEST_CASE_TEMPLATE("atan2_pair: atan2(y, x) and atan2(|x|, |y|) or atan2(|y|, |x|), bit for bit",
                    T, float, double) {
   std::vector<T> ys, xs;
-  random_pairs(13, 200000, 0, 30, ys, xs);
+  random_pairs(13, sweep(200000), 0, 30, ys, xs);
   special_pairs(ys, xs);
   std::size_t bad = 0;
   auto same = [](T a, T b) { return same_bits(a, b) || (std::isnan(a) && std::isnan(b)); };
@@ -252,6 +253,6 @@ TEST_CASE_TEMPLATE("atan2_pair: atan2(y, x) and atan2(|x|, |y|) or atan2(|y|, |x
         ++bad;
     }
   }
-  CHECK(ys.size() > 200000);
+  CHECK(ys.size() > sweep(200000));
   CHECK(bad == 0);
 }

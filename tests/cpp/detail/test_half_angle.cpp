@@ -93,7 +93,7 @@ TEST_CASE_TEMPLATE("half_angle: c and f within 3 ulp of cosl / sinl over [0, kMa
     const std::string name = r.name;
     CAPTURE(name);
     HalfAngleErrors<T> e;
-    measure_half_angle(uniform_values<T>(29, 400000, r.lo, r.hi), e);
+    measure_half_angle(uniform_values<T>(29, sweep(400000), r.lo, r.hi), e);
     MESSAGE(name << ": max ulp c " << double(e.c) << " (n2 = " << e.c_at << "), f " << double(e.f)
                  << " (n2 = " << e.f_at << ")");
     CHECK(e.c < 3.0L);

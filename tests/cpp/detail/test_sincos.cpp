@@ -14,6 +14,7 @@
 #include "helpers.hpp"
 
 using eigrot_test::same_bits;
+using eigrot_test::sweep;
 using eigrot_test::ulp_error;
 using eigrot_test::uniform_values;
 using eigrot_test::wide_long_double;
@@ -95,7 +96,7 @@ TEST_CASE("sincos<double>: within 1 ulp of sinl / cosl, block = single value") {
     const std::string range_name = r.name;
     CAPTURE(range_name);
     SincosErrors<double> e;
-    measure_sincos(uniform_values<double>(17, r.n, r.lo, r.hi), e);
+    measure_sincos(uniform_values<double>(17, sweep(r.n), r.lo, r.hi), e);
     MESSAGE(range_name << ": max ulp sin " << double(e.sin) << " (x = " << e.sin_at << "), cos "
                    << double(e.cos) << " (x = " << e.cos_at << ")");
     CHECK(e.sin < 1.0L);
@@ -119,7 +120,7 @@ TEST_CASE("sincos<float>: computed in double, within 0.5 ulp (+ rounding of the 
   for (double hi : {3.2, 1e5}) {
     CAPTURE(hi);
     SincosErrors<float> e;
-    measure_sincos(uniform_values<float>(19, 1000000, -hi, hi), e);
+    measure_sincos(uniform_values<float>(19, sweep(1000000), -hi, hi), e);
     MESSAGE("float [-" << hi << ", " << hi << "]: max ulp sin " << double(e.sin) << ", cos "
                        << double(e.cos));
     CHECK(e.sin <= 0.5001L);
