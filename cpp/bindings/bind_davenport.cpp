@@ -36,19 +36,32 @@ bool parse_order(const char* fn, py::handle order) {
 }
 
 /// Raise ValueError unless every set of axes is valid (checked on its own,
-/// before the conversion, with the GIL held).
+/// in the axes' own precision, before the conversion). Straight over the
+/// prepared axes: no bool array and no second kernel call (at N = 1 those
+/// had cost more than the conversion).
 void require_axes(const char* fn, py::handle axes) {
   Batch<1> ba(fn, {{{axes, "axes", {3, 3}}}});
-  const py::object r = ba.run_bool(py::none(), {}, [](bool* o, const auto& in, const auto& st,
-                                                      index_t n) {
-    for (index_t i = 0; i < n; ++i)
-      o[i] = eigrot::davenport_axes_valid(eigrot::load_mat(in[0] + i * st[0]));
-  });
-  const py::array ok = py::array::ensure(r);
-  const bool* p = static_cast<const bool*>(ok.data());
   BatchStatus st;
-  for (py::ssize_t i = 0; i < ok.size(); ++i)
-    if (!p[i]) st.flag(i);
+  auto check = [&ba, &st](auto tag) {
+    using T = decltype(tag);
+    ba.template prepare<T>();
+    const T* p = ba.template ptr<T>(0);
+    const index_t step = ba.step(0), n = static_cast<index_t>(ba.size());
+    auto loop = [p, step, n, &st]() {
+      for (index_t i = 0; i < n; ++i)
+        if (!eigrot::davenport_axes_valid(eigrot::load_mat(p + i * step))) st.flag(i);
+    };
+    if (n >= kGilReleaseMin) {
+      py::gil_scoped_release nogil;
+      simd::call(loop);
+    } else {
+      simd::call(loop);
+    }
+  };
+  if (ba.is_f32())
+    check(float{});
+  else
+    check(double{});
   if (st) ba.fail(st, kBadAxes);
 }
 

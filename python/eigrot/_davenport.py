@@ -63,6 +63,10 @@ def _axes_for(axes: ArrayLike, data: object) -> ArrayLike:
     return axes
 
 
+_F64 = np.dtype(np.float64)
+  # float64 data: the axes as they are, without _axes_for's call (N = 1 cost)
+
+
 def _angles_out(fn: str, res: tuple[np.ndarray, int, str], gimbal: str, degrees: bool
                 ) -> np.ndarray:
     """eigrot's one gimbal policy (warn / raise / ignore; once per lazy compute)."""
@@ -104,7 +108,9 @@ def davenport_to_matrix(axes: ArrayLike, angles: ArrayLike, order: str = "e", *,
     try:
         if degrees is not False:
             _flag("davenport_to_matrix", "degrees", degrees)
-        return _core.davenport_to_matrix(_axes_for(axes, angles), radians_in(angles, degrees),
+        ax = axes if getattr(angles, "dtype", None) is _F64 else _axes_for(axes, angles)
+        return _core.davenport_to_matrix(ax,
+                                         radians_in(angles, degrees) if degrees else angles,
                                          order, out)
     except _core.LazyArrayInput:
         return defer(davenport_to_matrix, locals())
@@ -130,7 +136,9 @@ def davenport_to_quat(axes: ArrayLike, angles: ArrayLike, order: str = "e", *,
     try:
         if degrees is not False:
             _flag("davenport_to_quat", "degrees", degrees)
-        return _core.davenport_to_quat(_axes_for(axes, angles), radians_in(angles, degrees), order,
+        ax = axes if getattr(angles, "dtype", None) is _F64 else _axes_for(axes, angles)
+        return _core.davenport_to_quat(ax,
+                                       radians_in(angles, degrees) if degrees else angles, order,
                                        out)
     except _core.LazyArrayInput:
         return defer(davenport_to_quat, locals())
@@ -173,7 +181,8 @@ def matrix_to_davenport(M: ArrayLike, axes: ArrayLike, order: str = "e", *,
             _flag("matrix_to_davenport", "degrees", degrees)
         if gimbal != "warn":
             _check_gimbal("matrix_to_davenport", gimbal)
-        res = _core.matrix_to_davenport(M, _axes_for(axes, M), order, check, GIMBAL_ATOL, out)
+        ax = axes if getattr(M, "dtype", None) is _F64 else _axes_for(axes, M)
+        res = _core.matrix_to_davenport(M, ax, order, check, GIMBAL_ATOL, out)
         if not res[1] and not degrees:
             return res[0]
         return _angles_out("matrix_to_davenport", res, gimbal, degrees)
@@ -199,7 +208,8 @@ def quat_to_davenport(q: ArrayLike, axes: ArrayLike, order: str = "e", *, degree
             _flag("quat_to_davenport", "degrees", degrees)
         if gimbal != "warn":
             _check_gimbal("quat_to_davenport", gimbal)
-        res = _core.quat_to_davenport(q, _axes_for(axes, q), order, GIMBAL_ATOL, out)
+        ax = axes if getattr(q, "dtype", None) is _F64 else _axes_for(axes, q)
+        res = _core.quat_to_davenport(q, ax, order, GIMBAL_ATOL, out)
         if not res[1] and not degrees:
             return res[0]
         return _angles_out("quat_to_davenport", res, gimbal, degrees)

@@ -8,7 +8,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <type_traits>
+#include <vector>
 
 #include "eigrot/algebra.hpp"
 #include "helpers.hpp"
@@ -87,4 +89,48 @@ TEST_CASE_TEMPLATE("batch kernels report zero inputs, name the argument, and res
   CHECK(out[8] == T(1));
   CHECK(out[12] == T(0));
   CHECK(out[17] == T(1));
+}
+
+TEST_CASE_TEMPLATE("quat_power: short batches (element by element) equal long ones bit for bit",
+                   T, EIGROT_SCALARS) {
+  Rng rng = make_rng(29);
+  constexpr index_t num = 2 * eigrot::batch::detail::kBlock + 5;
+  std::vector<T> q(4 * num), t(num);
+  for (index_t i = 0; i < num; ++i) {
+    eigrot::store_quat(random_quat<T>(rng), &q[static_cast<std::size_t>(4 * i)]);
+    t[static_cast<std::size_t>(i)] = uniform<T>(rng, T(-3), T(3));
+  }
+  // the odd elements among the first few: zero, huge, tiny, non-unit, NaN, v = 0, large t
+  for (std::size_t k = 0; k < 4; ++k) q[4 * 1 + k] = T(0);
+  for (std::size_t k = 0; k < 4; ++k) q[4 * 2 + k] *= std::numeric_limits<T>::max() / T(4);
+  for (std::size_t k = 0; k < 4; ++k) q[4 * 3 + k] *= std::numeric_limits<T>::min();
+  for (std::size_t k = 0; k < 4; ++k) q[4 * 4 + k] *= T(3);
+  q[4 * 5 + 2] = std::numeric_limits<T>::quiet_NaN();
+  q[4 * 6 + 1] = q[4 * 6 + 2] = q[4 * 6 + 3] = T(0);
+  t[0] = T(1e6);
+  const index_t short_n = eigrot::batch::detail::kBlock / 2 - 1;
+  for (index_t t_step : {index_t(1), index_t(0)}) {
+    std::vector<T> lng(4 * num, T(-7));
+    const eigrot::BatchStatus b = eigrot::batch::quat_power(q.data(), 4, t.data(), t_step,
+                                                            lng.data(), num);
+    CHECK(b.count == 1);
+    CHECK(b.first == 1);
+    for (index_t n = 1; n <= short_n; ++n) {
+      CAPTURE(n);
+      CAPTURE(t_step);
+      const auto m = static_cast<std::size_t>(4 * n);
+      std::vector<T> sht(m + 1, T(-7));
+      const eigrot::BatchStatus a = eigrot::batch::quat_power(q.data(), 4, t.data(), t_step,
+                                                              sht.data(), n);
+      CHECK(std::memcmp(sht.data(), lng.data(), m * sizeof(T)) == 0);
+      CHECK(sht[m] == T(-7));
+      CHECK(a.count == (n > 1 ? 1 : 0));
+      CHECK(a.first == (n > 1 ? 1 : -1));
+    }
+    // a broadcast quaternion (step 0)
+    std::vector<T> l0(4 * num), s0(4 * 3);
+    eigrot::batch::quat_power(q.data() + 4 * 4, 0, t.data(), 1, l0.data(), num);
+    eigrot::batch::quat_power(q.data() + 4 * 4, 0, t.data(), 1, s0.data(), 3);
+    CHECK(std::memcmp(s0.data(), l0.data(), s0.size() * sizeof(T)) == 0);
+  }
 }

@@ -7,6 +7,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstring>
 #include <type_traits>
 #include <vector>
 
@@ -104,6 +105,31 @@ TEST_CASE_TEMPLATE("euler_jacobian of 1 and 2 axes: central differences, batch =
               CHECK(std::abs(double(got) - num(r, c)) < (std::is_same<T, float>::value ? 2e-6 : 1e-9));
             }
         }
+      }
+    }
+  }
+}
+
+TEST_CASE_TEMPLATE("euler_jacobian: short batches (element by element) equal long ones bit for bit",
+                   T, EIGROT_SCALARS) {
+  const index_t num = 2 * eigrot::batch::detail::kBlock + 3;
+  const auto vals = uniform_values<T>(23, 3 * num, -3.0, 3.0);
+  const char* names[] = {"z", "X", "xy", "ZX", "xyz", "ZYX", "zxz", "YXY"};
+  const index_t short_n = eigrot::batch::detail::kBlock / 2 - 1;
+  for (const char* name : names) {
+    const eigrot::EulerAxes ax = *eigrot::parse_axes(name);
+    const auto k = static_cast<std::size_t>(ax.count);
+    for (bool passive : {false, true}) {
+      INFO(name, " passive ", passive);
+      std::vector<T> lng(9 * k * static_cast<std::size_t>(num), T(-7));
+      eigrot::batch::euler_jacobian(vals.data(), lng.data(), num, ax, passive);
+      for (index_t n = 1; n <= short_n; ++n) {
+        CAPTURE(n);
+        const auto m = 9 * k * static_cast<std::size_t>(n);
+        std::vector<T> sht(m + 1, T(-7));
+        eigrot::batch::euler_jacobian(vals.data(), sht.data(), n, ax, passive);
+        CHECK(std::memcmp(sht.data(), lng.data(), m * sizeof(T)) == 0);
+        CHECK(sht[m] == T(-7));  // nothing written beyond the n elements
       }
     }
   }

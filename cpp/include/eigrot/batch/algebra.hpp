@@ -71,6 +71,21 @@ BatchStatus quat_power(const T* q, index_t q_step, const T* t, index_t t_step, T
   BatchStatus st;
   constexpr index_t B = detail::kBlock;
   constexpr std::size_t Bs = static_cast<std::size_t>(B);
+  auto careful = [](const T* e, T tj, T* oj) {  // one element, eigrot::quat_power
+    return detail::for_each_nonzero_quat<4>(e, 4, 1, oj, [=](index_t, const Quat<T>& a, int ex) {
+      Quat<T> r = eigrot::quat_power(a, tj);
+      if (ex != 0) r.coeffs() *= std::exp2(T(ex) * tj);
+      store_quat(r, oj);
+    });
+  };
+  if (n < B / 2) {
+    // A short batch (one rotation, typically): element by element, the same
+    // bits as the block (its fast path is eigrot::quat_power's) without a
+    // block padded to B elements (B atan2 and sincos).
+    for (index_t i = 0; i < n; ++i)
+      st.merge(careful(q + i * q_step, t[i * t_step], out + 4 * i), i);
+    return st;
+  }
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T w[Bs], x[Bs], y[Bs], z[Bs], tt[Bs];
@@ -95,15 +110,7 @@ BatchStatus quat_power(const T* q, index_t q_step, const T* t, index_t t_step, T
       for (index_t j = 0; j < cnt; ++j) {
         if (slow[j] == T(0)) continue;
         const T e[4] = {w[j], x[j], y[j], z[j]};
-        const T tj = tt[j];
-        T* oj = out + 4 * (i0 + j);
-        st.merge(detail::for_each_nonzero_quat<4>(e, 4, 1, oj,
-                                                  [=](index_t, const Quat<T>& a, int ex) {
-                                                    Quat<T> r = eigrot::quat_power(a, tj);
-                                                    if (ex != 0) r.coeffs() *= std::exp2(T(ex) * tj);
-                                                    store_quat(r, oj);
-                                                  }),
-                 i0 + j);
+        st.merge(careful(e, tt[j], out + 4 * (i0 + j)), i0 + j);
       }
     }
   }

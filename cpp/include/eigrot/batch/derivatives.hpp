@@ -59,6 +59,21 @@ void euler_jacobian_n(const T* angles, T* out, index_t n, EulerSequence seq,
   constexpr index_t B = detail::kBlock;
   constexpr int NO = 9 * static_cast<int>(NA);  // outputs per element
   constexpr std::size_t NOs = static_cast<std::size_t>(NO);
+  if (n < B / 2) {
+    // A short batch (one rotation, typically): element by element through the
+    // single-rotation form (the same sincos and entries as the block's, so the
+    // same bits), instead of a block padded to B elements (3 B sincos).
+    for (index_t i = 0; i < n; ++i) {
+      const Vec3<T> a = euler_detail::padded_angles<NA>(angles + NA * i);
+      T c[3], s[3], o[27];
+      for (int k = 0; k < 3; ++k) eigrot::detail::sincos(a[k], s[k], c[k]);
+      eigrot::detail::euler_jacobian_cs(c, s, seq, passive, o);
+      T* oi = out + NO * i;
+      for (index_t rc = 0; rc < 9; ++rc)  // (3, 3, 3) -> (3, 3, NA)
+        for (index_t k = 0; k < NA; ++k) oi[NA * rc + k] = o[3 * rc + k];
+    }
+    return;
+  }
   const eigrot::detail::AngleForm f = eigrot::detail::angle_form(seq);
   const T sg = T(f.r.s);
   int dst[27];
