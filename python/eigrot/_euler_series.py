@@ -59,21 +59,27 @@ def unwrap_euler(angles: ArrayLike, seq: str, *, axis: int = 0, degrees: bool = 
     fn = "unwrap_euler"
     if degrees is not False:
         _flag(fn, "degrees", degrees)
-    if any_lazy(angles):  # dask: a scan, chunk after chunk along the axis
-        return scan_call(unwrap_euler, fn, angles, axis, None, 1, nonzero=False, seq=seq,
-                         degrees=degrees)
-    from ._statistics import _asarray
+    if type(angles) is np.ndarray and not degrees:
+        a = angles  # no dask array, and what np.asarray would give (the N = 1 cost)
+    else:
+        if any_lazy(angles):  # dask: a scan, chunk after chunk along the axis
+            return scan_call(unwrap_euler, fn, angles, axis, None, 1, nonzero=False, seq=seq,
+                             degrees=degrees)
+        from ._statistics import _asarray
 
-    a = _asarray(fn, "angles", radians_in(angles, degrees))
+        a = _asarray(fn, "angles", radians_in(angles, degrees))
     if a.ndim < 1 or a.shape[-1] != 3:
         raise ValueError(f"{fn}: argument 'angles' must have shape (..., 3), got shape {a.shape}")
     nb = a.ndim - 1
-    if isinstance(axis, (bool, np.bool_)):
-        raise TypeError(f"{fn}: argument 'axis' must be an int, got {axis!r}")
-    try:
-        ax = operator.index(axis)
-    except TypeError:
-        raise TypeError(f"{fn}: argument 'axis' must be an int, got {axis!r}") from None
+    if type(axis) is int:
+        ax = axis
+    else:
+        if isinstance(axis, (bool, np.bool_)):
+            raise TypeError(f"{fn}: argument 'axis' must be an int, got {axis!r}")
+        try:
+            ax = operator.index(axis)
+        except TypeError:
+            raise TypeError(f"{fn}: argument 'axis' must be an int, got {axis!r}") from None
     if nb == 0:  # one sample: itself (through the kernel for the dtype and seq checks)
         one: np.ndarray = _core._unwrap_euler(a[None], seq)[0]
         return np.rad2deg(one) if degrees else one

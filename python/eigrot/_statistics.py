@@ -41,6 +41,8 @@ QUAT_MEAN_SUMS: int = int(_core._QUAT_MEAN_SUMS)
 ALIGN_SUMS: int = int(_core._ALIGN_SUMS)
 _TRACE = (0, 4, 7, 9)
 
+_F64 = np.dtype(np.float64)
+
 
 def _asarray(fn: str, name: str, x: object) -> np.ndarray:
     """np.asarray with the error naming the function and the argument (the
@@ -444,23 +446,33 @@ def random_quat(shape: int | tuple[int, ...] = (), *,
     True
     """
     fn = "random_quat"
-    try:
-        dt = np.dtype(dtype)
-    except TypeError:
-        raise TypeError(f"{fn}: argument 'dtype' must be float32 or float64, got {dtype!r}"
-                        ) from None
-    if dt not in (np.dtype(np.float32), np.dtype(np.float64)):
-        raise TypeError(f"{fn}: argument 'dtype' must be float32 or float64, got {dt}")
-    items = shape if isinstance(shape, tuple) else (shape,)
-    try:
-        if any(isinstance(d, (bool, np.bool_)) for d in items):
-            raise TypeError
-        dims = tuple(operator.index(d) for d in items)
-    except TypeError:
-        raise TypeError(f"{fn}: argument 'shape' must be an int or a tuple of ints, got "
-                        f"{shape!r}") from None
-    if any(d < 0 for d in dims):
-        raise ValueError(f"{fn}: argument 'shape' must not be negative, got {shape!r}")
+    # The common arguments (the default dtype, shape () or a non-negative int)
+    # without the general checks below: at N = 1 those were a third of the call.
+    if dtype is np.float64 or dtype is _F64:
+        dt = _F64
+    else:
+        try:
+            dt = np.dtype(dtype)
+        except TypeError:
+            raise TypeError(f"{fn}: argument 'dtype' must be float32 or float64, got {dtype!r}"
+                            ) from None
+        if dt not in (np.dtype(np.float32), _F64):
+            raise TypeError(f"{fn}: argument 'dtype' must be float32 or float64, got {dt}")
+    if type(shape) is tuple and shape == ():
+        dims: tuple[int, ...] = ()
+    elif type(shape) is int and shape >= 0:
+        dims = (shape,)
+    else:
+        items = shape if isinstance(shape, tuple) else (shape,)
+        try:
+            if any(isinstance(d, (bool, np.bool_)) for d in items):
+                raise TypeError
+            dims = tuple(operator.index(d) for d in items)
+        except TypeError:
+            raise TypeError(f"{fn}: argument 'shape' must be an int or a tuple of ints, got "
+                            f"{shape!r}") from None
+        if any(d < 0 for d in dims):
+            raise ValueError(f"{fn}: argument 'shape' must not be negative, got {shape!r}")
     if isinstance(rng, np.random.Generator):
         gen = rng
     elif isinstance(rng, np.random.RandomState):
@@ -472,6 +484,6 @@ def random_quat(shape: int | tuple[int, ...] = (), *,
             raise TypeError(f"{fn}: argument 'rng' must be a numpy Generator, a seed or None, "
                             f"got {rng!r} ({e})") from None
     # float32 uniforms drawn in float32 (numpy's typing wants the literal type)
-    u = (gen.random((*dims, 3), dtype=np.float32) if dt == np.dtype(np.float32)
-         else gen.random((*dims, 3), dtype=np.float64))
+    u = (gen.random((*dims, 3), dtype=np.float64) if dt is _F64 or dt != np.dtype(np.float32)
+         else gen.random((*dims, 3), dtype=np.float32))
     return _core._quat_from_uniforms(u)
