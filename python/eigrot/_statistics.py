@@ -105,7 +105,7 @@ def _quat_mean_sums(q: ArrayLike, weights: ArrayLike | None = None, axis: object
     counted in the sums and reported by the finish step.
     """
     fn = "quat_mean"
-    qa = _asarray(fn, "q", q)
+    qa = q if type(q) is np.ndarray else _asarray(fn, "q", q)
     if qa.ndim < 1 or qa.shape[-1] != 4:
         raise ValueError(f"{fn}: argument 'q' must have shape (..., 4), got shape {qa.shape}")
     batch = qa.shape[:-1]
@@ -215,8 +215,9 @@ def quat_mean(q: ArrayLike, weights: ArrayLike | None = None, *, axis: object = 
     >>> eigrot.quat_mean(np.ones((5, 3, 4)), axis=0).shape
     (3, 4)
     """
-    if _lazy.any_lazy(q, weights):  # dask: a tree reduction of the same sums
-        return _lazy.quat_mean(q, weights, axis, out)
+    # (an ndarray without weights is no dask input: no test, the N = 1 cost)
+    if not (type(q) is np.ndarray and weights is None) and _lazy.any_lazy(q, weights):
+        return _lazy.quat_mean(q, weights, axis, out)  # dask: a tree reduction of the same sums
     return _quat_mean_finish(_quat_mean_sums(q, weights, axis), out=out)
 
 
@@ -227,6 +228,12 @@ def quat_mean(q: ArrayLike, weights: ArrayLike | None = None, *, axis: object = 
 def _pair_arrays(fn: str, a: ArrayLike, b: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """a and b as (..., N, 3) arrays (a single vector (3,) is one pair), with
     errors that say which shape was expected (N taken from the other one)."""
+    if (type(a) is np.ndarray and type(b) is np.ndarray and a.shape[-1:] == (3,)
+            and b.shape[-1:] == (3,)):  # well-formed ndarrays: the result below, directly
+        aa = a[None] if a.ndim == 1 else a
+        ba = b[None] if b.ndim == 1 else b
+        if aa.shape[-2] == ba.shape[-2]:
+            return aa, ba
     arrs = {"a": _asarray(fn, "a", a), "b": _asarray(fn, "b", b)}
 
     def n_of(x: np.ndarray) -> int | None:
@@ -393,7 +400,8 @@ def align_vectors(a: ArrayLike, b: ArrayLike, weights: ArrayLike | None = None, 
     """
     fn = "align_vectors"
     _flag(fn, "return_sensitivity", return_sensitivity)
-    if _lazy.any_lazy(a, b, weights):  # dask: a tree reduction of the same sums
+    if (not (type(a) is np.ndarray and type(b) is np.ndarray and weights is None)
+            and _lazy.any_lazy(a, b, weights)):  # dask: a tree reduction of the same sums
         return _lazy.align_vectors(a, b, weights, bool(return_sensitivity))
     aa, ba = _pair_arrays(fn, a, b)
     s = _core._align_vectors_sums(aa, ba, weights)
