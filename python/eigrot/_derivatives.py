@@ -368,7 +368,8 @@ def euler_jacobian(
     try:
         if degrees is not False:
             _flag("euler_jacobian", "degrees", degrees)
-        res = _core.euler_jacobian(radians_in(angles, degrees), seq, passive, out)
+        res = _core.euler_jacobian(radians_in(angles, degrees) if degrees else angles, seq,
+                                    passive, out)
         return _per_degree(res, _DEG) if degrees else res
     except _core.LazyArrayInput:
         return defer(euler_jacobian, locals())

@@ -175,7 +175,8 @@ def euler_to_matrix(
     try:
         if degrees is not False:
             _flag("euler_to_matrix", "degrees", degrees)
-        return _core.euler_to_matrix(radians_in(angles, degrees), seq, passive, out)
+        return _core.euler_to_matrix(radians_in(angles, degrees) if degrees else angles, seq,
+                                     passive, out)
     except _core.LazyArrayInput:
         return defer(euler_to_matrix, locals())
 
@@ -301,7 +302,8 @@ def euler_to_quat(
     try:
         if degrees is not False:
             _flag("euler_to_quat", "degrees", degrees)
-        return _core.euler_to_quat(radians_in(angles, degrees), seq, passive, out)
+        return _core.euler_to_quat(radians_in(angles, degrees) if degrees else angles, seq,
+                                   passive, out)
     except _core.LazyArrayInput:
         return defer(euler_to_quat, locals())
 
