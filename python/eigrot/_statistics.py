@@ -281,7 +281,8 @@ def _align_sums_ok(v: list[float], return_sensitivity: bool) -> bool:
     if return_sensitivity:
         return False
     pa, pb = (v[14:17], v[17:20]) if ninf == 1 else (v[20:23], v[23:26])
-    return any(x != 0 for x in pa) and any(x != 0 for x in pb)
+    # (written out: two generator expressions cost more than the rest at N = 1)
+    return (pa[0] != 0 or pa[1] != 0 or pa[2] != 0) and (pb[0] != 0 or pb[1] != 0 or pb[2] != 0)
 
 
 def _check_align_sums(s: np.ndarray, return_sensitivity: bool) -> None:
