@@ -41,6 +41,8 @@ QUAT_MEAN_SUMS: int = int(_core._QUAT_MEAN_SUMS)
 ALIGN_SUMS: int = int(_core._ALIGN_SUMS)
 _TRACE = (0, 4, 7, 9)
 
+_F64 = np.dtype(np.float64)
+
 
 def _asarray(fn: str, name: str, x: object) -> np.ndarray:
     """np.asarray with the error naming the function and the argument (the
@@ -103,7 +105,7 @@ def _quat_mean_sums(q: ArrayLike, weights: ArrayLike | None = None, axis: object
     counted in the sums and reported by the finish step.
     """
     fn = "quat_mean"
-    qa = _asarray(fn, "q", q)
+    qa = q if type(q) is np.ndarray else _asarray(fn, "q", q)
     if qa.ndim < 1 or qa.shape[-1] != 4:
         raise ValueError(f"{fn}: argument 'q' must have shape (..., 4), got shape {qa.shape}")
     batch = qa.shape[:-1]
@@ -213,8 +215,9 @@ def quat_mean(q: ArrayLike, weights: ArrayLike | None = None, *, axis: object = 
     >>> eigrot.quat_mean(np.ones((5, 3, 4)), axis=0).shape
     (3, 4)
     """
-    if _lazy.any_lazy(q, weights):  # dask: a tree reduction of the same sums
-        return _lazy.quat_mean(q, weights, axis, out)
+    # (an ndarray without weights is no dask input: no test, the N = 1 cost)
+    if not (type(q) is np.ndarray and weights is None) and _lazy.any_lazy(q, weights):
+        return _lazy.quat_mean(q, weights, axis, out)  # dask: a tree reduction of the same sums
     return _quat_mean_finish(_quat_mean_sums(q, weights, axis), out=out)
 
 
@@ -225,6 +228,12 @@ def quat_mean(q: ArrayLike, weights: ArrayLike | None = None, *, axis: object = 
 def _pair_arrays(fn: str, a: ArrayLike, b: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """a and b as (..., N, 3) arrays (a single vector (3,) is one pair), with
     errors that say which shape was expected (N taken from the other one)."""
+    if (type(a) is np.ndarray and type(b) is np.ndarray and a.shape[-1:] == (3,)
+            and b.shape[-1:] == (3,)):  # well-formed ndarrays: the result below, directly
+        aa = a[None] if a.ndim == 1 else a
+        ba = b[None] if b.ndim == 1 else b
+        if aa.shape[-2] == ba.shape[-2]:
+            return aa, ba
     arrs = {"a": _asarray(fn, "a", a), "b": _asarray(fn, "b", b)}
 
     def n_of(x: np.ndarray) -> int | None:
@@ -272,7 +281,8 @@ def _align_sums_ok(v: list[float], return_sensitivity: bool) -> bool:
     if return_sensitivity:
         return False
     pa, pb = (v[14:17], v[17:20]) if ninf == 1 else (v[20:23], v[23:26])
-    return any(x != 0 for x in pa) and any(x != 0 for x in pb)
+    # (written out: two generator expressions cost more than the rest at N = 1)
+    return (pa[0] != 0 or pa[1] != 0 or pa[2] != 0) and (pb[0] != 0 or pb[1] != 0 or pb[2] != 0)
 
 
 def _check_align_sums(s: np.ndarray, return_sensitivity: bool) -> None:
@@ -391,7 +401,8 @@ def align_vectors(a: ArrayLike, b: ArrayLike, weights: ArrayLike | None = None, 
     """
     fn = "align_vectors"
     _flag(fn, "return_sensitivity", return_sensitivity)
-    if _lazy.any_lazy(a, b, weights):  # dask: a tree reduction of the same sums
+    if (not (type(a) is np.ndarray and type(b) is np.ndarray and weights is None)
+            and _lazy.any_lazy(a, b, weights)):  # dask: a tree reduction of the same sums
         return _lazy.align_vectors(a, b, weights, bool(return_sensitivity))
     aa, ba = _pair_arrays(fn, a, b)
     s = _core._align_vectors_sums(aa, ba, weights)
@@ -444,23 +455,33 @@ def random_quat(shape: int | tuple[int, ...] = (), *,
     True
     """
     fn = "random_quat"
-    try:
-        dt = np.dtype(dtype)
-    except TypeError:
-        raise TypeError(f"{fn}: argument 'dtype' must be float32 or float64, got {dtype!r}"
-                        ) from None
-    if dt not in (np.dtype(np.float32), np.dtype(np.float64)):
-        raise TypeError(f"{fn}: argument 'dtype' must be float32 or float64, got {dt}")
-    items = shape if isinstance(shape, tuple) else (shape,)
-    try:
-        if any(isinstance(d, (bool, np.bool_)) for d in items):
-            raise TypeError
-        dims = tuple(operator.index(d) for d in items)
-    except TypeError:
-        raise TypeError(f"{fn}: argument 'shape' must be an int or a tuple of ints, got "
-                        f"{shape!r}") from None
-    if any(d < 0 for d in dims):
-        raise ValueError(f"{fn}: argument 'shape' must not be negative, got {shape!r}")
+    # The common arguments (the default dtype, shape () or a non-negative int)
+    # without the general checks below: at N = 1 those were a third of the call.
+    if dtype is np.float64 or dtype is _F64:
+        dt = _F64
+    else:
+        try:
+            dt = np.dtype(dtype)
+        except TypeError:
+            raise TypeError(f"{fn}: argument 'dtype' must be float32 or float64, got {dtype!r}"
+                            ) from None
+        if dt not in (np.dtype(np.float32), _F64):
+            raise TypeError(f"{fn}: argument 'dtype' must be float32 or float64, got {dt}")
+    if type(shape) is tuple and shape == ():
+        dims: tuple[int, ...] = ()
+    elif type(shape) is int and shape >= 0:
+        dims = (shape,)
+    else:
+        items = shape if isinstance(shape, tuple) else (shape,)
+        try:
+            if any(isinstance(d, (bool, np.bool_)) for d in items):
+                raise TypeError
+            dims = tuple(operator.index(d) for d in items)
+        except TypeError:
+            raise TypeError(f"{fn}: argument 'shape' must be an int or a tuple of ints, got "
+                            f"{shape!r}") from None
+        if any(d < 0 for d in dims):
+            raise ValueError(f"{fn}: argument 'shape' must not be negative, got {shape!r}")
     if isinstance(rng, np.random.Generator):
         gen = rng
     elif isinstance(rng, np.random.RandomState):
@@ -472,6 +493,6 @@ def random_quat(shape: int | tuple[int, ...] = (), *,
             raise TypeError(f"{fn}: argument 'rng' must be a numpy Generator, a seed or None, "
                             f"got {rng!r} ({e})") from None
     # float32 uniforms drawn in float32 (numpy's typing wants the literal type)
-    u = (gen.random((*dims, 3), dtype=np.float32) if dt == np.dtype(np.float32)
-         else gen.random((*dims, 3), dtype=np.float64))
+    u = (gen.random((*dims, 3), dtype=np.float64) if dt is _F64 or dt != np.dtype(np.float32)
+         else gen.random((*dims, 3), dtype=np.float32))
     return _core._quat_from_uniforms(u)
