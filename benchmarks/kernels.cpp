@@ -11,6 +11,8 @@
 //                             SIZES: 1 = in cache, 2 = N = 1e6, 3 = both
 //   EIGROT_OUT_OFFSET=16      put the output 16 bytes past a 64-byte boundary
 //                             (numpy's large arrays start at 16 mod 64)
+//   EIGROT_KERNELS_ONCE=1     call each kernel once, untimed (for callgrind:
+//                             kernels_callgrind.sh)
 #include <eigrot/eigrot.hpp>
 
 #include <algorithm>
@@ -58,9 +60,18 @@ template <class T> KERNEL void k_qm(const T* q, T* o, index_t n) { batch::quat_t
 template <class T> KERNEL void k_qi(const T* q, T* o, index_t n) { batch::quat_inverse(q, o, n); }
 template <class T> KERNEL void k_qv(const T* q, T* o, index_t n) { batch::quat_to_rotvec(q, o, n); }
 template <class T> KERNEL void k_qr(const T* q, const T* v, T* o, index_t n) { batch::quat_rotate(q, 4, v, 3, o, n); }
+// the derivative kernels of issue #16 (27, 27, 36 and 9 outputs per element)
+template <class T> KERNEL void k_ej(const T* a, T* o, index_t n) { batch::euler_jacobian(a, o, n, kZYX, false); }
+template <class T> KERNEL void k_oj(const T* a, T* o, index_t n) { batch::opk_jacobian(a, o, n); }
+template <class T> KERNEL void k_qj(const T* q, T* o, index_t n) { batch::quat_to_matrix_jacobian(q, o, n); }
+template <class T> KERNEL void k_sj(const T* r, T* o, index_t n) { batch::so3_jacobian(r, o, n, eigrot::So3Jacobian::right); }
 
 template <class F>
 double best_ns(F f, index_t n) {
+  if (std::getenv("EIGROT_KERNELS_ONCE")) {  // one call (kernels_callgrind.sh)
+    f();
+    return 0;
+  }
   const int iters = static_cast<int>(3e6 / static_cast<double>(n)) + 1;
   double b = 1e30;
   f();
@@ -79,7 +90,7 @@ void run(index_t n, const char* only) {
   std::mt19937_64 g(1);
   std::normal_distribution<double> d;
   std::uniform_real_distribution<double> u(-3, 3);
-  std::vector<T> r(3 * N), q(4 * N), m(9 * N), ax(3 * N), t(N), e(3 * N), obuf(9 * N + 64);
+  std::vector<T> r(3 * N), q(4 * N), m(9 * N), ax(3 * N), t(N), e(3 * N), obuf(36 * N + 64);
   for (auto& x : r) x = T(d(g));
   for (auto& x : ax) x = T(d(g));
   for (auto& x : t) x = T(u(g));
@@ -115,6 +126,10 @@ void run(index_t n, const char* only) {
   rep("qi", [&] { k_qi(q.data(), o, n); });
   rep("qv", [&] { k_qv(q.data(), o, n); });
   rep("qr", [&] { k_qr(q.data(), r.data(), o, n); });
+  rep("ej", [&] { k_ej(e.data(), o, n); });
+  rep("oj", [&] { k_oj(e.data(), o, n); });
+  rep("qj", [&] { k_qj(q.data(), o, n); });
+  rep("sj", [&] { k_sj(r.data(), o, n); });
 }
 }  // namespace
 
