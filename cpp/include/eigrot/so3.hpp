@@ -151,7 +151,10 @@ inline Mat3<W> so3_jacobian_w(const Vec3<W>& r, So3Jacobian which) noexcept {
     return so3_compose(r, sign * (W(0.5) * (sh * sh)), so3_b_series(t2));
   }
   // t >= 1 (and inf, NaN): w = r / t; [r]_x = t [w]_x, [r]_x^2 = t^2 [w]_x^2
-  const Vec3<W> u = r / t;
+  // (one division, 1 / t, for the five quotients by t: divisions are the
+  // batch kernel's bottleneck)
+  const W it = W(1) / t;
+  const Vec3<W> u = r * it;
   if (inverse) {
     const W h = W(0.5) * t;
     W s, c;
@@ -163,7 +166,7 @@ inline Mat3<W> so3_jacobian_w(const Vec3<W>& r, So3Jacobian which) noexcept {
   W sh, ch;
   sincos(W(0.5) * t, sh, ch);
   // (1 - cos t) / t = 2 sin^2(t/2) / t;  1 - sin t / t
-  return so3_compose(u, sign * (W(2) * sh * sh / t), W(1) - s / t);
+  return so3_compose(u, sign * (W(2) * sh * sh * it), W(1) - s * it);
 }
 
 }  // namespace detail

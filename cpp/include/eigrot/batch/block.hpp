@@ -36,6 +36,16 @@
 
 namespace eigrot::batch {
 
+/// Asks GCC and clang to unroll the loop that follows completely (a loop
+/// over the components of an element, whose trip count is a constant that
+/// GCC's heuristics leave rolled above 16: store_aos's transposes of 27 and
+/// 36 components ran at 2.6x their instructions rolled).
+#if defined(__GNUC__)
+#define EIGROT_UNROLL _Pragma("GCC unroll 64")
+#else
+#define EIGROT_UNROLL
+#endif
+
 namespace detail {
 /// Set the k values at p to NaN (the outputs of a bad element).
 template <class T>
@@ -133,6 +143,44 @@ inline void store_aos(T* d, index_t cnt, const T (&o)[K][Bs]) noexcept {
       _mm_storeu_pd(e + 8, _mm_shuffle_pd(a[8], a[0], 2));
       for (std::size_t k = 1; k < 9; k += 2)
         _mm_storeu_pd(e + 9 + k, _mm_unpackhi_pd(a[k], a[k + 1]));
+    }
+  } else if constexpr (K >= 16 && std::is_same_v<T, double>) {
+    // The derivative kernels' 18, 27 and 36 outputs: K pairs per two
+    // elements, as for K = 9 (odd K: the middle pair straddles them).
+    for (; j + 2 <= cnt; j += 2) {
+      double* e = d + K * static_cast<std::size_t>(j);
+      EIGROT_UNROLL
+      for (std::size_t k = 0; k + 1 < K; k += 2)
+        _mm_storeu_pd(e + k, _mm_unpacklo_pd(_mm_loadu_pd(&o[k][j]), _mm_loadu_pd(&o[k + 1][j])));
+      if constexpr (K % 2 == 1) {
+        _mm_storeu_pd(e + K - 1,
+                      _mm_shuffle_pd(_mm_loadu_pd(&o[K - 1][j]), _mm_loadu_pd(&o[0][j]), 2));
+        EIGROT_UNROLL
+        for (std::size_t k = 1; k < K; k += 2)
+          _mm_storeu_pd(e + K + k,
+                        _mm_unpackhi_pd(_mm_loadu_pd(&o[k][j]), _mm_loadu_pd(&o[k + 1][j])));
+      } else {
+        EIGROT_UNROLL
+        for (std::size_t k = 0; k < K; k += 2)
+          _mm_storeu_pd(e + K + k,
+                        _mm_unpackhi_pd(_mm_loadu_pd(&o[k][j]), _mm_loadu_pd(&o[k + 1][j])));
+      }
+    }
+  } else if constexpr (K >= 16 && std::is_same_v<T, float>) {
+    // 4x4 transposes of components k..k+3 of elements j..j+3; the last K % 4
+    // components one by one.
+    for (; j + 4 <= cnt; j += 4) {
+      float* e = d + K * static_cast<std::size_t>(j);
+      EIGROT_UNROLL
+      for (std::size_t k = 0; k + 4 <= K; k += 4) {
+        __m128 r0 = _mm_loadu_ps(&o[k][j]), r1 = _mm_loadu_ps(&o[k + 1][j]);
+        __m128 r2 = _mm_loadu_ps(&o[k + 2][j]), r3 = _mm_loadu_ps(&o[k + 3][j]);
+        _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+        _mm_storeu_ps(e + k, r0), _mm_storeu_ps(e + K + k, r1);
+        _mm_storeu_ps(e + 2 * K + k, r2), _mm_storeu_ps(e + 3 * K + k, r3);
+      }
+      for (std::size_t k = K / 4 * 4; k < K; ++k)
+        for (std::size_t i = 0; i < 4; ++i) e[K * i + k] = o[k][j + static_cast<index_t>(i)];
     }
   }
 #endif

@@ -47,18 +47,20 @@ inline void fill_nan(T* p, index_t k) noexcept {
 }  // namespace deriv_detail
 
 /// Blocked (batch.hpp's file comment): one vectorised sincos per block of
-/// angles (euler.hpp's for_each_sincos_block), the 27 entries of the
-/// relabelled derivatives in one vectorised loop (euler_jacobian_entries),
-/// stored through the relabelling's index table by a BlockWriter (streaming
-/// for large outputs). Per element exactly eigrot::euler_jacobian.
+/// angles (euler.hpp's for_each_sincos_block), the relabelled matrix A in one
+/// vectorised loop, then each of the 27 derivatives (the arithmetic of
+/// euler_jacobian_entries, entry by entry) in a vectorised loop of its own
+/// that writes it straight to its row of the output's order (the
+/// relabelling's index table applied to the rows, not per element), and the
+/// block stored by a BlockWriter (store_aos's 2x2 transposes; streaming for
+/// large outputs). Per element exactly eigrot::euler_jacobian.
 /// NA = 1 or 2 (eigrot::EulerAxes): NA angles per element in, the first NA
 /// of the 27 derivatives' parameter columns out (9 NA per element).
 template <index_t NA, class T>
 void euler_jacobian_n(const T* angles, T* out, index_t n, EulerSequence seq,
                       bool passive) noexcept {
   constexpr index_t B = detail::kBlock;
-  constexpr int NO = 9 * static_cast<int>(NA);  // outputs per element
-  constexpr std::size_t NOs = static_cast<std::size_t>(NO);
+  constexpr std::size_t NO = 9 * static_cast<std::size_t>(NA);  // outputs per element
   const eigrot::detail::AngleForm f = eigrot::detail::angle_form(seq);
   const T sg = T(f.r.s);
   int dst[27];
@@ -69,34 +71,54 @@ void euler_jacobian_n(const T* angles, T* out, index_t n, EulerSequence seq,
     const int k = dst[m] % 3, rc = dst[m] / 3;
     dst[m] = k < NA ? static_cast<int>(NA) * rc + k : -1;
   }
-  detail::BlockWriter<T> wr(out, NO * n);
+  detail::BlockWriter<T> wr(out, static_cast<index_t>(NO) * n);
   euler_detail::for_each_sincos_block<NA>(angles, n, T(1), [&](index_t i0, index_t cnt, const T* c,
                                                            const T* s) {
     const T *c1 = c + f.k1 * B, *s1 = s + f.k1 * B, *c2 = c + B, *s2 = s + B;
     const T *c3 = c + f.k3 * B, *s3 = s + f.k3 * B;
-    T d[27][B];
+    T a[9][B], t1[B];  // A's entries; t1 = sg sin x1 (euler_jacobian_entries' s1)
     if (f.r.proper) {
       for (index_t j = 0; j < B; ++j) {
-        T e[27];
-        eigrot::detail::euler_jacobian_entries<true>(c1[j], sg * s1[j], c2[j], sg * s2[j], c3[j],
-                                                     sg * s3[j], sg, e);
-        for (int m = 0; m < 27; ++m) d[m][j] = e[m];
+        T e[9];
+        eigrot::detail::xyx_entries(c1[j], sg * s1[j], c2[j], sg * s2[j], c3[j], sg * s3[j], e);
+        for (int k = 0; k < 9; ++k) a[k][j] = e[k];
       }
     } else {
       for (index_t j = 0; j < B; ++j) {
-        T e[27];
-        eigrot::detail::euler_jacobian_entries<false>(c1[j], sg * s1[j], c2[j], sg * s2[j], c3[j],
-                                                      sg * s3[j], sg, e);
-        for (int m = 0; m < 27; ++m) d[m][j] = e[m];
+        T e[9];
+        eigrot::detail::xyz_entries(c1[j], sg * s1[j], c2[j], sg * s2[j], c3[j], sg * s3[j], e);
+        for (int k = 0; k < 9; ++k) a[k][j] = e[k];
       }
     }
-    const T* src[NOs];
-    for (int m = 0; m < 27; ++m)
-      if (dst[m] >= 0) src[dst[m]] = d[m];
-    wr.template write<NOs>(i0, cnt, [&](T* o) {
-      for (index_t j = 0; j < cnt; ++j)
-        for (int m = 0; m < NO; ++m) o[NO * j + m] = src[m][j];
-    });
+    for (index_t j = 0; j < B; ++j) t1[j] = sg * s1[j];
+    T o[NO][B], unused[B];  // o: the outputs, in their order
+    T* r[27];  // r[m]: where euler_jacobian_entries' d[m] goes
+    for (int m = 0; m < 27; ++m) r[m] = dst[m] >= 0 ? o[dst[m]] : unused;
+    for (int col = 0; col < 3; ++col) {
+      const T *a0 = a[col], *a1 = a[3 + col], *a2 = a[6 + col];
+      // D_1 = [e_x]_x A: rows 0, -A_2, A_1
+      for (index_t j = 0; j < B; ++j) r[col][j] = T(0);
+      for (index_t j = 0; j < B; ++j) r[3 + col][j] = -(sg * a2[j]);
+      for (index_t j = 0; j < B; ++j) r[6 + col][j] = sg * a1[j];
+      // D_2 = [(0, c1, s1)]_x A
+      for (index_t j = 0; j < B; ++j) r[9 + col][j] = sg * (c1[j] * a2[j] - t1[j] * a1[j]);
+      for (index_t j = 0; j < B; ++j) r[12 + col][j] = sg * (t1[j] * a0[j]);
+      for (index_t j = 0; j < B; ++j) r[15 + col][j] = -(sg * (c1[j] * a0[j]));
+    }
+    for (int row = 0; row < 3; ++row) {
+      const T *ar0 = a[3 * row], *ar1 = a[3 * row + 1], *ar2 = a[3 * row + 2];
+      T *d0 = r[18 + 3 * row], *d1 = r[19 + 3 * row], *d2 = r[20 + 3 * row];
+      if (f.r.proper) {  // D_3 = A [e_x]_x: columns 0, A_.2, -A_.1
+        for (index_t j = 0; j < B; ++j) d0[j] = T(0);
+        for (index_t j = 0; j < B; ++j) d1[j] = sg * ar2[j];
+        for (index_t j = 0; j < B; ++j) d2[j] = -(sg * ar1[j]);
+      } else {  // D_3 = A [e_z]_x: columns A_.1, -A_.0, 0
+        for (index_t j = 0; j < B; ++j) d0[j] = sg * ar1[j];
+        for (index_t j = 0; j < B; ++j) d1[j] = -(sg * ar0[j]);
+        for (index_t j = 0; j < B; ++j) d2[j] = T(0);
+      }
+    }
+    wr.write(i0, cnt, o);
   });
 }
 
@@ -148,9 +170,10 @@ void euler_rates(const T* angles, index_t a_step, const T* omega, index_t w_step
 /// Blocked: a block of quaternions loaded (in double for float, as the
 /// single-rotation function computes), the 36 entries 2 (G_k - q_k R) / |q|^2
 /// in one vectorised loop (the arithmetic of eigrot::quat_to_matrix_jacobian),
-/// stored by a BlockWriter; quaternions with |q|^2 outside [sq_low, sq_high]
-/// of the working type (to be rescaled; zero, inf and NaN too) are redone by
-/// the single-rotation function, zero ones reported. Per element exactly
+/// stored by a BlockWriter (store_aos's 2x2 / 4x4 transposes); quaternions
+/// with |q|^2 outside [sq_low, sq_high] of the working type (to be rescaled;
+/// zero, inf and NaN too) are redone by the single-rotation function, zero
+/// ones reported. Per element exactly
 /// eigrot::quat_to_matrix_jacobian.
 template <class T>
 BatchStatus quat_to_matrix_jacobian(const T* q, T* out, index_t n) noexcept {
@@ -162,22 +185,35 @@ BatchStatus quat_to_matrix_jacobian(const T* q, T* out, index_t n) noexcept {
     const index_t cnt = std::min(B, n - i0);
     T tw[B], tx[B], ty[B], tz[B];
     detail::load_quat_block(q + 4 * i0, cnt, tw, tx, ty, tz);
-    T o[36][B];
-    W slow[B];
+    W qc[4][B], e[9][B], f[B], slow[B];  // q's components, R's entries, 2 / |q|^2
     for (index_t j = 0; j < B; ++j) {
       const W w = W(tw[j]), x = W(tx[j]), y = W(ty[j]), z = W(tz[j]);
-      W e[9];
-      const W n2 = eigrot::detail::quat_to_matrix_entries(w, x, y, z, e);
+      W ej[9];
+      const W n2 = eigrot::detail::quat_to_matrix_entries(w, x, y, z, ej);
       slow[j] = ((n2 >= detail::sq_low<W>) & (n2 <= detail::sq_high<W>)) ? W(0) : W(1);
-      const W f = W(2) / n2;
-      const W g[4][9] = {{w, -z, y, z, w, -x, -y, x, w},
-                         {x, y, z, y, -x, -w, z, w, -x},
-                         {-y, x, w, x, y, z, -w, z, -y},
-                         {-z, -w, x, w, -z, y, x, y, z}};
-      const W qk[4] = {w, x, y, z};
-      for (int m = 0; m < 9; ++m)
-        for (int k = 0; k < 4; ++k) o[4 * m + k][j] = T((g[k][m] - qk[k] * e[m]) * f);
+      f[j] = W(2) / n2;
+      qc[0][j] = w, qc[1][j] = x, qc[2][j] = y, qc[3][j] = z;
+      for (int m = 0; m < 9; ++m) e[m][j] = ej[m];
     }
+    // G_k(m) = sign * component (quat_matrix_generators): component index and sign
+    constexpr int gi[4][9] = {{0, 3, 2, 3, 0, 1, 2, 1, 0},
+                              {1, 2, 3, 2, 1, 0, 3, 0, 1},
+                              {2, 1, 0, 1, 2, 3, 0, 3, 2},
+                              {3, 0, 1, 0, 3, 2, 1, 2, 3}};
+    constexpr int gs[4][9] = {{1, -1, 1, 1, 1, -1, -1, 1, 1},
+                              {1, 1, 1, 1, -1, -1, 1, 1, -1},
+                              {-1, 1, 1, 1, 1, 1, -1, 1, -1},
+                              {-1, -1, 1, 1, -1, 1, 1, 1, 1}};
+    T o[36][B];  // one vectorised loop per entry (its sign times a component is exact)
+    for (int m = 0; m < 9; ++m)
+      for (int k = 0; k < 4; ++k) {
+        const W* g = qc[gi[k][m]];
+        const W sgn = W(gs[k][m]);
+        const W* qk = qc[k];
+        const W* em = e[m];
+        T* om = o[4 * m + k];
+        for (index_t j = 0; j < B; ++j) om[j] = T((sgn * g[j] - qk[j] * em[j]) * f[j]);
+      }
     if (eigrot::detail::any_flag(slow)) {
       for (index_t j = 0; j < cnt; ++j) {
         if (slow[j] == W(0)) continue;
@@ -192,10 +228,7 @@ BatchStatus quat_to_matrix_jacobian(const T* q, T* out, index_t n) noexcept {
           for (std::size_t k = 0; k < 4; ++k) o[4 * m + static_cast<int>(k)][j] = jac[k](m / 3, m % 3);
       }
     }
-    wr.template write<36>(i0, cnt, [&](T* d) {
-      for (index_t j = 0; j < cnt; ++j)
-        for (int m = 0; m < 36; ++m) d[36 * j + m] = o[m][j];
-    });
+    wr.write(i0, cnt, o);
   }
   return st;
 }

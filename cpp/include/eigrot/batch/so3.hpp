@@ -39,7 +39,8 @@ void so3_vee(const T* s, T* out, index_t n) noexcept {
 /// Blocked: |r| of a block in one vectorised loop, the block sincos of
 /// eigrot/sincos.hpp for t/2 and t, both branches of so3_jacobian_w (series
 /// below t = 1, closed form with r / t above) computed and selected per
-/// element, the nine entries of so3_compose, stored by a BlockWriter; in
+/// element (one division 1 / t for the quotients by t, as there), the nine
+/// entries of so3_compose, stored by a BlockWriter; in
 /// double for float, as the single-rotation function. Vectors whose |r|^2 is
 /// outside [sq_low, sq_high] (or not finite) are redone by the single-rotation
 /// function. Per element exactly eigrot::so3_jacobian.
@@ -57,13 +58,14 @@ void so3_jacobian(const T* r, T* out, index_t n, So3Jacobian which) noexcept {
     W x[B], y[B], z[B];
     for (index_t j = 0; j < cnt; ++j) x[j] = W(in[3 * j]), y[j] = W(in[3 * j + 1]), z[j] = W(in[3 * j + 2]);
     for (index_t j = cnt; j < B; ++j) x[j] = y[j] = z[j] = W(0);
-    W t[B], h[B], slow[B];
+    W t[B], it[B], h[B], slow[B];
     for (index_t j = 0; j < B; ++j) {
       const W n2 = eigrot::detail::squared_norm3(x[j], y[j], z[j]);
       slow[j] = ((n2 >= eigrot::detail::safe_norm_lo<W>) & (n2 <= eigrot::detail::safe_norm_hi<W>))
                     ? W(0)
                     : W(1);
       t[j] = std::sqrt(n2);
+      it[j] = W(1) / t[j];  // (inf at t = 0, where the series branch is taken)
       h[j] = W(0.5) * t[j];
     }
     W sh[B], ch[B], st[B], ct[B];
@@ -79,10 +81,11 @@ void so3_jacobian(const T* r, T* out, index_t n, So3Jacobian which) noexcept {
         b = small ? eigrot::detail::so3_c_series(t2) : W(1) - h[j] * ch[j] / sh[j];
       } else {
         const W shh = h[j] > W(0) ? sh[j] / h[j] : W(1);
-        a = small ? sign * (W(0.5) * (shh * shh)) : sign * (W(2) * sh[j] * sh[j] / tj);
-        b = small ? eigrot::detail::so3_b_series(t2) : W(1) - st[j] / tj;
+        a = small ? sign * (W(0.5) * (shh * shh)) : sign * (W(2) * sh[j] * sh[j] * it[j]);
+        b = small ? eigrot::detail::so3_b_series(t2) : W(1) - st[j] * it[j];
       }
-      const Vec3<W> w = small ? Vec3<W>(x[j], y[j], z[j]) : Vec3<W>(x[j] / tj, y[j] / tj, z[j] / tj);
+      const W u = it[j];
+      const Vec3<W> w = small ? Vec3<W>(x[j], y[j], z[j]) : Vec3<W>(x[j] * u, y[j] * u, z[j] * u);
       const Mat3<W> m = eigrot::detail::so3_compose(w, a, b);
       for (int k = 0; k < 9; ++k) o[k][j] = T(m(k / 3, k % 3));
     }
