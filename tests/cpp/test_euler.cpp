@@ -497,3 +497,26 @@ TEST_CASE_TEMPLATE("euler_to_matrix / euler_to_quat of 1 and 2 axes: products of
     }
   }
 }
+
+TEST_CASE_TEMPLATE("matrix_to_euler of a matrix off a rotation: the angles of its nearest rotation",
+                   T, EIGROT_SCALARS) {
+  // deviations up to 1e-5 (accepted): the angles reproduce the polar factor
+  // (orthonormalize, by SVD) to rounding, not some nearby rotation (which was
+  // off by ~ the deviation); every form, active and passive
+  Rng rng = make_rng(1403);
+  const T atol = by_type<T>(4e-15, 2e-6);
+  for (const Form& f : all_forms()) {
+    CAPTURE(f.name);
+    for (int n = 0; n < 20; ++n) {
+      Mat3<T> m = eigrot::quat_to_matrix(random_quat<T>(rng));
+      const bool f32 = std::is_same_v<T, float>;
+      const T d = T(std::pow(10.0, f32 ? uniform<double>(rng, -5, -4.7) : uniform<double>(rng, -12, -5)));
+      for (int i = 0; i < 9; ++i) m(i / 3, i % 3) += uniform<T>(rng, -d, d);
+      const Mat3<T> want = eigrot::orthonormalize(m);
+      for (bool passive : {false, true}) {
+        const Vec3<T> a = eigrot::matrix_to_euler(m, f.seq, passive);
+        CHECK(max_abs_diff(ref_euler_matrix(a, f.ax, f.seq.intrinsic, passive), want) <= atol);
+      }
+    }
+  }
+}

@@ -3,6 +3,8 @@
 // signs, the [w, x, y, z] vs Eigen [x, y, z, w] layout. Float and double.
 #include "eigrot/quaternion.hpp"
 
+#include "eigrot/matrix.hpp"  // orthonormalize, the nearest-rotation reference
+
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -338,4 +340,77 @@ TEST_CASE_TEMPLATE("NaN in, NaN out (no crash)", T, EIGROT_SCALARS) {
   CHECK(std::isnan(r(0, 0)));
   const Vec3<T> v = eigrot::quat_rotate(Quat<T>(T(1), nan, T(0), T(0)), Vec3<T>::UnitY().eval());
   CHECK(std::isnan(v[1]));
+}
+
+// ---------------------------------------------------------------------------
+// Accuracy (issue #14), against long double references
+
+TEST_CASE_TEMPLATE("quat_rotate and quat_to_matrix: max errors in ulps, random and near identity",
+                   T, EIGROT_SCALARS) {
+  if (!wide_long_double) return;
+  using L = long double;
+  Rng rng = make_rng(1401);
+  L rot = 0, rot_id = 0, mat_id = 0;
+  for (int n = 0; n < 4000; ++n) {
+    const bool near = n % 2 == 1;  // every other one within 0.1 rad of the identity
+    Quat<T> q = random_quat<T>(rng);
+    if (near) {
+      const Vec3<T> u = random_unit<T>(rng);
+      const T t = T(std::pow(10.0, uniform<double>(rng, -15, -1)));
+      q = Quat<T>(std::cos(t / 2), std::sin(t / 2) * u[0], std::sin(t / 2) * u[1],
+                  std::sin(t / 2) * u[2]);
+    }
+    const Vec3<T> v = random_unit<T>(rng);
+    const Q4<L> ql{L(q.w()), L(q.x()), L(q.y()), L(q.z())};
+    const Vec3<L> want = ref_rotate(ql, Vec3<L>(L(v[0]), L(v[1]), L(v[2])));
+    const Vec3<T> got = eigrot::quat_rotate(q, v);
+    const L e = (Vec3<L>(L(got[0]), L(got[1]), L(got[2])) - want).norm() / L(eps<T>());
+    (near ? rot_id : rot) = std::max(near ? rot_id : rot, e);
+    if (near) {
+      const Mat3<L> mw = ref_quat_matrix(ql);
+      const Mat3<T> m = eigrot::quat_to_matrix(q);
+      for (int k = 0; k < 9; ++k)
+        mat_id = std::max(mat_id, std::fabs(L(m(k / 3, k % 3)) - mw(k / 3, k % 3)) / L(eps<T>()));
+    }
+  }
+  // R(q) v, and v + (R - I) v within 60 degrees of the identity: ~1.9 and
+  // ~0.4 eps (the cross-product expansion reached ~2.9 eps on random q); the
+  // diagonal near identity as 1 - 2 (y^2 + z^2) / n: ~0.1 eps (was ~1.5)
+  CHECK(rot <= L(2.3));
+  CHECK(rot_id <= L(0.8));
+  CHECK(mat_id <= L(0.6));
+}
+
+TEST_CASE_TEMPLATE("matrix_to_quat of a matrix off a rotation: the nearest rotation's quaternion",
+                   T, EIGROT_SCALARS) {
+  // Deviations from rounding up to 1e-5 (accepted: matrix_check_tolerance):
+  // the quaternion of the polar factor (orthonormalize, by SVD), to rounding,
+  // not just some nearby rotation (which was off by ~ the deviation).
+  Rng rng = make_rng(1402);
+  for (int n = 0; n < 200; ++n) {
+    const Quat<T> q = random_quat<T>(rng);
+    Mat3<T> m = eigrot::quat_to_matrix(q);
+    const T d = T(std::pow(10.0, uniform<double>(rng, std::is_same_v<T, float> ? -5.5 : -12, -5)));
+    for (int i = 0; i < 9; ++i) m(i / 3, i % 3) += uniform<T>(rng, -d, d);
+    const Quat<T> got = eigrot::matrix_to_quat(m);
+    const Quat<T> want = eigrot::matrix_to_quat(eigrot::orthonormalize(m));
+    CHECK(rotation_diff(got, want) <= tol<T>(8));
+    CHECK(std::abs(eigrot::quat_norm(got) - T(1)) <= tol<T>(2));
+  }
+  // the issue's example: [1, 1, 1, 6] / sqrt(39) (w, x, y, z = 1, 1, 1, 6
+  // scaled) rounded to 7 digits; the nearest rotation is 6.0e-8 rad from the
+  // exact one (scipy's answer too), the plain Shepperd quaternion 7.2e-8
+  if (std::is_same_v<T, double>) {
+    Mat3<T> m;
+    m << T(-0.8974359), T(-0.2564103), T(0.3589744), T(0.3589744), T(-0.8974359), T(0.2564103),
+        T(0.2564103), T(0.3589744), T(0.8974359);
+    const Quat<T> got = eigrot::matrix_to_quat(m);
+    const Quat<T> want = eigrot::matrix_to_quat(eigrot::orthonormalize(m));
+    CHECK(rotation_diff(got, want) <= tol<T>(4));
+    const T s = T(1) / std::sqrt(T(39));
+    const Quat<T> exact(s, s, s, 6 * s);
+    const Quat<T> d = got.conjugate() * exact;
+    const T angle = T(2) * std::atan2(d.vec().norm(), std::abs(d.w()));
+    CHECK(std::abs(angle - T(5.9956e-8)) <= T(1e-12));
+  }
 }

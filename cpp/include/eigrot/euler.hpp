@@ -214,6 +214,10 @@ inline Mat3<T> euler_to_matrix(const Eigen::Matrix<T, K, 1>& angles, const Euler
 /// precision, t3 = 0 and t1 carries the sum or difference (method:
 /// detail::extract_euler). If `gimbal_lock` is given it is set to whether t2
 /// is within `atol` radians of its singular value.
+/// A matrix off a rotation by more than rounding (an accepted one, say read
+/// with 7 digits: detail::nearest_rotation_threshold) gives the angles of
+/// its nearest rotation (the polar factor, detail::nearest_rotation_steps),
+/// as matrix_to_quat does, rather than of some nearby rotation.
 /// Precondition: M is a rotation (off by rounding at most); for other
 /// matrices the result is finite but meaningless (NaN in, NaN out).
 template <class T>
@@ -221,7 +225,16 @@ inline Vec3<T> matrix_to_euler(const Mat3<T>& M, const EulerSequence& seq, bool 
                                bool* gimbal_lock = nullptr,
                                typename Mat3<T>::Scalar atol = gimbal_atol<T>) noexcept {
   T d;
-  const Vec3<T> a = detail::extract_euler(M, seq, passive, d);
+  T e[9] = {M(0, 0), M(0, 1), M(0, 2), M(1, 0), M(1, 1), M(1, 2), M(2, 0), M(2, 1), M(2, 2)};
+  Vec3<T> a;
+  if (!detail::needs_nearest_rotation(e)) {
+    a = detail::extract_euler(M, seq, passive, d);
+  } else {
+    detail::nearest_rotation_steps(e);
+    Mat3<T> r;
+    r << e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8];
+    a = detail::extract_euler(r, seq, passive, d);
+  }
   if (gimbal_lock) *gimbal_lock = d <= atol;
   return a;
 }

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "types.hpp"
 
@@ -66,17 +67,36 @@ inline Quat<T> quat_normalize(const Quat<T>& q) noexcept {
   return r;
 }
 
-/// Rotate v by q: q v q^-1, for any non-zero q.
+namespace detail {
+/// The entries of quat_to_matrix, row-major in e[0..8]; returns |q|^2.
+/// (Shared by quat_to_matrix, quat_rotate and the blocked batch kernels.)
+template <class T>
+inline T quat_to_matrix_entries(T w, T x, T y, T z, T (&e)[9]) noexcept;
+template <class T>
+inline T rotate_entries(T w, T x, T y, T z, T vx, T vy, T vz, T& ox, T& oy, T& oz) noexcept;
+
+/// R v for the row-major entries e of R: each component a sum of three
+/// products, left to right (shared by quat_rotate and its blocked kernel).
+template <class T>
+inline void matrix_times(const T (&e)[9], T vx, T vy, T vz, T& ox, T& oy, T& oz) noexcept {
+  ox = e[0] * vx + e[1] * vy + e[2] * vz;
+  oy = e[3] * vx + e[4] * vy + e[5] * vz;
+  oz = e[6] * vx + e[7] * vy + e[8] * vz;
+}
+}  // namespace detail
+
+/// Rotate v by q: q v q^-1 = R(q) v, for any non-zero q.
 ///
-/// With q = (s, u) and n = |q|^2, expanding the Hamilton products gives
-/// q v q^-1 = v + (2 s (u x v) + 2 u x (u x v)) / n, written here with
-/// t = 2 (u x v): v + (s t + u x t) / n. Precondition: q != 0.
+/// Computed through the rotation matrix (quat_to_matrix, whose entries are
+/// each within ~3e-16 of the exact ones), then R v: max error 4.4e-16 |v|
+/// for unit q, where the expansion v + 2 s (u x v) + 2 u x (u x v) loses
+/// 9.6e-16 (its two cross products each round on terms of size |v|).
+/// Precondition: q != 0.
 template <class T>
 inline Vec3<T> quat_rotate(const Quat<T>& q, const Vec3<T>& v) noexcept {
-  const Vec3<T> u = q.vec();
-  const T n = quat_squared_norm(q);
-  const Vec3<T> t = T(2) * u.cross(v);
-  return v + (q.w() * t + u.cross(t)) * (T(1) / n);  // one division, not three
+  Vec3<T> r;
+  detail::rotate_entries(q.w(), q.x(), q.y(), q.z(), v.x(), v.y(), v.z(), r.x(), r.y(), r.z());
+  return r;
 }
 
 /// Make the sign canonical: s > 0, or for s == 0 the first non-zero of
@@ -100,9 +120,27 @@ inline Quat<T> quat_canonical(const Quat<T>& q) noexcept {
 ///   [2(xz - sy)        2(yz + sx)        s^2-x^2-y^2+z^2]
 /// The diagonal is written as a difference of two sums of squares, each at
 /// most 1, rather than 1 - 2(y^2+z^2): it rounds about half as much (every
-/// entry within ~3e-16 of the exact value for unit q, against ~8e-16).
+/// entry within ~3e-16 of the exact value for unit q, against ~8e-16);
+/// except where the entry is within 1/2 of +-1 (detail::diagonal_entry),
+/// where 1 - 2(y^2+z^2)/n (or its mirror) rounds once, on the small term:
+/// near identity every entry within ~6e-17, where the difference gave 2.9e-16.
 /// Precondition: q != 0.
 namespace detail {
+/// A diagonal entry (a - b) / n of quat_to_matrix, a + b = n = |q|^2, r = 1 / n:
+/// 1 - 2 b r where b < n / 4 (the entry is in (1/2, 1]: near identity it is
+/// 1 minus a small term, rounded once at the end), 2 a r - 1 where a < n / 4
+/// (in [-1, -1/2)), else (a - b) r. Each form rounds least where it is
+/// chosen (near identity every entry within ~1.1e-16 instead of ~3e-16).
+/// Branch-free (selects), for the blocked kernels.
+template <class T>
+inline T diagonal_entry(T a, T b, T r, T r2) noexcept {
+  const T mid = (a - b) * r;
+  const T hi = T(1) - b * r2;
+  const T lo = a * r2 - T(1);
+  const T q = T(0.25) * (a + b);
+  return b < q ? hi : (a < q ? lo : mid);
+}
+
 /// The entries of quat_to_matrix, row-major in e[0..8]; returns |q|^2.
 /// (Shared by the single-rotation function and the blocked batch kernels.)
 template <class T>
@@ -113,9 +151,37 @@ inline T quat_to_matrix_entries(T w, T x, T y, T z, T (&e)[9]) noexcept {
   const T n2 = (ww + xx) + (yy + zz);
   const T r = T(1) / n2;
   const T r2 = r + r;
-  e[0] = ((ww + xx) - (yy + zz)) * r, e[1] = (xy - wz) * r2, e[2] = (xz + wy) * r2;
-  e[3] = (xy + wz) * r2, e[4] = ((ww + yy) - (xx + zz)) * r, e[5] = (yz - wx) * r2;
-  e[6] = (xz - wy) * r2, e[7] = (yz + wx) * r2, e[8] = ((ww + zz) - (xx + yy)) * r;
+  e[1] = (xy - wz) * r2, e[2] = (xz + wy) * r2;
+  e[3] = (xy + wz) * r2, e[5] = (yz - wx) * r2;
+  e[6] = (xz - wy) * r2, e[7] = (yz + wx) * r2;
+  e[0] = diagonal_entry(ww + xx, yy + zz, r, r2);
+  e[4] = diagonal_entry(ww + yy, xx + zz, r, r2);
+  e[8] = diagonal_entry(ww + zz, xx + yy, r, r2);
+  return n2;
+}
+}  // namespace detail
+
+namespace detail {
+/// quat_rotate's arithmetic (shared with its blocked kernel); returns |q|^2.
+/// Within 60 degrees of the identity (|u|^2 < |q|^2 / 4) it is
+/// v + (R - I) v, with the diagonal of R - I as -2 (y^2 + z^2) / n, ...:
+/// the small terms round on their own size and v is added once at the end
+/// (max error ~1.4e-16 |v| near identity, where R v gives ~3.4e-16);
+/// elsewhere R v.
+template <class T>
+inline T rotate_entries(T w, T x, T y, T z, T vx, T vy, T vz, T& ox, T& oy, T& oz) noexcept {
+  T e[9];
+  const T n2 = quat_to_matrix_entries(w, x, y, z, e);
+  const T xx = x * x, yy = y * y, zz = z * z;
+  const T r2 = T(2) / n2;
+  const bool near = (xx + yy) + zz < T(0.25) * n2;
+  const T d0 = -(yy + zz) * r2, d1 = -(xx + zz) * r2, d2 = -(xx + yy) * r2;
+  const T nx = vx + ((d0 * vx + e[1] * vy) + e[2] * vz);
+  const T ny = vy + ((e[3] * vx + d1 * vy) + e[5] * vz);
+  const T nz = vz + ((e[6] * vx + e[7] * vy) + d2 * vz);
+  T fx, fy, fz;
+  matrix_times(e, vx, vy, vz, fx, fy, fz);
+  ox = near ? nx : fx, oy = near ? ny : fy, oz = near ? nz : fz;
   return n2;
 }
 }  // namespace detail
@@ -130,16 +196,23 @@ inline Mat3<T> quat_to_matrix(const Quat<T>& q) noexcept {
 }
 
 namespace detail {
-/// Shepperd's (unnormalised) quaternion from the nine entries. The largest
-/// of the four radicands
+/// Shepperd's quaternion from the nine entries, in Markley's one-square-root
+/// form. The largest of the four radicands
 ///   4s^2 = 1 + tr, 4x^2 = 1 + m00 - m11 - m22, 4y^2 = 1 - m00 + m11 - m22,
 ///   4z^2 = 1 - m00 - m11 + m22
-/// picks the case k (the first one on ties; NaN: the last), r = 2 |that
-/// component| = sqrt(radicand), the component is r / 2 and the other three
-/// are sums or differences of off-diagonal entries times 1 / (2 r).
-/// Written as selects of values computed unconditionally, so that the batch
-/// kernel's loop over it vectorises (GCC needs -fno-trapping-math for that,
-/// see the README's C++ section; the values are the same without it).
+/// (equivalently the largest of tr, m00, m11, m22) picks the case k (the
+/// first one on ties; NaN: the last); r = sqrt(radicand) = 2 |that
+/// component|, the component is r / 2 (exact) and each of the other three is
+/// a sum or difference of two off-diagonal entries divided by 2 r = 4 |that
+/// component|: one rounding each (F. L. Markley, "Unit quaternion from
+/// rotation matrix", J. Guidance, Control, and Dynamics 31(2), 2008). For a
+/// rotation matrix the result is a unit quaternion to rounding, without the
+/// second square root a normalisation would cost (and its two roundings:
+/// max error 3.4e-16 -> 2.3e-16 on random rotations, 6.3e-16 -> 3.7e-16 in
+/// the vector part near identity). Written as selects of values computed
+/// unconditionally, so that the batch kernel's loop over it vectorises (GCC
+/// needs -fno-trapping-math for that, see the README's C++ section; the
+/// values are the same without it).
 template <class T>
 inline void shepperd(T m00, T m01, T m02, T m10, T m11, T m12, T m20, T m21, T m22, T& w, T& x,
                      T& y, T& z) noexcept {
@@ -155,45 +228,129 @@ inline void shepperd(T m00, T m01, T m02, T m10, T m11, T m12, T m20, T m21, T m
   k = rad == r0 ? T(0) : k;
   const bool k0 = k == T(0), k1 = k == T(1), k2 = k == T(2), k3 = k == T(3);
   const T r = std::sqrt(rad);  // 2 |largest component|
-  const T f = T(0.5) / r;
-  const T h = T(0.5);
+  const T d = r + r;           // 4 |largest component|
+  const T two = T(2);
   const T d21 = m21 - m12, d02 = m02 - m20, d10 = m10 - m01;  // 4 s x, 4 s y, 4 s z
   const T s01 = m01 + m10, s02 = m02 + m20, s12 = m12 + m21;  // 4 x y, 4 x z, 4 y z
   T vw = d10, vx = s02, vy = s12, vz = r;  // case 3
   vw = k2 ? d02 : vw, vx = k2 ? s01 : vx, vy = k2 ? r : vy, vz = k2 ? s12 : vz;
   vw = k1 ? d21 : vw, vx = k1 ? r : vx, vy = k1 ? s01 : vy, vz = k1 ? s02 : vz;
   vw = k0 ? r : vw, vx = k0 ? d21 : vx, vy = k0 ? d02 : vy, vz = k0 ? d10 : vz;
-  w = vw * (k0 ? h : f);
-  x = vx * (k1 ? h : f);
-  y = vy * (k2 ? h : f);
-  z = vz * (k3 ? h : f);
+  w = vw / (k0 ? two : d);
+  x = vx / (k1 ? two : d);
+  y = vy / (k2 ? two : d);
+  z = vz / (k3 ? two : d);
 }
 
-/// (w, x, y, z) / |(w, x, y, z)|, the last step of matrix_to_quat.
+/// (w, x, y, z) / |(w, x, y, z)|.
 template <class T>
 inline void normalize4(T& w, T& x, T& y, T& z) noexcept {
   const T inv = T(1) / std::sqrt(w * w + x * x + y * y + z * z);
   w *= inv, x *= inv, y *= inv, z *= inv;
+}
+
+/// Sum of the absolute values of the six distinct entries of M M^T - I (rows
+/// orthonormal): how far M is from a rotation, up to a reflection. NaN or
+/// inf for non-finite input (a sum, not a max, so that NaN propagates).
+template <class T>
+inline T row_gram_deviation(const T (&m)[9]) noexcept {
+  const T g00 = m[0] * m[0] + m[1] * m[1] + m[2] * m[2] - T(1);
+  const T g11 = m[3] * m[3] + m[4] * m[4] + m[5] * m[5] - T(1);
+  const T g22 = m[6] * m[6] + m[7] * m[7] + m[8] * m[8] - T(1);
+  const T g01 = m[0] * m[3] + m[1] * m[4] + m[2] * m[5];
+  const T g02 = m[0] * m[6] + m[1] * m[7] + m[2] * m[8];
+  const T g12 = m[3] * m[6] + m[4] * m[7] + m[5] * m[8];
+  return (std::abs(g00) + std::abs(g11) + std::abs(g22)) +
+         (std::abs(g01) + std::abs(g02) + std::abs(g12));
+}
+
+/// Deviation (row_gram_deviation) above which a matrix_to_* conversion
+/// first replaces M by its nearest rotation (nearest_rotation_steps):
+/// 16 ulp. Rotation matrices computed in the working precision stay below
+/// it (quat_to_matrix's: at most 11 ulp in 2e5 random ones, median 2.6;
+/// scipy's: 2.5e-5 of them above 16), so they take the plain path and its
+/// speed; matrices off a rotation by more (rounded to a few digits, float32
+/// data in double) get the nearest rotation rather than some nearby one.
+template <class T>
+inline constexpr T nearest_rotation_threshold = T(16) * std::numeric_limits<T>::epsilon();
+
+/// True when M needs nearest_rotation_steps (deviation above the threshold, or NaN).
+template <class T>
+inline bool needs_nearest_rotation(const T (&m)[9]) noexcept {
+  return !(row_gram_deviation(m) <= nearest_rotation_threshold<T>);
+}
+
+/// M -> the nearest rotation (polar factor, the rotation closest in the
+/// Frobenius norm, for det M > 0), by two Newton-Schulz steps
+/// X <- X - (E X + X F) / 4 with E = X X^T - I and F = X^T X - I (for
+/// X = U P, E X = X F = U P (P^2 - I): the usual step X - E X / 2, written
+/// so that a symmetric X stays symmetric bit for bit, E X and X F being then
+/// each other's transposes: a half turn keeps s = 0 exactly). Each step
+/// squares the deviation (its error is 3/8 E^2), so two steps take an
+/// accepted matrix (E up to ~1e-4) to the polar factor within rounding; the
+/// correction is small, so subtracting it keeps the entries accurate.
+/// (Bar-Itzhack's quaternion, the top eigenvector of his 4x4 matrix K(M),
+/// is the quaternion of this same polar factor: I. Y. Bar-Itzhack, "New
+/// method for extracting the quaternion from a rotation matrix",
+/// J. Guidance, Control, and Dynamics 23(6), 2000.)
+template <class T>
+inline void nearest_rotation_steps(T (&m)[9]) noexcept {
+  for (int step = 0; step < 2; ++step) {
+    T e[9], f[9];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        const T one = i == j ? T(1) : T(0);
+        e[3 * i + j] = m[3 * i] * m[3 * j] + m[3 * i + 1] * m[3 * j + 1] +
+                       m[3 * i + 2] * m[3 * j + 2] - one;
+        f[3 * i + j] = m[i] * m[j] + m[3 + i] * m[3 + j] + m[6 + i] * m[6 + j] - one;
+      }
+    T c[9];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        const T ex = e[3 * i] * m[j] + e[3 * i + 1] * m[3 + j] + e[3 * i + 2] * m[6 + j];
+        const T xf = m[3 * i] * f[j] + m[3 * i + 1] * f[3 + j] + m[3 * i + 2] * f[6 + j];
+        c[3 * i + j] = ex + xf;
+      }
+    for (int k = 0; k < 9; ++k) m[k] -= T(0.25) * c[k];
+  }
+}
+
+/// The quaternion of matrix_to_quat before the canonical sign, from the
+/// nine row-major entries: Markley's form of Shepperd's method for
+/// rotations to rounding; for matrices further off, the same on their
+/// nearest rotation, normalised.
+template <class T>
+inline void matrix_quat_entries(const T (&e)[9], T& w, T& x, T& y, T& z) noexcept {
+  if (!needs_nearest_rotation(e)) {
+    shepperd(e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8], w, x, y, z);
+    return;
+  }
+  T m[9];
+  for (int k = 0; k < 9; ++k) m[k] = e[k];
+  nearest_rotation_steps(m);
+  shepperd(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8], w, x, y, z);
+  normalize4(w, x, y, z);
 }
 }  // namespace detail
 
 /// Unit quaternion of a rotation matrix, canonical sign (see quat_canonical).
 ///
 /// Shepperd's method (S. W. Shepperd, "Quaternion from rotation matrix",
-/// J. Guidance and Control 1(3), 1978): of the four quantities
-/// 4s^2 = 1 + tr, 4x^2 = 1 + 2 m00 - tr, 4y^2 = 1 + 2 m11 - tr,
-/// 4z^2 = 1 + 2 m22 - tr, take the square root of the largest (it is at least
-/// 1/4, so the root is well conditioned) and get the other three components
-/// from the off-diagonal sums and differences divided by it. Exact for every
-/// rotation, 180 degrees included, where trace-only methods divide by ~0.
-/// The result is normalised, so matrices off a rotation by rounding give a
-/// unit quaternion of the nearby rotation.
+/// J. Guidance and Control 1(3), 1978) in Markley's one-square-root form
+/// (detail::shepperd): of the four quantities 4s^2 = 1 + tr,
+/// 4x^2 = 1 + 2 m00 - tr, 4y^2 = 1 + 2 m11 - tr, 4z^2 = 1 + 2 m22 - tr, take
+/// the square root of the largest (it is at least 1/4, so the root is well
+/// conditioned) and get the other three components from the off-diagonal
+/// sums and differences divided by it. Exact for every rotation, 180 degrees
+/// included, where trace-only methods divide by ~0. A matrix off a rotation
+/// by more than rounding (detail::nearest_rotation_threshold; accepted
+/// matrices, say read with 7 digits) gives the quaternion of its nearest
+/// rotation (the polar factor, as scipy's and Bar-Itzhack's methods do).
 template <class T>
 inline Quat<T> matrix_to_quat(const Mat3<T>& m) noexcept {
+  const T e[9] = {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2)};
   T w, x, y, z;
-  detail::shepperd(m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1),
-                   m(2, 2), w, x, y, z);
-  detail::normalize4(w, x, y, z);
+  detail::matrix_quat_entries(e, w, x, y, z);
   return quat_canonical(Quat<T>(w, x, y, z));
 }
 

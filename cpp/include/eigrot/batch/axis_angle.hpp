@@ -59,8 +59,8 @@ EIGROT_COLD void half_angle_redo(const T (&t)[B], const T (&slow)[B], index_t cn
 /// Blocked axis-angle conversions (see the file comment): load a block's
 /// axes and angles; the axes' squared norms (the axes rescaled,
 /// load_axis_scaled, where they are outside [sq_low, sq_high]); c and s of
-/// the half angles by one vectorised half_angle_of pass (the rest by
-/// sincos, half_angle_redo); then the quaternion (c, (s / |u|) u) of every
+/// the half angles by one vectorised sincos of the block; then the
+/// quaternion (c, (s / |u|) u, detail::axis_scaled) of every
 /// element in one vectorised loop, which `finish(q, o)` turns into the K
 /// outputs (a matrix or the canonical quaternion). A zero axis gives the
 /// identity for a zero angle, else NaN (reported unless the angle is NaN).
@@ -75,7 +75,7 @@ inline BatchStatus axis_angle_blocked(const T* axis, index_t axis_step, const T*
   BlockWriter<T> wr(out, static_cast<index_t>(K) * n);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
-    T u[3][B], n2[B], t[B], c[B], s[B], odd[B], slow[B];
+    T u[3][B], n2[B], t[B], c[B], s[B], odd[B];
     if (axis_step == 3) prefetch_ahead<3>(axis + 3 * i0);
     if (angle_step == 1) prefetch_ahead<1>(angle + i0);
     for (index_t j = 0; j < cnt; ++j) {
@@ -98,13 +98,13 @@ inline BatchStatus axis_angle_blocked(const T* axis, index_t axis_step, const T*
         n2[j] = eigrot::detail::squared_norm3(a[0], a[1], a[2]);
       }
     }
-    for (index_t j = 0; j < B; ++j) slow[j] = eigrot::detail::half_angle_of(t[j], c[j], s[j]);
-    if (eigrot::detail::any_flag(slow)) half_angle_redo(t, slow, cnt, c, s);
+    T h[B];
+    for (index_t j = 0; j < B; ++j) h[j] = T(0.5) * t[j];
+    eigrot::detail::sincos(h, s, c);
     T q[4][B];
     for (index_t j = 0; j < B; ++j) {
-      const T g = s[j] / std::sqrt(n2[j]);
       q[0][j] = c[j];
-      for (int k = 0; k < 3; ++k) q[1 + k][j] = g * u[k][j];
+      for (int k = 0; k < 3; ++k) q[1 + k][j] = eigrot::detail::axis_scaled(u[k][j], s[j], n2[j]);
     }
     T o[K][B];
     T(&res)[K][B] = finish(q, o);

@@ -332,9 +332,30 @@ BatchStatus matrix_to_euler(const T* m, T* out, index_t n, EulerSequence seq, bo
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T a[9][B];
-    euler_detail::load_block(m + 9 * i0, cnt, check, pl, a, accept);
+    const T* mb = m + 9 * i0;
+    euler_detail::load_block(mb, cnt, check, pl, a, accept);  // the test on M itself
+    // Matrices off a rotation by more than rounding: the angles of their
+    // nearest rotation, as eigrot::matrix_to_euler (a corrected copy of the
+    // block, relabelled again; rare, so not vectorised).
+    T fixed[B][9];
+    bool any_fixed = false;
+    for (index_t j = 0; j < cnt; ++j) {
+      T e[9];
+      for (int k = 0; k < 9; ++k) e[k] = mb[9 * j + k];
+      if (!eigrot::detail::needs_nearest_rotation(e)) continue;
+      if (!any_fixed) {
+        for (index_t i = 0; i < cnt; ++i)
+          for (int k = 0; k < 9; ++k) fixed[i][k] = mb[9 * i + k];
+        any_fixed = true;
+      }
+      eigrot::detail::nearest_rotation_steps(fixed[j]);
+    }
+    if (any_fixed) {
+      mb = &fixed[0][0];
+      if (cnt >= B / 2) detail::load_matrices_soa(mb, cnt, a, [&pl](int k) { return pl.idx[k]; });
+    }
     T ang[3][B], dist[B];
-    euler_detail::extract_block<true>(pl, seq, passive, a, m + 9 * i0, cnt, accept, ang, dist);
+    euler_detail::extract_block<true>(pl, seq, passive, a, mb, cnt, accept, ang, dist);
     euler_detail::store_block(ang, dist, accept, i0, cnt, atol, out, st, gimbal);
   }
   return st;

@@ -177,16 +177,9 @@ BatchStatus quat_rotate_blocked_steps(const T* q, QS q_step, const T* v, VS v_st
     T o[3][B], nz[B];
     T *ox = o[0], *oy = o[1], *oz = o[2];
     for (index_t j = 0; j < B; ++j) {
-      // eigrot::quat_rotate: t = 2 (u x v); v + (s t + u x t) (1 / |q|^2)
-      const T x = qx[j], y = qy[j], z = qz[j], w = qw[j];
-      const T nn = detail::eigen_squared_norm(w, x, y, z);
-      const T tx = T(2) * (y * vz[j] - z * vy[j]);
-      const T ty = T(2) * (z * vx[j] - x * vz[j]);
-      const T tz = T(2) * (x * vy[j] - y * vx[j]);
-      const T rn = T(1) / nn;
-      ox[j] = vx[j] + (w * tx + (y * tz - z * ty)) * rn;
-      oy[j] = vy[j] + (w * ty + (z * tx - x * tz)) * rn;
-      oz[j] = vz[j] + (w * tz + (x * ty - y * tx)) * rn;
+      // eigrot::quat_rotate: R(q) v
+      const T nn = eigrot::detail::rotate_entries(qw[j], qx[j], qy[j], qz[j], vx[j], vy[j], vz[j],
+                                                  ox[j], oy[j], oz[j]);
       // zero, NaN, or needing load_quat_scaled's rescaling: redone element-wise below
       nz[j] = ((nn >= sq_low<T>) & (nn <= sq_high<T>)) ? T(0) : T(1);
     }
@@ -301,12 +294,24 @@ inline void matrix_quat_block(const T* m, index_t cnt, bool check, T (&o)[4][kBl
                               bool (&accept)[kBlock]) noexcept {
   T a[9][kBlock];
   load_checked_block(m, cnt, check, a, accept);
+  T slow[kBlock];
   for (index_t j = 0; j < kBlock; ++j) {
+    const T e[9] = {a[0][j], a[1][j], a[2][j], a[3][j], a[4][j],
+                    a[5][j], a[6][j], a[7][j], a[8][j]};
+    slow[j] = eigrot::detail::needs_nearest_rotation(e) ? T(1) : T(0);
     T w, x, y, z;
-    eigrot::detail::shepperd(a[0][j], a[1][j], a[2][j], a[3][j], a[4][j], a[5][j], a[6][j],
-                             a[7][j], a[8][j], w, x, y, z);
-    eigrot::detail::normalize4(w, x, y, z);
+    eigrot::detail::shepperd(e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8], w, x, y, z);
     o[0][j] = w, o[1][j] = x, o[2][j] = y, o[3][j] = z;
+  }
+  // Matrices off a rotation by more than rounding (and NaN): their nearest
+  // rotation's quaternion, as eigrot::matrix_to_quat computes it.
+  if (eigrot::detail::any_flag(slow)) {
+    for (index_t j = 0; j < cnt; ++j)
+      if (slow[j] != T(0)) {
+        const T e[9] = {a[0][j], a[1][j], a[2][j], a[3][j], a[4][j],
+                        a[5][j], a[6][j], a[7][j], a[8][j]};
+        eigrot::detail::matrix_quat_entries(e, o[0][j], o[1][j], o[2][j], o[3][j]);
+      }
   }
   canonical_block(o[0], o[1], o[2], o[3]);
 }
@@ -314,7 +319,8 @@ inline void matrix_quat_block(const T* m, index_t cnt, bool check, T (&o)[4][kBl
 
 /// `check`: count (and set to NaN) matrices that are clearly no rotation
 /// (see eigrot::acceptable_rotation). Blocked: per element exactly
-/// eigrot::matrix_to_quat (detail::shepperd's selects vectorise).
+/// eigrot::matrix_to_quat (detail::shepperd's selects vectorise;
+/// matrices off a rotation by more than rounding are redone element-wise).
 template <class T>
 BatchStatus matrix_to_quat(const T* m, T* out, index_t n, bool check = true) noexcept {
   BatchStatus st;

@@ -1,0 +1,264 @@
+"""Accuracy regression tests (issue #14): max errors against the mpmath
+references of tests/reference_accuracy.py on seeded samples, with bounds
+below what the previous kernels reached on the same samples (each bound
+says both numbers), so that a regression fails.
+
+The inputs are built from the definitions (reference_accuracy), never by
+eigrot; the errors are measured in mpmath from the exact binary values.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+mp = pytest.importorskip("mpmath")
+
+import eigrot  # noqa: E402
+
+import reference_accuracy as ref  # noqa: E402
+
+N = 1200
+
+
+def _rand_quats(rng, n, angles=None):
+    """Unit quaternions (canonical sign not imposed), uniformly random, or
+    with the given rotation angles about random axes."""
+    if angles is None:
+        q = rng.standard_normal((n, 4))
+        return q / np.linalg.norm(q, axis=1)[:, None]
+    u = rng.standard_normal((n, 3))
+    u /= np.linalg.norm(u, axis=1)[:, None]
+    return np.concatenate([np.cos(angles / 2)[:, None], np.sin(angles / 2)[:, None] * u], axis=1)
+
+
+def _matrices(q):
+    """The rotation matrices of q rounded to float64 (reference, not eigrot)."""
+    return np.array([ref.to_float(ref.quat_to_matrix(a)) for a in q])
+
+
+def _quat_err(out, rq, relvec=False):
+    """Max abs entry error of out against the mpf quaternion rq (q ~ -q);
+    relvec: the vector part's error relative to its norm."""
+    with mp.workdps(ref.DPS):
+        o = [mp.mpf(float(a)) for a in out]
+        if sum(a * b for a, b in zip(o, rq)) < 0:
+            o = [-a for a in o]
+        if relvec:
+            d = mp.sqrt(sum((a - b) ** 2 for a, b in zip(o[1:], rq[1:])))
+            return float(d / mp.sqrt(sum(b * b for b in rq[1:])))
+        return float(max(abs(a - b) for a, b in zip(o, rq)))
+
+
+def _max_matrix_quat_err(m, relvec=False):
+    out = eigrot.matrix_to_quat(m)
+    return max(
+        _quat_err(o, ref.rotation_quat(ref.nearest_rotation(a, steps=2)), relvec)
+        for o, a in zip(out, m)
+    )
+
+
+def test_matrix_to_quat_random():
+    # Markley's one-square-root form: 1.5e-16 (was 3.0e-16 with the
+    # normalised Shepperd quaternion on these samples)
+    m = _matrices(_rand_quats(np.random.default_rng([14, 1]), N))
+    assert _max_matrix_quat_err(m) < 2.2e-16
+
+
+def test_matrix_to_quat_near_identity():
+    # vector part relative to its norm: 2.4e-16 (was 5.4e-16)
+    rng = np.random.default_rng([14, 2])
+    m = _matrices(_rand_quats(rng, N, 10.0 ** rng.uniform(-15, -1, N)))
+    assert _max_matrix_quat_err(m, relvec=True) < 3.2e-16
+
+
+def _rotvec_err(out, m):
+    axis, angle = ref.quat_axis_angle(ref.matrix_quat(m))
+    with mp.workdps(ref.DPS):
+        r = [a * angle for a in axis]
+        o = [mp.mpf(float(a)) for a in out]
+        d = min(
+            mp.sqrt(sum((a - b) ** 2 for a, b in zip(o, r))),
+            mp.sqrt(sum((a + b) ** 2 for a, b in zip(o, r))),
+        )
+        return float(d / angle)
+
+
+def test_matrix_to_rotvec_near_half_turn_example():
+    # issue #14's example: rotvec_to_matrix([-0.8845664818406376,
+    # -2.379542505413351, -1.8506550205870937]) at commit 434aff3 (its
+    # entries below); relative error 2.0e-16 (was 3.4e-16; scipy 9.2e-17)
+    m = np.array(
+        [
+            [-0.841440886787805, 0.42653453104395345, 0.3317311077798807],
+            [0.42653453104388406, 0.14740617859903135, 0.8923786821400452],
+            [0.33173110777996995, 0.8923786821400121, -0.3059652918112262],
+        ]
+    )
+    assert _rotvec_err(eigrot.matrix_to_rotvec(m), m) < 2.6e-16
+
+
+SEVEN_DIGITS = np.array(
+    [
+        [-0.8974359, -0.2564103, 0.3589744],
+        [0.3589744, -0.8974359, 0.2564103],
+        [0.2564103, 0.3589744, 0.8974359],
+    ]
+)
+
+
+def test_matrix_to_quat_nearest_rotation_issue_example():
+    # issue #14: the rotation with quaternion [1, 1, 1, 6] / sqrt(39) rounded
+    # to 7 digits. The nearest rotation (scipy's answer) is 6.0e-8 rad from
+    # the exact one; the quaternion was 7.2e-8 rad from it (1.2e-8 from the
+    # nearest rotation), and is now the nearest rotation's to rounding.
+    rq = ref.matrix_quat(SEVEN_DIGITS)
+    exact = [1, 1, 1, 6] / np.sqrt(39.0)
+    assert ref.quat_distance(rq, exact) == pytest.approx(5.9956e-8, rel=1e-4)
+    assert ref.quat_distance(rq, eigrot.matrix_to_quat(SEVEN_DIGITS)) < 1e-15
+    axis, angle = eigrot.matrix_to_axis_angle(SEVEN_DIGITS)
+    ra, rang = ref.quat_axis_angle(rq)
+    assert abs(float(rang) - angle) < 1e-15
+    np.testing.assert_allclose(axis, ref.to_float(ra), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(
+        eigrot.matrix_to_rotvec(SEVEN_DIGITS), ref.to_float(ra) * float(rang), rtol=0, atol=1e-15
+    )
+
+
+@pytest.mark.parametrize("digits", [5, 7, 9, 12])
+def test_matrix_to_quat_nearest_rotation_rounded(digits):
+    # random rotations rounded to a few digits (accepted, deviation up to
+    # ~1e-5): the nearest rotation's quaternion to rounding (the plain
+    # Shepperd quaternion of the rounded matrix was up to ~1e-(digits) off)
+    q = _rand_quats(np.random.default_rng([14, 3, digits]), 200)
+    m = np.round(_matrices(q), digits)
+    out = eigrot.matrix_to_quat(m)
+    err = max(ref.quat_distance(ref.matrix_quat(a), o) for a, o in zip(m, out))
+    assert err < 1e-15
+
+
+def _max_rotate_err(q, v):
+    out = eigrot.quat_rotate(q, v)
+    return max(
+        float(np.linalg.norm(o - ref.rotate(a, b)) / np.linalg.norm(b))
+        for o, a, b in zip(out, q, v)
+    )
+
+
+def test_quat_rotate_random():
+    # through R(q) v: 4.3e-16 (was 6.5e-16 by v + 2 s (u x v) + 2 u x (u x v))
+    rng = np.random.default_rng([14, 4])
+    q = _rand_quats(rng, N) * rng.choice([-1.0, 1.0], N)[:, None]
+    v = rng.standard_normal((N, 3))
+    assert _max_rotate_err(q, v) < 5.0e-16
+
+
+def test_quat_rotate_near_identity_and_non_unit():
+    # within 60 degrees of the identity v + (R - I) v: 6.0e-17 near identity
+    # (7.9e-17 before; R v alone would give ~3.4e-16); non-unit q: 4.2e-16
+    # (was 7.8e-16)
+    rng = np.random.default_rng([14, 5])
+    q = _rand_quats(rng, N, 10.0 ** rng.uniform(-15, -1, N))
+    v = rng.standard_normal((N, 3))
+    assert _max_rotate_err(q, v) < 1.0e-16
+    q = _rand_quats(rng, N) * (10.0 ** rng.uniform(-3, 3, N))[:, None]
+    assert _max_rotate_err(q, v) < 5.0e-16
+
+
+def _max_quat_err(out, refs, relvec=False):
+    return max(_quat_err(o, r, relvec) for o, r in zip(out, refs))
+
+
+def test_axis_angle_to_quat():
+    # sincos of the half angle and the near-unit axis scaled without a
+    # square root: random 1.6e-16 (was 3.2e-16), near a half turn 1.5e-16
+    # (was 4.4e-16)
+    rng = np.random.default_rng([14, 6])
+    u = rng.standard_normal((N, 3))
+    u /= np.linalg.norm(u, axis=1)[:, None]
+    for t, bound in [
+        (rng.uniform(-np.pi, np.pi, N), 2.2e-16),
+        (np.pi - 10.0 ** rng.uniform(-15, -1, N), 2.2e-16),
+    ]:
+        refs = [ref.axis_angle_quat(a, b) for a, b in zip(u, t)]
+        assert _max_quat_err(eigrot.axis_angle_to_quat(u, t), refs) < bound
+
+
+def test_matrices_near_identity():
+    # diagonal entries within 1/2 of 1 as 1 - 2 (y^2 + z^2) / n: near
+    # identity 1.4e-17 and 2.8e-17 (were 3.3e-16 both) for quat_to_matrix and
+    # axis_angle_to_matrix
+    rng = np.random.default_rng([14, 7])
+    t = 10.0 ** rng.uniform(-15, -1, N)
+    q = _rand_quats(rng, N, t)
+    err = max(
+        float(np.max(np.abs(o - ref.to_float(ref.quat_to_matrix(a)))))
+        for o, a in zip(eigrot.quat_to_matrix(q), q)
+    )
+    assert err < 1.0e-16
+    u = q[:, 1:] / np.linalg.norm(q[:, 1:], axis=1)[:, None]
+    out = eigrot.axis_angle_to_matrix(u, t)
+    err = max(
+        float(np.max(np.abs(o - ref.to_float(ref.quat_to_matrix(ref.axis_angle_quat(a, b))))))
+        for o, a, b in zip(out, u, t)
+    )
+    assert err < 1.0e-16
+
+
+@pytest.mark.parametrize("seq", ["XYZ", "zyx", "ZXZ", "yzy"])
+def test_matrix_to_euler_nearest_rotation_rounded(seq):
+    # matrices rounded to 7 digits: the angles reproduce the nearest rotation
+    # to rounding (~5e-16; they reproduced the rounded matrix's own nearby
+    # rotation, 7.6-8.9e-8 from the nearest one on such samples)
+    import reference as exact
+
+    q = _rand_quats(np.random.default_rng([14, 8]), 150)
+    m = np.round(_matrices(q), 7)
+    out = eigrot.matrix_to_euler(m, seq, gimbal="ignore")
+    err = max(
+        float(np.max(np.abs(exact.euler_to_matrix(a, seq) - ref.to_float(ref.nearest_rotation(b)))))
+        for a, b in zip(out, m)
+    )
+    assert err < 2e-15
+    out = eigrot.matrix_to_opk(m, gimbal="ignore")
+    err = max(
+        float(np.max(np.abs(exact.opk_to_matrix(a) - ref.to_float(ref.nearest_rotation(b)))))
+        for a, b in zip(out, m)
+    )
+    assert err < 2e-15
+
+
+def test_nearest_rotation_path_batch_and_simd_bit_identical():
+    # the blocked kernels redo matrices off a rotation element by element:
+    # a batch mixing exact and rounded matrices (and NaN) gives, bit for bit,
+    # what one matrix at a time gives (the short batches take the
+    # single-rotation functions), on the AVX2 and the portable path alike
+    from eigrot import _core
+
+    rng = np.random.default_rng([14, 9])
+    m = _matrices(_rand_quats(rng, 16 * 5 + 7))
+    m[::3] = np.round(m[::3], 7)
+    m[4, 1, 2] = np.nan
+    fns = [
+        eigrot.matrix_to_quat,
+        eigrot.matrix_to_rotvec,
+        lambda a: eigrot.matrix_to_euler(a, "zyx", gimbal="ignore"),
+        lambda a: eigrot.matrix_to_opk(a, gimbal="ignore"),
+    ]
+    default = _core._simd()
+    try:
+        results = {}
+        for path in ("generic", "avx2"):
+            try:
+                _core._set_simd(path)
+            except ValueError:  # no AVX2 on this CPU (or build)
+                continue
+            for k, f in enumerate(fns):
+                whole = f(m)
+                one = np.stack([f(a) for a in m])
+                assert whole.tobytes() == one.tobytes()
+                results.setdefault(k, []).append(whole.tobytes())
+        for r in results.values():
+            assert len(set(r)) == 1
+    finally:
+        _core._set_simd(default)
