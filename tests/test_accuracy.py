@@ -15,7 +15,6 @@ import pytest
 mp = pytest.importorskip("mpmath")
 
 import eigrot  # noqa: E402
-
 import reference_accuracy as ref  # noqa: E402
 
 N = 1200
