@@ -11,6 +11,9 @@
 //                             SIZES: 1 = in cache, 2 = N = 1e6, 3 = both
 //   EIGROT_OUT_OFFSET=16      put the output 16 bytes past a 64-byte boundary
 //                             (numpy's large arrays start at 16 mod 64)
+//   SIZES = 4                 each kernel once at N = 1e5, no timing: for
+//                             instruction counts under valgrind --tool=callgrind
+//                             (kernels_callgrind.sh; repeatable on a loaded machine)
 #include <eigrot/eigrot.hpp>
 
 #include <algorithm>
@@ -50,6 +53,10 @@ template <class T> KERNEL void k_me(const T* m, T* o, index_t n, bool check) {
   BatchStatus g;
   batch::matrix_to_euler(m, o, n, kZYX, false, check, T(1e-6), g);
 }
+template <class T> KERNEL void k_menc(const T* m, T* o, index_t n) {
+  BatchStatus g;
+  batch::matrix_to_euler(m, o, n, kZYX, false, false, T(1e-6), g);
+}
 template <class T> KERNEL void k_qe(const T* q, T* o, index_t n) {
   BatchStatus g;
   batch::quat_to_euler(q, o, n, kZYX, false, T(1e-6), g);
@@ -59,8 +66,14 @@ template <class T> KERNEL void k_qi(const T* q, T* o, index_t n) { batch::quat_i
 template <class T> KERNEL void k_qv(const T* q, T* o, index_t n) { batch::quat_to_rotvec(q, o, n); }
 template <class T> KERNEL void k_qr(const T* q, const T* v, T* o, index_t n) { batch::quat_rotate(q, 4, v, 3, o, n); }
 
+bool g_once = false;  // SIZES = 4: run each kernel once (callgrind counts)
+
 template <class F>
 double best_ns(F f, index_t n) {
+  if (g_once) {
+    f();
+    return 0;
+  }
   const int iters = static_cast<int>(3e6 / static_cast<double>(n)) + 1;
   double b = 1e30;
   f();
@@ -109,7 +122,7 @@ void run(index_t n, const char* only) {
   rep("mq", [&] { k_mq(m.data(), o, n); });
   rep("mr", [&] { k_mr(m.data(), o, n); });
   rep("me", [&] { k_me(m.data(), o, n, true); });
-  rep("menc", [&] { k_me(m.data(), o, n, false); });
+  rep("menc", [&] { k_menc(m.data(), o, n); });
   rep("qe", [&] { k_qe(q.data(), o, n); });
   rep("qm", [&] { k_qm(q.data(), o, n); });
   rep("qi", [&] { k_qi(q.data(), o, n); });
@@ -121,6 +134,12 @@ void run(index_t n, const char* only) {
 int main(int argc, char** argv) {
   const char* only = argc > 1 && argv[1][0] ? argv[1] : nullptr;
   const int which = argc > 2 ? std::atoi(argv[2]) : 3;
+  if (which == 4) {
+    g_once = true;
+    run<double>(100000, only);
+    run<float>(100000, only);
+    return 0;
+  }
   for (const index_t n : {index_t(4096), index_t(1000000)}) {
     if (!(which & (n == 4096 ? 1 : 2))) continue;
     run<double>(n, only);

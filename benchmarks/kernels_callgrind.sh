@@ -1,0 +1,44 @@
+#!/bin/bash
+# kernels_callgrind.sh REV [NAMES]: instructions executed by each kernel of
+# benchmarks/kernels.cpp (run once at N = 1e5, SIZES = 4) with the headers of
+# git revision REV (A) and of the working tree (B), counted by valgrind's
+# callgrind (inclusive Ir of each k_* function; repeatable to a few
+# instructions on a loaded machine, unlike timings), per element, and B/A.
+# Instruction counts ignore memory stalls and the cost of each instruction
+# (a division counts as one): read them with kernels_ab.sh's timings.
+# EIGROT_GENERIC=1 counts the portable path instead of AVX2.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/.." && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+eigen=/usr/include/eigen3
+if [ ! -d "$eigen/Eigen" ]; then eigen="$(python -m cmeel cmake 2>/dev/null)/include/eigen3"; fi
+mkdir -p "$work/A"
+(cd "$root" && git archive "${1:?usage: kernels_callgrind.sh REV [NAMES]}" cpp/include) | tar -x -C "$work/A"
+flags=(-std=c++17 -O3 -DNDEBUG -fno-math-errno -fno-trapping-math -isystem "$eigen")
+if [ -n "${EIGROT_GENERIC:-}" ]; then flags+=(-DEIGROT_GENERIC); fi
+g++ "${flags[@]}" -I"$work/A/cpp/include" "$here/kernels.cpp" -o "$work/kA" &
+g++ "${flags[@]}" -I"$root/cpp/include" "$here/kernels.cpp" -o "$work/kB"
+wait
+for v in A B; do
+  valgrind --tool=callgrind --callgrind-out-file="$work/cg$v" "$work/k$v" "${2:-}" 4 >/dev/null 2>&1
+  callgrind_annotate --inclusive=yes --threshold=100 "$work/cg$v" > "$work/an$v"
+done
+python - "$work" <<'PY'
+import re
+import sys
+w = sys.argv[1]
+def load(v):
+    d = {}
+    for line in open(f"{w}/an{v}"):
+        m = re.match(r"\s*([\d,]+)\s.*\bk_(\w+)<(float|double)>", line)
+        if m:
+            k = f"{m.group(2):5s} {'f64' if m.group(3) == 'double' else 'f32'}"
+            d.setdefault(k, int(m.group(1).replace(",", "")) / 1e5)
+    return d
+a, b = load("A"), load("B")
+for k in sorted(a, key=lambda k: (k[6:], k)):
+    if k in b:
+        print(f"{k}  A {a[k]:8.1f}  B {b[k]:8.1f} Ir/elt  B/A {b[k] / a[k]:5.3f}")
+PY
