@@ -101,7 +101,7 @@ void run(index_t n, const char* only) {
     const double w = d(g), x = d(g), y = d(g), z = d(g), s = std::sqrt(w * w + x * x + y * y + z * z);
     q[4 * i] = T(w / s), q[4 * i + 1] = T(x / s), q[4 * i + 2] = T(y / s), q[4 * i + 3] = T(z / s);
   }
-  k_qm(q.data(), m.data(), n);
+  batch::quat_to_matrix(q.data(), m.data(), n);  // (not k_qm: its callgrind count is of the timed calls alone)
   T* o = obuf.data();
   if (const char* off = std::getenv("EIGROT_OUT_OFFSET")) {
     const auto want = static_cast<std::uintptr_t>(std::atoi(off)) % 64;

@@ -32,6 +32,8 @@ w = sys.argv[1]
 def load(v):
     d = {}
     for line in open(f"{w}/an{v}"):
+        if "[clone" in line:  # GCC's .cold parts: counted in the function's inclusive cost
+            continue
         m = re.match(r"\s*([\d,]+)\s.*\bk_(\w+)<(float|double)>", line)
         if m:
             k = f"{m.group(2):5s} {'f64' if m.group(3) == 'double' else 'f32'}"

@@ -228,7 +228,8 @@ def test_matrix_to_euler_nearest_rotation_rounded(seq):
 
 
 def test_nearest_rotation_path_batch_and_simd_bit_identical():
-    # the blocked kernels redo matrices off a rotation element by element:
+    # the blocked kernels flag matrices off a rotation in a vectorised pass
+    # and redo them element by element:
     # a batch mixing exact and rounded matrices (and NaN) gives, bit for bit,
     # what one matrix at a time gives (the short batches take the
     # single-rotation functions), on the AVX2 and the portable path alike
@@ -242,6 +243,10 @@ def test_nearest_rotation_path_batch_and_simd_bit_identical():
         eigrot.matrix_to_quat,
         eigrot.matrix_to_rotvec,
         lambda a: eigrot.matrix_to_euler(a, "zyx", gimbal="ignore"),
+        # the test of the blocked kernel runs on the relabelled entries (a
+        # permutation, transposed for passive=True): the single function too
+        lambda a: eigrot.matrix_to_euler(a, "XYZ", passive=True, gimbal="ignore"),
+        lambda a: eigrot.matrix_to_euler(a, "yzy", gimbal="ignore"),
         lambda a: eigrot.matrix_to_opk(a, gimbal="ignore"),
     ]
     default = _core._simd()

@@ -226,8 +226,13 @@ inline Vec3<T> matrix_to_euler(const Mat3<T>& M, const EulerSequence& seq, bool 
                                typename Mat3<T>::Scalar atol = gimbal_atol<T>) noexcept {
   T d;
   T e[9] = {M(0, 0), M(0, 1), M(0, 2), M(1, 0), M(1, 1), M(1, 2), M(2, 0), M(2, 1), M(2, 2)};
+  // the test on the entries relabelled as the extraction reads them (the
+  // batch kernel computes it there, with its rotation test's Gram entries)
+  const detail::EulerPlan pl = detail::euler_plan(seq, passive);
+  T rel[9];
+  for (int k = 0; k < 9; ++k) rel[k] = e[pl.idx[k]];
   Vec3<T> a;
-  if (!detail::needs_nearest_rotation(e)) {
+  if (!detail::needs_nearest_rotation(rel)) {
     a = detail::extract_euler(M, seq, passive, d);
   } else {
     detail::nearest_rotation_steps(e);

@@ -68,29 +68,17 @@ inline Quat<T> quat_normalize(const Quat<T>& q) noexcept {
 }
 
 namespace detail {
-/// The entries of quat_to_matrix, row-major in e[0..8]; returns |q|^2.
-/// (Shared by quat_to_matrix, quat_rotate and the blocked batch kernels.)
-template <class T>
-inline T quat_to_matrix_entries(T w, T x, T y, T z, T (&e)[9]) noexcept;
 template <class T>
 inline T rotate_entries(T w, T x, T y, T z, T vx, T vy, T vz, T& ox, T& oy, T& oz) noexcept;
-
-/// R v for the row-major entries e of R: each component a sum of three
-/// products, left to right (shared by quat_rotate and its blocked kernel).
-template <class T>
-inline void matrix_times(const T (&e)[9], T vx, T vy, T vz, T& ox, T& oy, T& oz) noexcept {
-  ox = e[0] * vx + e[1] * vy + e[2] * vz;
-  oy = e[3] * vx + e[4] * vy + e[5] * vz;
-  oz = e[6] * vx + e[7] * vy + e[8] * vz;
-}
 }  // namespace detail
 
 /// Rotate v by q: q v q^-1 = R(q) v, for any non-zero q.
 ///
-/// Computed through the rotation matrix (quat_to_matrix, whose entries are
-/// each within ~3e-16 of the exact ones), then R v: max error 4.4e-16 |v|
-/// for unit q, where the expansion v + 2 s (u x v) + 2 u x (u x v) loses
-/// 9.6e-16 (its two cross products each round on terms of size |v|).
+/// Computed through the rotation matrix (entries each within ~3e-16 of the
+/// exact ones), then R v, or v + (R - I) v within 60 degrees of the identity
+/// (detail::rotate_entries): max error ~4e-16 |v| for unit q, where the
+/// expansion v + 2 s (u x v) + 2 u x (u x v) loses 9.6e-16 (its two cross
+/// products each round on terms of size |v|).
 /// Precondition: q != 0.
 template <class T>
 inline Vec3<T> quat_rotate(const Quat<T>& q, const Vec3<T>& v) noexcept {
@@ -121,67 +109,83 @@ inline Quat<T> quat_canonical(const Quat<T>& q) noexcept {
 /// The diagonal is written as a difference of two sums of squares, each at
 /// most 1, rather than 1 - 2(y^2+z^2): it rounds about half as much (every
 /// entry within ~3e-16 of the exact value for unit q, against ~8e-16);
-/// except where the entry is within 1/2 of +-1 (detail::diagonal_entry),
-/// where 1 - 2(y^2+z^2)/n (or its mirror) rounds once, on the small term:
-/// near identity every entry within ~6e-17, where the difference gave 2.9e-16.
+/// except where the entry is above 1/2 (detail::quat_to_matrix_entries),
+/// where 1 - 2(y^2+z^2)/n rounds once, on the small term: near identity
+/// every entry within ~6e-17, where the difference gave 2.9e-16.
 /// Precondition: q != 0.
 namespace detail {
-/// A diagonal entry (a - b) / n of quat_to_matrix, a + b = n = |q|^2, r = 1 / n:
-/// 1 - 2 b r where b < n / 4 (the entry is in (1/2, 1]: near identity it is
-/// 1 minus a small term, rounded once at the end), 2 a r - 1 where a < n / 4
-/// (in [-1, -1/2)), else (a - b) r. Each form rounds least where it is
-/// chosen (near identity every entry within ~1.1e-16 instead of ~3e-16).
-/// Branch-free (selects), for the blocked kernels.
+/// The off-diagonal entries of quat_to_matrix (e[1], e[2], e[3], e[5], e[6],
+/// e[7]) and the sums of squares its diagonal is made of: a_i = w^2 plus
+/// the square of component i, b_i = the other two squares (a_i + b_i =
+/// |q|^2, diagonal entry i is (a_i - b_i) / |q|^2), in e[0], e[4], e[8]
+/// (a) and d[0..2] (b). Returns |q|^2; r = 1 / |q|^2. (Shared by
+/// quat_to_matrix_entries and rotate_entries.)
 template <class T>
-inline T diagonal_entry(T a, T b, T r, T r2) noexcept {
-  const T mid = (a - b) * r;
-  const T hi = T(1) - b * r2;
-  const T lo = a * r2 - T(1);
-  const T q = T(0.25) * (a + b);
-  return b < q ? hi : (a < q ? lo : mid);
-}
-
-/// The entries of quat_to_matrix, row-major in e[0..8]; returns |q|^2.
-/// (Shared by the single-rotation function and the blocked batch kernels.)
-template <class T>
-inline T quat_to_matrix_entries(T w, T x, T y, T z, T (&e)[9]) noexcept {
+inline T quat_matrix_parts(T w, T x, T y, T z, T (&e)[9], T (&d)[3], T& r) noexcept {
   const T ww = w * w, xx = x * x, yy = y * y, zz = z * z;
   const T xy = x * y, xz = x * z, yz = y * z;
   const T wx = w * x, wy = w * y, wz = w * z;
-  const T n2 = (ww + xx) + (yy + zz);
-  const T r = T(1) / n2;
+  e[0] = ww + xx, d[0] = yy + zz;
+  e[4] = ww + yy, d[1] = xx + zz;
+  e[8] = ww + zz, d[2] = xx + yy;
+  const T n2 = e[0] + d[0];
+  r = T(1) / n2;
   const T r2 = r + r;
   e[1] = (xy - wz) * r2, e[2] = (xz + wy) * r2;
   e[3] = (xy + wz) * r2, e[5] = (yz - wx) * r2;
   e[6] = (xz - wy) * r2, e[7] = (yz + wx) * r2;
-  e[0] = diagonal_entry(ww + xx, yy + zz, r, r2);
-  e[4] = diagonal_entry(ww + yy, xx + zz, r, r2);
-  e[8] = diagonal_entry(ww + zz, xx + yy, r, r2);
+  return n2;
+}
+
+/// A diagonal entry of quat_to_matrix from a + b = n (quat_matrix_parts),
+/// r = 1 / n, q = n / 4: 1 - 2 b / n where b < n / 4 (the entry is in
+/// (1/2, 1]: near identity it is 1 minus a small term that rounds on its own
+/// size, then once at the end: every entry within ~6e-17 there, where the
+/// difference gave 2.9e-16), else the difference (a - b) / n, which rounds
+/// least elsewhere. Branch-free (a select) for the blocked kernels.
+template <class T>
+inline T diagonal_entry(T a, T b, T r, T q) noexcept {
+  const T hi = T(1) - b * (r + r), mid = (a - b) * r;
+  return b < q ? hi : mid;
+}
+
+/// The entries of quat_to_matrix, row-major in e[0..8]; returns |q|^2.
+/// (Shared by the single-rotation function and the blocked batch kernels.)
+/// The diagonal: diagonal_entry.
+template <class T>
+inline T quat_to_matrix_entries(T w, T x, T y, T z, T (&e)[9]) noexcept {
+  T d[3], r;
+  const T n2 = quat_matrix_parts(w, x, y, z, e, d, r);
+  const T q = T(0.25) * n2;
+  e[0] = diagonal_entry(e[0], d[0], r, q);
+  e[4] = diagonal_entry(e[4], d[1], r, q);
+  e[8] = diagonal_entry(e[8], d[2], r, q);
   return n2;
 }
 }  // namespace detail
 
 namespace detail {
-/// quat_rotate's arithmetic (shared with its blocked kernel); returns |q|^2.
-/// Within 60 degrees of the identity (|u|^2 < |q|^2 / 4) it is
-/// v + (R - I) v, with the diagonal of R - I as -2 (y^2 + z^2) / n, ...:
-/// the small terms round on their own size and v is added once at the end
-/// (max error ~1.4e-16 |v| near identity, where R v gives ~3.4e-16);
-/// elsewhere R v.
+/// quat_rotate's arithmetic (shared with its blocked kernel): R(q) v, with
+/// R's entries as quat_to_matrix computes them but the diagonal always as
+/// the difference (a - b) / n. Within 60 degrees of the identity
+/// (|u|^2 < |q|^2 / 4) it is v + (R - I) v instead, the diagonal of R - I as
+/// -2 b / n: the small terms round on their own size and v is added once at
+/// the end (max error ~1.4e-16 |v| near identity, where R v gives ~3.4e-16).
+/// The two forms share the off-diagonal products; a select per component
+/// picks the diagonal term and whether v is added. Returns |q|^2.
 template <class T>
 inline T rotate_entries(T w, T x, T y, T z, T vx, T vy, T vz, T& ox, T& oy, T& oz) noexcept {
-  T e[9];
-  const T n2 = quat_to_matrix_entries(w, x, y, z, e);
-  const T xx = x * x, yy = y * y, zz = z * z;
-  const T r2 = T(2) / n2;
-  const bool near = (xx + yy) + zz < T(0.25) * n2;
-  const T d0 = -(yy + zz) * r2, d1 = -(xx + zz) * r2, d2 = -(xx + yy) * r2;
-  const T nx = vx + ((d0 * vx + e[1] * vy) + e[2] * vz);
-  const T ny = vy + ((e[3] * vx + d1 * vy) + e[5] * vz);
-  const T nz = vz + ((e[6] * vx + e[7] * vy) + d2 * vz);
-  T fx, fy, fz;
-  matrix_times(e, vx, vy, vz, fx, fy, fz);
-  ox = near ? nx : fx, oy = near ? ny : fy, oz = near ? nz : fz;
+  T e[9], d[3], r;
+  const T n2 = quat_matrix_parts(w, x, y, z, e, d, r);
+  const T r2 = r + r;
+  const bool near = x * x + d[0] < T(0.25) * n2;
+  const T d0 = near ? -(d[0] * r2) : (e[0] - d[0]) * r;
+  const T d1 = near ? -(d[1] * r2) : (e[4] - d[1]) * r;
+  const T d2 = near ? -(d[2] * r2) : (e[8] - d[2]) * r;
+  const T tx = d0 * vx + (e[1] * vy + e[2] * vz);
+  const T ty = d1 * vy + (e[3] * vx + e[5] * vz);
+  const T tz = d2 * vz + (e[6] * vx + e[7] * vy);
+  ox = near ? vx + tx : tx, oy = near ? vy + ty : ty, oz = near ? vz + tz : tz;
   return n2;
 }
 }  // namespace detail
@@ -274,10 +278,14 @@ inline T row_gram_deviation(const T (&m)[9]) noexcept {
 template <class T>
 inline constexpr T nearest_rotation_threshold = T(16) * std::numeric_limits<T>::epsilon();
 
-/// True when M needs nearest_rotation_steps (deviation above the threshold, or NaN).
+/// True when M needs nearest_rotation_steps: deviation above the threshold
+/// and below 1/16. Further off (only with check=False: no rotation at all,
+/// huge or tiny entries, where the Newton-Schulz steps would overflow) and
+/// NaN: the plain path, finite but meaningless (NaN for NaN), as documented.
 template <class T>
 inline bool needs_nearest_rotation(const T (&m)[9]) noexcept {
-  return !(row_gram_deviation(m) <= nearest_rotation_threshold<T>);
+  const T d = row_gram_deviation(m);
+  return (d > nearest_rotation_threshold<T>) & (d < T(0.0625));
 }
 
 /// M -> the nearest rotation (polar factor, the rotation closest in the

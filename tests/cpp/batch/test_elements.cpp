@@ -275,9 +275,13 @@ TEST_CASE_TEMPLATE("fast_accept_block never accepts what acceptable_rotation ref
     for (std::size_t j = 0; j < kBlockLen; ++j)
       for (int k = 0; k < 9; ++k) a[k][j] = ms[b0 + j](k / 3, k % 3);
     bool accept[kBlockLen];
-    kbd::fast_accept_block(a, accept);
+    T slow[kBlockLen];
+    kbd::fast_accept_block(a, accept, slow);
     for (std::size_t j = 0; j < kBlockLen; ++j) {
       const Mat3<T>& m = ms[b0 + j];
+      // slow: exactly needs_nearest_rotation of the matrix, from the same Gram entries
+      const T e[9] = {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2)};
+      unsound += (slow[j] != T(0)) != eigrot::detail::needs_nearest_rotation(e);
       unsound += accept[j] && !(eigrot::rotation_deviation(m) <= tolerance);
       rotations_refused += kind[b0 + j] == 0 && !accept[j];
       clear_accepted += kind[b0 + j] == 1 && accept[j];
@@ -304,10 +308,10 @@ TEST_CASE_TEMPLATE("load_checked_block: entries relabelled, identity padding, ex
   const auto transpose = [](int k) { return 3 * (k % 3) + k / 3; };
   for (index_t cnt : {index_t(0), index_t(1), index_t(7), kbd::kBlock}) {
     for (bool check : {false, true}) {
-      T a[9][kBlockLen], b[9][kBlockLen];
+      T a[9][kBlockLen], b[9][kBlockLen], slow[kBlockLen], slow_t[kBlockLen];
       bool acc[kBlockLen], acc_t[kBlockLen];
-      kbd::load_checked_block(m.data(), cnt, check, a, acc);
-      kbd::load_checked_block(m.data(), cnt, check, b, acc_t, transpose);
+      kbd::load_checked_block(m.data(), cnt, check, a, acc, slow);
+      kbd::load_checked_block(m.data(), cnt, check, b, acc_t, slow_t, transpose);
       int wrong = 0;
       for (index_t j = 0; j < kbd::kBlock; ++j) {
         const std::size_t u = std::size_t(j);
@@ -321,6 +325,13 @@ TEST_CASE_TEMPLATE("load_checked_block: entries relabelled, identity padding, ex
               !check || eigrot::acceptable_rotation(eigrot::load_mat(m.data() + 9 * j));
           wrong += (acc[u] != exact) + (acc_t[u] != exact);  // the transpose tests the same
         }
+        // slow: needs_nearest_rotation of the matrix as loaded (relabelled),
+        // with and without the check; padding (the identity) never
+        T e[9], e_t[9];
+        for (int k = 0; k < 9; ++k) e[k] = a[k][u], e_t[k] = b[k][u];
+        wrong += (slow[u] != T(0)) != eigrot::detail::needs_nearest_rotation(e);
+        wrong += (slow_t[u] != T(0)) != eigrot::detail::needs_nearest_rotation(e_t);
+        if (j >= cnt) wrong += slow[u] != T(0);
       }
       CAPTURE(cnt);
       CAPTURE(check);

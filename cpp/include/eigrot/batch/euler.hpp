@@ -279,15 +279,26 @@ inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequen
 /// at m: the relabelled entries (the plan's index table pl.idx) by
 /// detail::load_checked_block and accept[j] = !check ||
 /// acceptable_rotation(M_j); for a short block, which extract_block does
-/// element by element, only accept, element by element too.
+/// element by element, only accept, element by element too. slow[j]:
+/// whether the relabelled matrix needs the nearest rotation first
+/// (eigrot::detail::needs_nearest_rotation, as eigrot::matrix_to_euler
+/// tests it).
 template <class T>
 inline void load_block(const T* m, index_t cnt, bool check, const eigrot::detail::EulerPlan& pl,
-                       T (&a)[9][detail::kBlock], bool (&accept)[detail::kBlock]) noexcept {
+                       T (&a)[9][detail::kBlock], bool (&accept)[detail::kBlock],
+                       T (&slow)[detail::kBlock]) noexcept {
   if (cnt < detail::kBlock / 2) {
-    for (index_t j = 0; j < cnt; ++j) accept[j] = !check || acceptable_rotation(load_mat(m + 9 * j));
+    for (index_t j = 0; j < cnt; ++j) {
+      accept[j] = !check || acceptable_rotation(load_mat(m + 9 * j));
+      T e[9];
+      for (int k = 0; k < 9; ++k) e[k] = m[9 * j + pl.idx[k]];
+      slow[j] = eigrot::detail::needs_nearest_rotation(e) ? T(1) : T(0);
+    }
+    for (index_t j = cnt; j < detail::kBlock; ++j) slow[j] = T(0);
     return;
   }
-  detail::load_checked_block(m, cnt, check, a, accept, [&pl](int k) { return pl.idx[k]; });
+  detail::load_checked_block(m, cnt, check, a, accept, slow,
+                             [&pl](int k) { return pl.idx[k]; });
 }
 
 /// Store a block's angles: elements with use[j] false get NaN and are
@@ -333,24 +344,19 @@ BatchStatus matrix_to_euler(const T* m, T* out, index_t n, EulerSequence seq, bo
     const index_t cnt = std::min(B, n - i0);
     T a[9][B];
     const T* mb = m + 9 * i0;
-    euler_detail::load_block(mb, cnt, check, pl, a, accept);  // the test on M itself
-    // Matrices off a rotation by more than rounding: the angles of their
-    // nearest rotation, as eigrot::matrix_to_euler (a corrected copy of the
-    // block, relabelled again; rare, so not vectorised).
+    // The rotation test on M itself; slow: matrices off a rotation by more
+    // than rounding, which get the angles of their nearest rotation, as
+    // eigrot::matrix_to_euler (the test on the relabelled entries, computed
+    // with the rotation test's Gram entries; the rare matrices it flags are
+    // corrected in a copy of the block, relabelled again).
+    T slow[B];
+    euler_detail::load_block(mb, cnt, check, pl, a, accept, slow);
     T fixed[B][9];
-    bool any_fixed = false;
-    for (index_t j = 0; j < cnt; ++j) {
-      T e[9];
-      for (int k = 0; k < 9; ++k) e[k] = mb[9 * j + k];
-      if (!eigrot::detail::needs_nearest_rotation(e)) continue;
-      if (!any_fixed) {
-        for (index_t i = 0; i < cnt; ++i)
-          for (int k = 0; k < 9; ++k) fixed[i][k] = mb[9 * i + k];
-        any_fixed = true;
-      }
-      eigrot::detail::nearest_rotation_steps(fixed[j]);
-    }
-    if (any_fixed) {
+    if (eigrot::detail::any_flag(slow)) {
+      for (index_t i = 0; i < cnt; ++i)
+        for (int k = 0; k < 9; ++k) fixed[i][k] = mb[9 * i + k];
+      for (index_t j = 0; j < cnt; ++j)
+        if (slow[j] != T(0)) eigrot::detail::nearest_rotation_steps(fixed[j]);
       mb = &fixed[0][0];
       if (cnt >= B / 2) detail::load_matrices_soa(mb, cnt, a, [&pl](int k) { return pl.idx[k]; });
     }
@@ -443,7 +449,8 @@ void is_gimbal_lock(const T* m, bool* out, index_t n, EulerSequence seq, bool pa
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T a[9][B];
-    euler_detail::load_block(m + 9 * i0, cnt, false, pl, a, use);  // (use: all true)
+    T slow[B];  // (unused: the distance of M itself)
+    euler_detail::load_block(m + 9 * i0, cnt, false, pl, a, use, slow);  // (use: all true)
     T ang[3][B], dist[B];
     euler_detail::extract_block<false>(pl, seq, passive, a, m + 9 * i0, cnt, use, ang, dist);
     for (index_t j = 0; j < cnt; ++j) out[i0 + j] = dist[j] <= atol;

@@ -292,15 +292,12 @@ namespace detail {
 template <class T>
 inline void matrix_quat_block(const T* m, index_t cnt, bool check, T (&o)[4][kBlock],
                               bool (&accept)[kBlock]) noexcept {
-  T a[9][kBlock];
-  load_checked_block(m, cnt, check, a, accept);
-  T slow[kBlock];
+  T a[9][kBlock], slow[kBlock];
+  load_checked_block(m, cnt, check, a, accept, slow);
   for (index_t j = 0; j < kBlock; ++j) {
-    const T e[9] = {a[0][j], a[1][j], a[2][j], a[3][j], a[4][j],
-                    a[5][j], a[6][j], a[7][j], a[8][j]};
-    slow[j] = eigrot::detail::needs_nearest_rotation(e) ? T(1) : T(0);
     T w, x, y, z;
-    eigrot::detail::shepperd(e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8], w, x, y, z);
+    eigrot::detail::shepperd(a[0][j], a[1][j], a[2][j], a[3][j], a[4][j], a[5][j], a[6][j],
+                             a[7][j], a[8][j], w, x, y, z);
     o[0][j] = w, o[1][j] = x, o[2][j] = y, o[3][j] = z;
   }
   // Matrices off a rotation by more than rounding (and NaN): their nearest
