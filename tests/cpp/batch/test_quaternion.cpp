@@ -242,6 +242,16 @@ TEST_CASE_TEMPLATE("quat_rotate / quat_to_matrix / matrix_to_quat: short batches
   for (std::size_t k = 0; k < 4; ++k) q[4 * 3 + k] *= std::numeric_limits<T>::min();
   q[4 * 4 + 2] = std::numeric_limits<T>::quiet_NaN();
   for (std::size_t k = 0; k < 9; ++k) m[9 * 2 + k] *= T(2);
+  // matrices off a rotation by more than rounding but accepted (the nearest
+  // rotation path, eigrot::detail::needs_nearest_rotation): ~1e-5 in every
+  // entry, and in one entry only
+  for (std::size_t k = 0; k < 9; ++k) m[9 * 3 + k] += T(1e-5) * T(int(k % 3) - 1);
+  m[9 * 5 + 4] += T(3e-5);
+  for (std::size_t i : {std::size_t(3), std::size_t(5)}) {
+    T e[9];
+    for (std::size_t k = 0; k < 9; ++k) e[k] = m[9 * i + k];
+    REQUIRE(eigrot::detail::needs_nearest_rotation(e));
+  }
   const index_t short_n = eigrot::batch::detail::kBlock / 2 - 1;
   for (index_t n = 1; n <= short_n; ++n) {
     const auto un = static_cast<std::size_t>(n);
