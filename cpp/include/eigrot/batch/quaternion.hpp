@@ -300,8 +300,8 @@ inline void matrix_quat_block(const T* m, index_t cnt, bool check, T (&o)[4][kBl
                              a[7][j], a[8][j], w, x, y, z);
     o[0][j] = w, o[1][j] = x, o[2][j] = y, o[3][j] = z;
   }
-  // Matrices off a rotation by more than rounding (and NaN): their nearest
-  // rotation's quaternion, as eigrot::matrix_to_quat computes it.
+  // Matrices off a rotation by more than rounding (not NaN: plain path):
+  // their nearest rotation's quaternion, as eigrot::matrix_to_quat does.
   if (eigrot::detail::any_flag(slow)) {
     for (index_t j = 0; j < cnt; ++j)
       if (slow[j] != T(0)) {
