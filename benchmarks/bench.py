@@ -45,6 +45,7 @@ none of the timed numpy code uses); they are printed with the machine info.
 from __future__ import annotations
 
 import argparse
+import functools
 import gc
 import json
 import os
@@ -1377,6 +1378,34 @@ def _timeit_many_cpu(fs, repeats, min_time, raw=False):
 OBJECT_N1_PASSES = 5
 
 
+def _time_objects_n1(rows, repeats, min_time):
+    """{name: ({candidate: (median, min)}, quiet estimate)} in seconds per call for
+    the N = 1 rows [(name, {candidate: callable})], timed in OBJECT_N1_PASSES passes.
+
+    Every round also times a fixed control (np.dot of two 4-vectors), which measures
+    the host's speed at that moment. The quiet estimate is the median of the eigrot
+    method's time over the control's in the same round, times the control's fastest
+    time anywhere in the run: the method's cost at the host's quietest speed."""
+    c4 = np.array([0.1, 0.2, 0.3, 0.9])
+    control = functools.partial(np.dot, c4, c4)
+    raw = {name: {k: [] for k in (*cands, "control")} for name, cands in rows}
+    for _ in range(OBJECT_N1_PASSES):
+        for name, cands in rows:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                got = _timeit_many_cpu({**cands, "control": control}, repeats, min_time,
+                                       raw=True)
+            for k, v in got.items():
+                raw[name][k] += v
+    c_min = min(min(t["control"]) for t in raw.values())
+    out = {}
+    for name, t in raw.items():
+        ctrl = t.pop("control")
+        est = statistics.median(e / c for e, c in zip(t["eigrot"], ctrl)) * c_min
+        out[name] = ({k: (statistics.median(v), min(v)) for k, v in t.items()}, est)
+    return out
+
+
 def run_objects(sizes, dtypes, repeats, min_time, use_scipy):
     """Print and return the Rotation-object rows and their targets (issue 17).
 
@@ -1389,7 +1418,7 @@ def run_objects(sizes, dtypes, repeats, min_time, use_scipy):
                   "Rotation vs eigrot's functional API for the same work; "
                   f"{'CPU time per call' if n == 1 else 'wall time per rotation'})")
             print(f"{'method':26s} {'eigrot obj':>15s} {'scipy obj':>15s} {'functional':>15s}"
-                  f" {'scipy/obj':>9s} {'obj/func':>9s}")
+                  f" {'scipy/obj':>9s} {'obj/func':>9s}" + ("  quiet est." if n == 1 else ""))
             per = 1e6 if n == 1 else 1e9 / n
             rows = []
             for name, fe, fs, ff in object_rows(n, dt, rng):
@@ -1397,18 +1426,10 @@ def run_objects(sizes, dtypes, repeats, min_time, use_scipy):
                 if use_scipy and fs is not None:
                     cands["scipy"] = fs
                 rows.append((name, cands))
-            if n == 1:
-                raw = {name: {k: [] for k in cands} for name, cands in rows}
-                for _ in range(OBJECT_N1_PASSES):
-                    for name, cands in rows:
-                        with warnings.catch_warnings():
-                            warnings.simplefilter("ignore")
-                            got = _timeit_many_cpu(cands, repeats, min_time, raw=True)
-                        for k, v in got.items():
-                            raw[name][k] += v
+            timed = _time_objects_n1(rows, repeats, min_time) if n == 1 else {}
             for name, cands in rows:
                 if n == 1:
-                    res = {k: (statistics.median(v), min(v)) for k, v in raw[name].items()}
+                    res, est = timed[name]
                 else:
                     with warnings.catch_warnings():
                         warnings.simplefilter("ignore")
@@ -1417,26 +1438,27 @@ def run_objects(sizes, dtypes, repeats, min_time, use_scipy):
                        "clock": "thread CPU time" if n == 1 else "wall"}
                 for k, (med, lo) in res.items():
                     row[k] = {"median": med * per, "min": lo * per}
+                if n == 1:
+                    row["eigrot"]["quiet_estimate"] = est * per
                 records.append(row)
                 sp = row.get("scipy")
                 print(f"{name:26s} {_fmt(row['eigrot'], n == 1)} {_fmt(sp, n == 1)} "
                       f"{_fmt(row['functional'], n == 1)} "
                       f"{(sp['median'] / row['eigrot']['median']) if sp else float('nan'):9.1f} "
-                      f"{row['eigrot']['median'] / row['functional']['median']:9.2f}")
+                      f"{row['eigrot']['median'] / row['functional']['median']:9.2f}"
+                      + (f"  {est * per:10.2f}" if n == 1 else ""))
     targets = []
     for r in records:
         if r["dtype"] != "float64":
             continue
         e, f = r["eigrot"]["median"], r["functional"]["median"]
         if r["N"] == 1 and r["op"] in OBJECT_TARGETS:
-            # The absolute target is judged on the fastest repeat: on this shared
-            # host the same call measures 1.0 us in one second and 2.6 us in the next
-            # (other guests hold the physical core), and as Python's timeit notes,
-            # the slower repeats time the interference, not the code. The median is
-            # printed beside it; the ratios to scipy stay median to median.
-            lo = r["eigrot"]["min"]
-            targets.append({"what": f"objects N=1: {r['op']} <= 1.5 us (fastest repeat)",
-                            "met": lo <= 1.5, "detail": f"{lo:.2f} us (median {e:.2f})"})
+            # The absolute target on the quiet-host estimate (_time_objects_n1); the
+            # ratios to scipy stay median to median, timed in the same rounds.
+            q = r["eigrot"]["quiet_estimate"]
+            targets.append({"what": f"objects N=1: {r['op']} <= 1.5 us (quiet-host estimate)",
+                            "met": q <= 1.5,
+                            "detail": f"{q:.2f} us (median {e:.2f}, fastest {r['eigrot']['min']:.2f})"})
             need = OBJECT_TARGETS[r["op"]]
             if "scipy" in r:
                 ratio = r["scipy"]["median"] / e
