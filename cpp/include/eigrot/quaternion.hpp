@@ -74,11 +74,12 @@ inline T rotate_entries(T w, T x, T y, T z, T vx, T vy, T vz, T& ox, T& oy, T& o
 
 /// Rotate v by q: q v q^-1 = R(q) v, for any non-zero q.
 ///
-/// Computed through the rotation matrix (entries each within ~3e-16 of the
-/// exact ones), then R v, or v + (R - I) v within 60 degrees of the identity
-/// (detail::rotate_entries): max error ~4e-16 |v| for unit q, where the
-/// expansion v + 2 s (u x v) + 2 u x (u x v) loses 9.6e-16 (its two cross
-/// products each round on terms of size |v|).
+/// Computed as R(q) v from R's entries times |q|^2 / 2, scaled once at the
+/// end, or v + (R - I) v within 60 degrees of the identity
+/// (detail::rotate_entries): max error ~5e-16 |v| for unit q (scipy's
+/// matrix product ~6e-16), ~1e-16 near identity, where the expansion
+/// v + 2 s (u x v) + 2 u x (u x v) loses up to ~9.9e-16 (its cross
+/// products round on terms of size up to 2 |v|).
 /// Precondition: q != 0.
 template <class T>
 inline Vec3<T> quat_rotate(const Quat<T>& q, const Vec3<T>& v) noexcept {
@@ -118,8 +119,8 @@ namespace detail {
 /// e[7]) and the sums of squares its diagonal is made of: a_i = w^2 plus
 /// the square of component i, b_i = the other two squares (a_i + b_i =
 /// |q|^2, diagonal entry i is (a_i - b_i) / |q|^2), in e[0], e[4], e[8]
-/// (a) and d[0..2] (b). Returns |q|^2; r = 1 / |q|^2. (Shared by
-/// quat_to_matrix_entries and rotate_entries.)
+/// (a) and d[0..2] (b). Returns |q|^2; r = 1 / |q|^2. (Used by
+/// quat_to_matrix_entries.)
 template <class T>
 inline T quat_matrix_parts(T w, T x, T y, T z, T (&e)[9], T (&d)[3], T& r) noexcept {
   const T ww = w * w, xx = x * x, yy = y * y, zz = z * z;
@@ -165,26 +166,30 @@ inline T quat_to_matrix_entries(T w, T x, T y, T z, T (&e)[9]) noexcept {
 }  // namespace detail
 
 namespace detail {
-/// quat_rotate's arithmetic (shared with its blocked kernel): R(q) v, with
-/// R's entries as quat_to_matrix computes them but the diagonal always as
-/// the difference (a - b) / n. Within 60 degrees of the identity
-/// (|u|^2 < |q|^2 / 4) it is v + (R - I) v instead, the diagonal of R - I as
-/// -2 b / n: the small terms round on their own size and v is added once at
-/// the end (max error ~1.4e-16 |v| near identity, where R v gives ~3.4e-16).
-/// The two forms share the off-diagonal products; a select per component
-/// picks the diagonal term and whether v is added. Returns |q|^2.
+/// quat_rotate's arithmetic (shared with its blocked kernel). With
+/// n = |q|^2 and h = (|u|^2 - w^2) / 2, the matrix n R / 2 has the diagonal
+/// x_i^2 - h and the off-diagonal entries x_i x_j -+ w x_k (ten products,
+/// no doubling), and R v = ((n R / 2) v) (2 / n): one scaling, at the end.
+/// Within 60 degrees of the identity (w^2 > 3 n / 4) h = |u|^2 instead: the
+/// diagonal of n (R - I) / 2 is x_i^2 - |u|^2 (minus the other two
+/// squares), small terms that round on their own size, and v is added once
+/// at the end (v + (R - I) v: ~1e-16 there, where R v gives ~3.3e-16). One
+/// select on h and one per component; 1.11x the instructions of the
+/// cross-product expansion in the blocked kernel (benchmarks/README).
+/// Returns n.
 template <class T>
 inline T rotate_entries(T w, T x, T y, T z, T vx, T vy, T vz, T& ox, T& oy, T& oz) noexcept {
-  T e[9], d[3], r;
-  const T n2 = quat_matrix_parts(w, x, y, z, e, d, r);
-  const T r2 = r + r;
-  const bool near = x * x + d[0] < T(0.25) * n2;
-  const T d0 = near ? -(d[0] * r2) : (e[0] - d[0]) * r;
-  const T d1 = near ? -(d[1] * r2) : (e[4] - d[1]) * r;
-  const T d2 = near ? -(d[2] * r2) : (e[8] - d[2]) * r;
-  const T tx = d0 * vx + (e[1] * vy + e[2] * vz);
-  const T ty = d1 * vy + (e[3] * vx + e[5] * vz);
-  const T tz = d2 * vz + (e[6] * vx + e[7] * vy);
+  const T ww = w * w, xx = x * x, yy = y * y, zz = z * z;
+  const T uu = (xx + yy) + zz;  // |u|^2
+  const T n2 = ww + uu;
+  const T r2 = T(2) / n2;
+  const bool near = ww > T(0.75) * n2;
+  const T h = near ? uu : (uu - ww) * T(0.5);
+  const T d0 = xx - h, d1 = yy - h, d2 = zz - h;  // diagonal of n R / 2, or of n (R - I) / 2
+  const T xy = x * y, xz = x * z, yz = y * z, wx = w * x, wy = w * y, wz = w * z;
+  const T tx = (d0 * vx + ((xy - wz) * vy + (xz + wy) * vz)) * r2;
+  const T ty = (d1 * vy + ((xy + wz) * vx + (yz - wx) * vz)) * r2;
+  const T tz = (d2 * vz + ((xz - wy) * vx + (yz + wx) * vy)) * r2;
   ox = near ? vx + tx : tx, oy = near ? vy + ty : ty, oz = near ? vz + tz : tz;
   return n2;
 }

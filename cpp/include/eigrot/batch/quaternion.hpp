@@ -176,6 +176,9 @@ BatchStatus quat_rotate_blocked_steps(const T* q, QS q_step, const T* v, VS v_st
     }
     T o[3][B], nz[B];
     T *ox = o[0], *oy = o[1], *oz = o[2];
+#if defined(__GNUC__)
+#pragma GCC unroll 4  // GCC leaves the vectorised loop rolled otherwise (2.5 instructions per element)
+#endif
     for (index_t j = 0; j < B; ++j) {
       // eigrot::quat_rotate: R(q) v
       const T nn = eigrot::detail::rotate_entries(qw[j], qx[j], qy[j], qz[j], vx[j], vy[j], vz[j],
