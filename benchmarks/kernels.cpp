@@ -11,8 +11,9 @@
 //                             SIZES: 1 = in cache, 2 = N = 1e6, 3 = both
 //   EIGROT_OUT_OFFSET=16      put the output 16 bytes past a 64-byte boundary
 //                             (numpy's large arrays start at 16 mod 64)
-//   EIGROT_KERNELS_ONCE=1     call each kernel once, untimed (for callgrind:
-//                             kernels_callgrind.sh)
+//   SIZES = 4                 each kernel once at N = 1e5, no timing: for
+//                             instruction counts under valgrind --tool=callgrind
+//                             (kernels_callgrind.sh; repeatable on a loaded machine)
 #include <eigrot/eigrot.hpp>
 
 #include <algorithm>
@@ -52,6 +53,10 @@ template <class T> KERNEL void k_me(const T* m, T* o, index_t n, bool check) {
   BatchStatus g;
   batch::matrix_to_euler(m, o, n, kZYX, false, check, T(1e-6), g);
 }
+template <class T> KERNEL void k_menc(const T* m, T* o, index_t n) {
+  BatchStatus g;
+  batch::matrix_to_euler(m, o, n, kZYX, false, false, T(1e-6), g);
+}
 template <class T> KERNEL void k_qe(const T* q, T* o, index_t n) {
   BatchStatus g;
   batch::quat_to_euler(q, o, n, kZYX, false, T(1e-6), g);
@@ -66,9 +71,11 @@ template <class T> KERNEL void k_oj(const T* a, T* o, index_t n) { batch::opk_ja
 template <class T> KERNEL void k_qj(const T* q, T* o, index_t n) { batch::quat_to_matrix_jacobian(q, o, n); }
 template <class T> KERNEL void k_sj(const T* r, T* o, index_t n) { batch::so3_jacobian(r, o, n, eigrot::So3Jacobian::right); }
 
+bool g_once = false;  // SIZES = 4: run each kernel once (callgrind counts)
+
 template <class F>
 double best_ns(F f, index_t n) {
-  if (std::getenv("EIGROT_KERNELS_ONCE")) {  // one call (kernels_callgrind.sh)
+  if (g_once) {
     f();
     return 0;
   }
@@ -99,7 +106,7 @@ void run(index_t n, const char* only) {
     const double w = d(g), x = d(g), y = d(g), z = d(g), s = std::sqrt(w * w + x * x + y * y + z * z);
     q[4 * i] = T(w / s), q[4 * i + 1] = T(x / s), q[4 * i + 2] = T(y / s), q[4 * i + 3] = T(z / s);
   }
-  k_qm(q.data(), m.data(), n);
+  batch::quat_to_matrix(q.data(), m.data(), n);  // (not k_qm: its callgrind count is of the timed calls alone)
   T* o = obuf.data();
   if (const char* off = std::getenv("EIGROT_OUT_OFFSET")) {
     const auto want = static_cast<std::uintptr_t>(std::atoi(off)) % 64;
@@ -120,7 +127,7 @@ void run(index_t n, const char* only) {
   rep("mq", [&] { k_mq(m.data(), o, n); });
   rep("mr", [&] { k_mr(m.data(), o, n); });
   rep("me", [&] { k_me(m.data(), o, n, true); });
-  rep("menc", [&] { k_me(m.data(), o, n, false); });
+  rep("menc", [&] { k_menc(m.data(), o, n); });
   rep("qe", [&] { k_qe(q.data(), o, n); });
   rep("qm", [&] { k_qm(q.data(), o, n); });
   rep("qi", [&] { k_qi(q.data(), o, n); });
@@ -136,6 +143,12 @@ void run(index_t n, const char* only) {
 int main(int argc, char** argv) {
   const char* only = argc > 1 && argv[1][0] ? argv[1] : nullptr;
   const int which = argc > 2 ? std::atoi(argv[2]) : 3;
+  if (which == 4) {
+    g_once = true;
+    run<double>(100000, only);
+    run<float>(100000, only);
+    return 0;
+  }
   for (const index_t n : {index_t(4096), index_t(1000000)}) {
     if (!(which & (n == 4096 ? 1 : 2))) continue;
     run<double>(n, only);
