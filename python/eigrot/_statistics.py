@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import operator
-from typing import TYPE_CHECKING, Literal, Union, overload
+from typing import TYPE_CHECKING, Any, Literal, Union, overload
 
 import numpy as np
 
@@ -41,7 +41,7 @@ QUAT_MEAN_SUMS: int = int(_core._QUAT_MEAN_SUMS)
 ALIGN_SUMS: int = int(_core._ALIGN_SUMS)
 _TRACE = (0, 4, 7, 9)
 
-_F64 = np.dtype(np.float64)
+_F64: np.dtype[Any] = np.dtype(np.float64)
 
 
 def _asarray(fn: str, name: str, x: object) -> np.ndarray:
