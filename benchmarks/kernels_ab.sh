@@ -7,19 +7,9 @@
 # Needs g++ and Eigen (the system's or the cmeel-eigen package's, found as in
 # the README).
 set -euo pipefail
-here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/.." && pwd)
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-eigen=/usr/include/eigen3
-if [ ! -d "$eigen/Eigen" ]; then eigen="$(python -m cmeel cmake 2>/dev/null)/include/eigen3"; fi
-mkdir -p "$work/A"
-(cd "$root" && git archive "${1:?usage: kernels_ab.sh REV [NAMES] [SIZES]}" cpp/include) | tar -x -C "$work/A"
-flags=(-std=c++17 -O3 -DNDEBUG -fno-math-errno -fno-trapping-math -isystem "$eigen")
-if [ -n "${EIGROT_GENERIC:-}" ]; then flags+=(-DEIGROT_GENERIC); fi
-g++ "${flags[@]}" -I"$work/A/cpp/include" "$here/kernels.cpp" -o "$work/kA" &
-g++ "${flags[@]}" -I"$root/cpp/include" "$here/kernels.cpp" -o "$work/kB"
-wait
+# shellcheck source=kernels_build.sh
+. "$(dirname "$0")/kernels_build.sh"
+kernels_build "${1:-}" "kernels_ab.sh REV [NAMES] [SIZES]"
 rounds=${EIGROT_AB_ROUNDS:-3}
 for i in $(seq 1 "$rounds"); do
   "$work/kA" "${2:-}" "${3:-3}" > "$work/a$i"

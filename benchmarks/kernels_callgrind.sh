@@ -8,19 +8,9 @@
 # (a division counts as one): read them with kernels_ab.sh's timings.
 # EIGROT_GENERIC=1 counts the portable path instead of AVX2.
 set -euo pipefail
-here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/.." && pwd)
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-eigen=/usr/include/eigen3
-if [ ! -d "$eigen/Eigen" ]; then eigen="$(python -m cmeel cmake 2>/dev/null)/include/eigen3"; fi
-mkdir -p "$work/A"
-(cd "$root" && git archive "${1:?usage: kernels_callgrind.sh REV [NAMES]}" cpp/include) | tar -x -C "$work/A"
-flags=(-std=c++17 -O3 -DNDEBUG -fno-math-errno -fno-trapping-math -isystem "$eigen")
-if [ -n "${EIGROT_GENERIC:-}" ]; then flags+=(-DEIGROT_GENERIC); fi
-g++ "${flags[@]}" -I"$work/A/cpp/include" "$here/kernels.cpp" -o "$work/kA" &
-g++ "${flags[@]}" -I"$root/cpp/include" "$here/kernels.cpp" -o "$work/kB"
-wait
+# shellcheck source=kernels_build.sh
+. "$(dirname "$0")/kernels_build.sh"
+kernels_build "${1:-}" "kernels_callgrind.sh REV [NAMES]"
 for v in A B; do
   valgrind --tool=callgrind --callgrind-out-file="$work/cg$v" "$work/k$v" "${2:-}" 4 >/dev/null 2>&1
   callgrind_annotate --inclusive=yes --threshold=100 "$work/cg$v" > "$work/an$v"
