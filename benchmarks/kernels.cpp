@@ -11,6 +11,7 @@
 //                             SIZES: 1 = in cache, 2 = N = 1e6, 3 = both
 //   EIGROT_OUT_OFFSET=16      put the output 16 bytes past a 64-byte boundary
 //                             (numpy's large arrays start at 16 mod 64)
+//   EIGROT_STREAMING=off      plain stores for large outputs (batch::streaming())
 //   SIZES = 4                 each kernel once at N = 1e5, no timing: for
 //                             instruction counts under valgrind --tool=callgrind
 //                             (kernels_callgrind.sh; repeatable on a loaded machine)
@@ -143,6 +144,8 @@ void run(index_t n, const char* only) {
 int main(int argc, char** argv) {
   const char* only = argc > 1 && argv[1][0] ? argv[1] : nullptr;
   const int which = argc > 2 ? std::atoi(argv[2]) : 3;
+  if (const char* st = std::getenv("EIGROT_STREAMING"); st && std::strcmp(st, "off") == 0)
+    batch::streaming() = batch::Streaming::off;
   if (which == 4) {
     g_once = true;
     run<double>(100000, only);

@@ -19,10 +19,11 @@
 //   J_l    = I + (1 - cos t)/t^2 K + (t - sin t)/t^3 K^2
 //   J_r^-1 = I + K/2 + (1/t^2 - (1 + cos t)/(2 t sin t)) K^2
 //   J_l^-1 = I - K/2 + (1/t^2 - (1 + cos t)/(2 t sin t)) K^2
-// Evaluated as I + A [w]_x + B [w]_x^2 with w = r for t < 1 and w = r / t for
-// t >= 1 (so that nothing overflows for huge r: [r]_x^2 ~ t^2), with
+// Evaluated as I + A [w]_x + B [w]_x^2 with w = r up to t = 1e50 and w = r / t
+// beyond (so that nothing overflows for huge r: [r]_x^2 ~ t^2), with
 //   (1 - cos t)/t^2 = (sin(t/2)/(t/2))^2 / 2  (no cancellation at any t),
 //   (t - sin t)/t^3 = sum_k (-1)^k t^2k/(2k+3)!          (t < 1, 10 terms)
+//                   = (t - 2 sin(t/2) cos(t/2)) / t^3    (t >= 1: one sincos)
 //   (1/t^2 - (1 + cos t)/(2 t sin t)) = (1 - (t/2) cot(t/2))/t^2
 //                   = sum_n |B_2n| t^(2n-2)/(2n)!         (t < 1, 12 terms)
 // (B_2n the Bernoulli numbers; the series of x cot x), which leave no 0/0 at
@@ -135,22 +136,35 @@ inline Mat3<T> so3_compose(const Vec3<T>& w, T a, T b) noexcept {
   return m;
 }
 
+/// Up to this t^2 the Jacobians are composed from [r]_x itself (w = r, both
+/// branches below); beyond it (and for inf and NaN) from [r / t]_x, so that
+/// nothing overflows or underflows: [r]_x^2 ~ t^2 and B ~ 1 / t^2.
+template <class W>
+inline constexpr W so3_direct_max = W(1e100);
+
 /// The Jacobian `which` of a rotation vector, in working precision W.
 template <class W>
 inline Mat3<W> so3_jacobian_w(const Vec3<W>& r, So3Jacobian which) noexcept {
   const W t = safe_norm(r);
   const bool inverse = which == So3Jacobian::right_inverse || which == So3Jacobian::left_inverse;
   const W sign = (which == So3Jacobian::right || which == So3Jacobian::left_inverse) ? W(-1) : W(1);
-  if (t < W(1)) {  // w = r: coefficients by series (no 0/0 at t = 0)
-    const W t2 = t * t;
-    if (inverse) return so3_compose(r, sign * W(0.5), so3_c_series(t2));
+  const W t2 = t * t;
+  if (t < W(1) || t2 <= so3_direct_max<W>) {  // w = r (the batch kernel's arithmetic)
     const W h = W(0.5) * t;
+    if (inverse) {
+      if (t < W(1)) return so3_compose(r, sign * W(0.5), so3_c_series(t2));
+      W s, c;
+      sincos(h, s, c);
+      return so3_compose(r, sign * W(0.5), (W(1) - h * c / s) / t2);
+    }
     W s, c;
     sincos(h, s, c);
     const W sh = h > W(0) ? s / h : W(1);  // sin(t/2) / (t/2)
-    return so3_compose(r, sign * (W(0.5) * (sh * sh)), so3_b_series(t2));
+    // (t - sin t) / t^3 with sin t = 2 sin(t/2) cos(t/2): one sincos for both
+    const W b = t < W(1) ? so3_b_series(t2) : (t - W(2) * s * c) / (t * t2);
+    return so3_compose(r, sign * (W(0.5) * (sh * sh)), b);
   }
-  // t >= 1 (and inf, NaN): w = r / t; [r]_x = t [w]_x, [r]_x^2 = t^2 [w]_x^2
+  // huge t (and inf, NaN): w = r / t; [r]_x = t [w]_x, [r]_x^2 = t^2 [w]_x^2
   const Vec3<W> u = r / t;
   if (inverse) {
     const W h = W(0.5) * t;

@@ -256,9 +256,12 @@ class BlockWriter {
   /// Outputs of at least this many bytes are streamed.
   static constexpr std::size_t kStreamBytes = std::size_t(8) << 20;
 
-  BlockWriter(T* out, index_t n_scalars) noexcept
+  /// `policy` off: plain stores whatever streaming() says (the kernels whose
+  /// arithmetic outweighs their stores, where streaming measured slower).
+  BlockWriter(T* out, index_t n_scalars, Streaming policy = Streaming::automatic) noexcept
       : out_(out),
-        stream_(kCanStream && streaming() == Streaming::automatic &&
+        stream_(kCanStream && policy == Streaming::automatic &&
+                streaming() == Streaming::automatic &&
                 static_cast<std::size_t>(n_scalars) * sizeof(T) >= kStreamBytes &&
                 reinterpret_cast<std::uintptr_t>(out) % sizeof(T) == 0) {}
   BlockWriter(const BlockWriter&) = delete;

@@ -37,19 +37,23 @@ void so3_vee(const T* s, T* out, index_t n) noexcept {
 
 /// out[i] = so3_jacobian(r[i], which) (right, left or their inverses).
 /// Blocked: |r| of a block in one vectorised loop, the block sincos of
-/// eigrot/sincos.hpp for t/2 and t, both branches of so3_jacobian_w (series
-/// below t = 1, closed form with r / t above) computed and selected per
-/// element, the nine entries of so3_compose, stored by a BlockWriter; in
-/// double for float, as the single-rotation function. Vectors whose |r|^2 is
-/// outside [sq_low, sq_high] (or not finite) are redone by the single-rotation
-/// function. Per element exactly eigrot::so3_jacobian.
+/// eigrot/sincos.hpp for t/2, both branches of so3_jacobian_w's w = r form
+/// (series below t = 1, closed form above) computed and selected per element,
+/// the nine entries of so3_compose, stored by a BlockWriter with plain stores;
+/// in double for float, as the single-rotation function. Vectors whose |r|^2
+/// is below sq_low or whose t^2 is above so3_direct_max (or not finite) are
+/// redone by the single-rotation function. Per element exactly
+/// eigrot::so3_jacobian.
 template <class T>
 void so3_jacobian(const T* r, T* out, index_t n, So3Jacobian which) noexcept {
   using W = eigrot::detail::so3_work_t<T>;
   constexpr index_t B = detail::kBlock;
   const bool inverse = which == So3Jacobian::right_inverse || which == So3Jacobian::left_inverse;
   const W sign = (which == So3Jacobian::right || which == So3Jacobian::left_inverse) ? W(-1) : W(1);
-  detail::BlockWriter<T> wr(out, 9 * n);
+  // plain stores: streaming ones measured slower here (N = 1e6 into an
+  // existing output: 31 against 37 ns per element), the arithmetic being
+  // the larger part (block.hpp's BlockWriter)
+  detail::BlockWriter<T> wr(out, 9 * n, Streaming::off);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     const T* in = r + 3 * i0;
@@ -57,33 +61,33 @@ void so3_jacobian(const T* r, T* out, index_t n, So3Jacobian which) noexcept {
     W x[B], y[B], z[B];
     for (index_t j = 0; j < cnt; ++j) x[j] = W(in[3 * j]), y[j] = W(in[3 * j + 1]), z[j] = W(in[3 * j + 2]);
     for (index_t j = cnt; j < B; ++j) x[j] = y[j] = z[j] = W(0);
-    W t[B], h[B], slow[B];
+    W t[B], t2[B], h[B], slow[B];
     for (index_t j = 0; j < B; ++j) {
       const W n2 = eigrot::detail::squared_norm3(x[j], y[j], z[j]);
-      slow[j] = ((n2 >= eigrot::detail::safe_norm_lo<W>) & (n2 <= eigrot::detail::safe_norm_hi<W>))
+      t[j] = std::sqrt(n2);
+      t2[j] = t[j] * t[j];
+      slow[j] = ((n2 >= eigrot::detail::safe_norm_lo<W>) &
+                 (t2[j] <= eigrot::detail::so3_direct_max<W>))
                     ? W(0)
                     : W(1);
-      t[j] = std::sqrt(n2);
       h[j] = W(0.5) * t[j];
     }
-    W sh[B], ch[B], st[B], ct[B];
+    W sh[B], ch[B];
     eigrot::detail::sincos(h, sh, ch);
-    if (!inverse) eigrot::detail::sincos(t, st, ct);
     T o[9][B];
     for (index_t j = 0; j < B; ++j) {
-      const W tj = t[j], t2 = tj * tj;
+      const W tj = t[j], t2j = t2[j];
       const bool small = tj < W(1);
       W a, b;
       if (inverse) {
-        a = small ? sign * W(0.5) : sign * h[j];
-        b = small ? eigrot::detail::so3_c_series(t2) : W(1) - h[j] * ch[j] / sh[j];
+        a = sign * W(0.5);
+        b = small ? eigrot::detail::so3_c_series(t2j) : (W(1) - h[j] * ch[j] / sh[j]) / t2j;
       } else {
         const W shh = h[j] > W(0) ? sh[j] / h[j] : W(1);
-        a = small ? sign * (W(0.5) * (shh * shh)) : sign * (W(2) * sh[j] * sh[j] / tj);
-        b = small ? eigrot::detail::so3_b_series(t2) : W(1) - st[j] / tj;
+        a = sign * (W(0.5) * (shh * shh));
+        b = small ? eigrot::detail::so3_b_series(t2j) : (tj - W(2) * sh[j] * ch[j]) / (tj * t2j);
       }
-      const Vec3<W> w = small ? Vec3<W>(x[j], y[j], z[j]) : Vec3<W>(x[j] / tj, y[j] / tj, z[j] / tj);
-      const Mat3<W> m = eigrot::detail::so3_compose(w, a, b);
+      const Mat3<W> m = eigrot::detail::so3_compose(Vec3<W>(x[j], y[j], z[j]), a, b);
       for (int k = 0; k < 9; ++k) o[k][j] = T(m(k / 3, k % 3));
     }
     if (eigrot::detail::any_flag(slow)) {
