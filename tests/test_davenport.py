@@ -275,3 +275,24 @@ def test_short_sequence_errors():
     # conversions to angles keep three axes (as scipy's as_euler)
     with pytest.raises(ValueError, match=r"^matrix_to_euler: argument 'seq'"):
         eigrot.matrix_to_euler(np.eye(3), "xy")
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_davenport_one_set_of_axes_as_kernel_ready_array(dtype):
+    # (one (3, 3) float array of axes is checked in place: the same errors and results)
+    bad = np.array([[1, 0, 0], [1, 1, 0], [0, 0, 1]], dtype)
+    for f, args in ((eigrot.davenport_to_quat, (bad, np.zeros(3, dtype))),
+                    (eigrot.davenport_to_matrix, (bad, np.zeros(3, dtype))),
+                    (eigrot.quat_to_davenport, (np.array([1.0, 0, 0, 0], dtype), bad)),
+                    (eigrot.matrix_to_davenport, (np.eye(3, dtype=dtype), bad))):
+        with pytest.raises(ValueError, match=rf"^{f.__name__}: argument 'axes' must hold three "
+                                             r"non-zero axes .* \(1 of 1, first at index \(\)\)"):
+            f(*args)
+    axes = np.eye(3, dtype=dtype)[[2, 1, 0]]
+    ang = np.array([0.3, -0.4, 1.1], dtype)
+    for order in ("e", "extrinsic", "i", "intrinsic"):
+        q = eigrot.davenport_to_quat(axes, ang, order)
+        assert q.dtype == dtype
+        np.testing.assert_array_equal(q, eigrot.davenport_to_quat(axes.tolist(), ang, order))
+        np.testing.assert_array_equal(eigrot.quat_to_davenport(q, axes, order),
+                                      eigrot.quat_to_davenport(q, axes[None], order)[0])

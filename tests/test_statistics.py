@@ -570,3 +570,90 @@ def test_random_quat_errors():
             eigrot.random_quat(bad)
     with pytest.raises(TypeError, match=r"^random_quat: argument 'rng'"):
         eigrot.random_quat(3, rng="seed")
+
+
+# --- the single-set C++ entry points (kernel-ready ndarrays, default keywords):
+# the same numbers as the general path, bit for bit, and its errors
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+@pytest.mark.parametrize("n", [1, 2, 7, 300])
+def test_mean_single_set_path_equals_general_path(dtype, n):
+    q = np.random.default_rng(n).normal(size=(n, 4)).astype(dtype)
+    fast = eigrot.quat_mean(q)
+    general = eigrot.quat_mean(q, axis=0)  # through the sums / finish of the batch path
+    assert fast.dtype == dtype and fast.shape == (4,)
+    np.testing.assert_array_equal(fast, general)
+    np.testing.assert_array_equal(eigrot.quat_mean(q[0]), eigrot.quat_mean(q[:1], axis=0))
+    # a (2, 3, 4) batch: the mean of all six
+    q6 = np.random.default_rng(1).normal(size=(2, 3, 4)).astype(dtype)
+    np.testing.assert_array_equal(eigrot.quat_mean(q6), eigrot.quat_mean(q6, axis=(0, 1)))
+
+
+def test_mean_single_set_path_errors_and_nan():
+    with pytest.raises(ValueError, match=r"^quat_mean: zero-norm quaternion in argument 'q' .*"
+                                         r"\(1 of 1, first at index \(\)\)"):
+        eigrot.quat_mean(np.zeros(4))
+    with pytest.raises(ValueError, match=r"^quat_mean: argument 'q' must have shape \(\.\.\., 4\)"):
+        eigrot.quat_mean(np.ones(3))
+    with pytest.raises(ValueError, match=r"^quat_mean: the mean of no rotations"):
+        eigrot.quat_mean(np.ones((0, 4)))
+    assert np.all(np.isnan(eigrot.quat_mean(np.array([np.nan, 0, 0, 1.0]))))
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+@pytest.mark.parametrize("n", [1, 2, 5, 400])
+@pytest.mark.parametrize("sens", [False, True])
+def test_align_single_set_path_equals_general_path(dtype, n, sens):
+    rng = np.random.default_rng(n)
+    a = rng.normal(size=(n, 3)).astype(dtype)
+    b = rng.normal(size=(n, 3)).astype(dtype)
+    if sens and n == 1:
+        with pytest.raises(ValueError, match=r"^align_vectors: return_sensitivity=True is not"):
+            eigrot.align_vectors(a, b, return_sensitivity=True)
+        return
+    fast = eigrot.align_vectors(a, b, return_sensitivity=sens)
+    assert len(fast) == (3 if sens else 2)
+    assert fast[0].dtype == dtype and type(fast[1]) is np.dtype(dtype).type
+    if dtype == np.float64:  # lists take the general path (float64)
+        general = eigrot.align_vectors(a.tolist(), b.tolist(), return_sensitivity=sens)
+        for x, y in zip(fast, general):
+            assert type(x) is type(y)
+            np.testing.assert_array_equal(x, y)
+    # the batch path of a (1, n, 3) batch
+    batch = eigrot.align_vectors(a[None], b[None], return_sensitivity=sens)
+    for x, y in zip(fast, batch):
+        np.testing.assert_array_equal(x, y[0])
+    if n == 1:  # one vector each: (3,) arrays are the same pair
+        for x, y in zip(eigrot.align_vectors(a[0], b[0]), fast):
+            np.testing.assert_array_equal(x, y)
+
+
+def test_align_single_set_path_errors():
+    with pytest.raises(ValueError, match=r"^align_vectors: cannot align a zero vector"):
+        eigrot.align_vectors(np.array([1.0, 0, 0]), np.zeros(3))
+    with pytest.raises(ValueError, match=r"^align_vectors: return_sensitivity=True is not"):
+        eigrot.align_vectors(np.array([1.0, 0, 0]), np.array([0.0, 1, 0]),
+                             return_sensitivity=True)
+    with pytest.raises(ValueError, match=r"^align_vectors: arguments 'a' and 'b' must hold the "
+                                         r"same number"):
+        eigrot.align_vectors(np.ones((2, 3)), np.ones((3, 3)))
+    with pytest.raises(ValueError, match=r"^align_vectors: argument 'a' must have shape "):
+        eigrot.align_vectors(np.ones(4), np.ones(4))
+    q, rssd = eigrot.align_vectors(np.array([[np.nan, 0, 0], [0, 1, 0]]), np.eye(3)[:2])
+    assert np.all(np.isnan(q)) and np.isnan(rssd)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 12345])
+def test_random_quat_one_same_stream_as_the_batch_path(seed):
+    g1, g2 = np.random.default_rng(seed), np.random.default_rng(seed)
+    one = [eigrot.random_quat(rng=g1) for _ in range(3)]
+    batch = eigrot.random_quat((3,), rng=g2)  # gen.random((3, 3)): the same uniforms in order
+    for k in range(3):
+        assert one[k].shape == (4,) and one[k].dtype == np.float64
+        np.testing.assert_array_equal(one[k], batch[k])
+    # the generator state advanced the same: the next draws agree
+    assert g1.random() == g2.random()
+    # other bit generators too
+    for bg in (np.random.MT19937, np.random.Philox, np.random.SFC64):
+        h1, h2 = np.random.Generator(bg(seed)), np.random.Generator(bg(seed))
+        np.testing.assert_array_equal(eigrot.random_quat(rng=h1), eigrot.random_quat(1, rng=h2)[0])

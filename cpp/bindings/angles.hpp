@@ -42,8 +42,10 @@ inline eigrot::EulerSequence parse_seq(const char* fn, py::handle seq) {
 /// functions from angles, and their angles argument read as scipy does (shape (..., k),
 /// a scalar for one axis; the shape error names the sequence). Defined in bind_euler.cpp.
 eigrot::EulerAxes parse_axes(const char* fn, py::handle seq);
+/// `core` is set to the core shape Batch must check: (count,), or () for a
+/// Python number given for a 1-axis sequence (held by Batch without an array).
 py::object short_angles(const char* fn, py::handle angles, const eigrot::EulerAxes& axes,
-                        py::handle seq);
+                        py::handle seq, Core& core);
 
 /// (angles, count, first index as a string) for conversions to angles: the
 /// Python wrappers turn the count of rotations inside the gimbal-lock band into

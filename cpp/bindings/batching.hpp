@@ -24,6 +24,7 @@
 #include <pybind11/pybind11.h>
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <initializer_list>
 #include <stdexcept>
@@ -179,6 +180,10 @@ class Batch {
 
   template <class T>
   const T* ptr(std::size_t i) const noexcept {
+    if (scalar_[i]) {
+      if constexpr (std::is_same<T, float>::value) return &scalar_f_[i];
+      else return &scalar_d_[i];
+    }
     return static_cast<const T*>(conv_[i].data());
   }
   eigrot::index_t step(std::size_t i) const noexcept { return step_[i]; }
@@ -196,6 +201,12 @@ class Batch {
   std::array<py::array, K> conv_ = null_arrays<K>();
   std::array<Shape, K> batches_;
   std::array<eigrot::index_t, K> step_{};
+  // A Python float (or an int below 2^53) for a scalar argument: held here,
+  // no 0-d array made (np.asarray of a float costs more than an N = 1 kernel).
+  std::array<py::handle, K> objs_{};
+  std::array<bool, K> scalar_{};
+  std::array<double, K> scalar_d_{};
+  std::array<float, K> scalar_f_{};
   Shape batch_;
   py::ssize_t n_ = 0;
   bool f32_ = false;
@@ -283,6 +294,43 @@ inline constexpr const char* kNotRotation =
     "argument 'M' is not a rotation matrix (M M^T - I or cof(M) - M exceeds 1e-4, e.g. a "
     "reflection, a scaled matrix or garbage; pass check=False to convert it anyway)";
 
+/// True, with its value in `v`, for an exact Python float, or an exact int
+/// of magnitude at most 2^53 (exactly a double, so every cast numpy would
+/// make of it gives the same number): what a scalar argument (an angle, a
+/// parameter t) usually is. Everything else goes through to_array.
+inline bool python_scalar(PyObject* obj, double& v) noexcept {
+  if (PyFloat_CheckExact(obj)) {
+    v = PyFloat_AS_DOUBLE(obj);
+    return true;
+  }
+  if (PyLong_CheckExact(obj)) {
+    int overflow = 0;
+    const long long x = PyLong_AsLongLongAndOverflow(obj, &overflow);
+    if (overflow || (x == -1 && PyErr_Occurred())) {
+      PyErr_Clear();
+      return false;
+    }
+    constexpr long long lim = 1LL << 53;
+    if (x > lim || x < -lim) return false;
+    v = static_cast<double>(x);
+    return true;
+  }
+  return false;
+}
+
+/// A numpy scalar (numpy.float64 / numpy.float32) of the value at `p`, as
+/// indexing a 0-d array with () gives, without the array.
+template <class T>
+py::object numpy_scalar(const T* p) {
+  const auto& api = py::detail::npy_api::get();
+  PyObject* descr = api.PyArray_DescrFromType_(npy_type_num<T>());
+  if (!descr) throw py::error_already_set();
+  PyObject* r = api.PyArray_Scalar_(const_cast<T*>(p), descr, nullptr);
+  Py_DECREF(descr);
+  if (!r) throw py::error_already_set();
+  return py::reinterpret_steal<py::object>(r);
+}
+
 // ------------------------------------------------------------------------
 // Implementation of the template.
 
@@ -292,6 +340,12 @@ Batch<K>::Batch(const char* fn, const std::array<In, K>& ins) : fn_(fn) {
   for (std::size_t i = 0; i < K; ++i) {
     names_[i] = ins[i].name;
     cores_[i] = ins[i].core;
+    objs_[i] = ins[i].obj;
+    if (cores_[i].empty() && python_scalar(ins[i].obj.ptr(), scalar_d_[i])) {
+      // weak precision (NEP 50), no batch dimensions: as np.asarray would give
+      scalar_[i] = true;
+      continue;
+    }
     Precision p = Precision::f64;
     arr_[i] = to_array(ins[i].obj, fn, ins[i].name, p);
     any_f64 |= p == Precision::f64;
@@ -340,6 +394,20 @@ template <class T>
 void Batch<K>::prepare() {
   constexpr int tn = npy_type_num<T>();
   for (std::size_t i = 0; i < K; ++i) {
+    if (scalar_[i]) {
+      step_[i] = 0;
+      if constexpr (!std::is_same<T, float>::value) continue;
+      const double v = scalar_d_[i];
+      if (!(std::abs(v) > static_cast<double>(std::numeric_limits<float>::max())) ||
+          std::isinf(v)) {
+        scalar_f_[i] = static_cast<float>(v);
+        continue;
+      }
+      // Overflows float32: numpy's cast (and its RuntimeWarning) as before.
+      scalar_[i] = false;
+      Precision p = Precision::f64;
+      arr_[i] = to_array(objs_[i], fn_, names_[i], p);
+    }
     const py::ssize_t core_size = cores_[i].prod();
     const py::ssize_t nb = batches_[i].prod();
     const bool ready = kernel_ready(arr_[i], tn);
@@ -368,7 +436,7 @@ void Batch<K>::unalias(const py::array& out) {
   for (py::ssize_t k = static_cast<py::ssize_t>(batch_.size()); k < out.ndim(); ++k)
     out_elem *= out.shape(k);
   for (std::size_t i = 0; i < K; ++i) {
-    if (!overlaps(conv_[i], out)) continue;
+    if (scalar_[i] || !overlaps(conv_[i], out)) continue;
     const bool same = conv_[i].data() == out.data() && step_[i] == out_elem;
     if (!same) {
       conv_[i] = py::array(conv_[i].dtype(),
@@ -405,6 +473,18 @@ py::object Batch<K>::run(py::handle out, const Core& out_core, const char* what,
   auto go = [&](auto tag) -> py::object {
     using T = decltype(tag);
     prepare<T>();
+    if (batch_.empty() && out.is_none() && out_core.empty()) {
+      // A single scalar result (e.g. quat_angle of one pair): a numpy scalar,
+      // computed into a local, no 0-d array (n_ is 1).
+      std::array<const T*, K> in{};
+      for (std::size_t i = 0; i < K; ++i) in[i] = ptr<T>(i);
+      alignas(64) T res[8] = {};
+      T* rp = res;
+      eigrot::index_t one = 1;
+      const eigrot::BatchStatus st = simd::call(kernel, rp, in, step_, one);
+      if (st) fail(st, what);
+      return numpy_scalar<T>(rp);
+    }
     py::array o = make_output(out, out_core, npy_type_num<T>());
     if (!out.is_none()) unalias<T>(o);
     std::array<const T*, K> in{};
@@ -422,10 +502,6 @@ py::object Batch<K>::run(py::handle out, const Core& out_core, const char* what,
       st = simd::call(kernel, op, in, step_, n);
     }
     if (st) fail(st, what);
-    if (batch_.empty() && out.is_none() && out_core.empty()) {
-      // A single scalar result (e.g. quat_norm of one quaternion): a numpy scalar.
-      return o[py::tuple()];
-    }
     return std::move(o);
   };
   if (f32_) return go(float{});

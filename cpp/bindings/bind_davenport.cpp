@@ -4,6 +4,7 @@
 // bind_euler.cpp; the Python wrappers turn the count into a warning, an error
 // or nothing (gimbal="warn" / "raise" / "ignore").
 #include <string>
+#include <string_view>
 
 #include "batching.hpp"
 #include "eigrot/batch/davenport.hpp"
@@ -26,7 +27,10 @@ constexpr const char* kBadAxes =
 
 bool parse_order(const char* fn, py::handle order) {
   if (py::isinstance<py::str>(order)) {
-    const std::string s = py::str(order);
+    Py_ssize_t len = 0;
+    const char* u = PyUnicode_AsUTF8AndSize(order.ptr(), &len);  // cached: no bytes object
+    if (!u) throw py::error_already_set();
+    const std::string_view s(u, static_cast<std::size_t>(len));
     if (s == "e" || s == "extrinsic") return false;
     if (s == "i" || s == "intrinsic") return true;
   }
@@ -39,7 +43,26 @@ bool parse_order(const char* fn, py::handle order) {
 /// in the axes' own precision, before the conversion). Straight over the
 /// prepared axes: no bool array and no second kernel call (at N = 1 those
 /// had cost more than the conversion).
+template <class T>
+bool one_set_valid(const py::array& a) {
+  const T* p = static_cast<const T*>(a.data());
+  bool ok = false;
+  auto check = [p, &ok] { ok = eigrot::davenport_axes_valid(eigrot::load_mat(p)); };
+  simd::call(check);
+  return ok;
+}
+
 void require_axes(const char* fn, py::handle axes) {
+  if (py::isinstance<py::array>(axes)) {
+    // One valid set of axes, kernel-ready (the N = 1 call): checked in place,
+    // in its own precision as below. Anything else, and a failure, go on
+    // below (which raises).
+    const auto a = py::reinterpret_borrow<py::array>(axes);
+    if (a.ndim() == 2 && a.shape(0) == 3 && a.shape(1) == 3) {
+      if (kernel_ready(a, npy_type_num<double>()) && one_set_valid<double>(a)) return;
+      if (kernel_ready(a, npy_type_num<float>()) && one_set_valid<float>(a)) return;
+    }
+  }
   Batch<1> ba(fn, {{{axes, "axes", {3, 3}}}});
   BatchStatus st;
   auto check = [&ba, &st](auto tag) {
@@ -136,7 +159,10 @@ py::object unwrap_euler(py::handle angles, py::handle seq) {
   const char* fn = "unwrap_euler";
   bool proper = false;
   if (py::isinstance<py::str>(seq)) {
-    const auto s = eigrot::parse_sequence(std::string(py::str(seq)));
+    Py_ssize_t len = 0;
+    const char* u = PyUnicode_AsUTF8AndSize(seq.ptr(), &len);  // cached: no bytes object
+    if (!u) throw py::error_already_set();
+    const auto s = eigrot::parse_sequence(std::string_view(u, static_cast<std::size_t>(len)));
     if (!s)
       throw py::value_error(std::string(fn) + ": argument 'seq' must be an Euler sequence of "
                             "three letters from x, y, z with no two neighbours equal, all lower "

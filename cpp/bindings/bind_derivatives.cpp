@@ -55,8 +55,9 @@ py::object euler_jacobian(py::handle angles, py::handle seq, py::handle passive_
                           py::handle out) {
   const bool passive = flag_arg(passive_arg, "euler_jacobian", "passive");
   const eigrot::EulerAxes q = parse_axes("euler_jacobian", seq);
-  const py::object a = short_angles("euler_jacobian", angles, q, seq);
-  Batch<1> b("euler_jacobian", {{{a, "angles", {static_cast<py::ssize_t>(q.count)}}}});
+  Core core;
+  const py::object a = short_angles("euler_jacobian", angles, q, seq, core);
+  Batch<1> b("euler_jacobian", {{{a, "angles", core}}});
   return b.run(out, {3, 3, static_cast<py::ssize_t>(q.count)}, "", [q, passive](auto* o, const auto& in, const auto&,
                                                       index_t n) {
     kb::euler_jacobian(in[0], o, n, q, passive);

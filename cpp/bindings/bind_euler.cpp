@@ -4,6 +4,7 @@
 // Python wrappers turn the count of rotations inside the gimbal-lock band into
 // a warning, an error or nothing (gimbal="warn" / "raise" / "ignore").
 #include <string>
+#include <string_view>
 #include <type_traits>
 
 #include "angles.hpp"
@@ -26,8 +27,11 @@ constexpr const char* kValidAxes =
 // euler_jacobian); declared in angles.hpp.
 eigrot::EulerAxes parse_axes(const char* fn, py::handle seq) {
   if (py::isinstance<py::str>(seq)) {
-    const std::string s = py::str(seq);
-    if (const auto q = eigrot::parse_axes(s)) return *q;
+    Py_ssize_t len = 0;
+    const char* u = PyUnicode_AsUTF8AndSize(seq.ptr(), &len);  // cached: no bytes object
+    if (!u) throw py::error_already_set();
+    if (const auto q = eigrot::parse_axes(std::string_view(u, static_cast<std::size_t>(len))))
+      return *q;
     throw py::value_error(std::string(fn) + ": argument 'seq' must be " + kValidAxes + ", got " +
                           std::string(py::repr(seq)));
   }
@@ -40,8 +44,15 @@ eigrot::EulerAxes parse_axes(const char* fn, py::handle seq) {
 /// axes: the argument as it is (Batch checks it). Fewer: read as an array
 /// here, so that the shape error can name the sequence.
 py::object short_angles(const char* fn, py::handle angles, const eigrot::EulerAxes& axes,
-                        py::handle seq) {
+                        py::handle seq, Core& core) {
+  core = Core{static_cast<py::ssize_t>(axes.count)};
   if (axes.count == 3) return py::reinterpret_borrow<py::object>(angles);
+  double v;
+  if (axes.count == 1 && python_scalar(angles.ptr(), v)) {
+    // one rotation about one axis, a Python number: Batch holds it as it is (core ())
+    core = Core{};
+    return py::reinterpret_borrow<py::object>(angles);
+  }
   Precision p = Precision::f64;
   py::array a = to_array(angles, fn, "angles", p);
   const auto k = static_cast<py::ssize_t>(axes.count);
@@ -67,8 +78,9 @@ py::object euler_to_matrix(py::handle angles, py::handle seq, py::handle passive
                            py::handle out) {
   const bool passive = flag_arg(passive_arg, "euler_to_matrix", "passive");
   const eigrot::EulerAxes q = parse_axes("euler_to_matrix", seq);
-  const py::object a = short_angles("euler_to_matrix", angles, q, seq);
-  Batch<1> b("euler_to_matrix", {{{a, "angles", {static_cast<py::ssize_t>(q.count)}}}});
+  Core core;
+  const py::object a = short_angles("euler_to_matrix", angles, q, seq, core);
+  Batch<1> b("euler_to_matrix", {{{a, "angles", core}}});
   return b.run(out, {3, 3}, "", [q, passive](auto* o, const auto& in, const auto&, index_t n) {
     kb::euler_to_matrix(in[0], o, n, q, passive);
     return BatchStatus{};
@@ -79,8 +91,9 @@ py::object euler_to_quat(py::handle angles, py::handle seq, py::handle passive_a
                          py::handle out) {
   const bool passive = flag_arg(passive_arg, "euler_to_quat", "passive");
   const eigrot::EulerAxes q = parse_axes("euler_to_quat", seq);
-  const py::object a = short_angles("euler_to_quat", angles, q, seq);
-  Batch<1> b("euler_to_quat", {{{a, "angles", {static_cast<py::ssize_t>(q.count)}}}});
+  Core core;
+  const py::object a = short_angles("euler_to_quat", angles, q, seq, core);
+  Batch<1> b("euler_to_quat", {{{a, "angles", core}}});
   return b.run(out, {4}, "", [q, passive](auto* o, const auto& in, const auto&, index_t n) {
     kb::euler_to_quat(in[0], o, n, q, passive);
     return BatchStatus{};

@@ -9,6 +9,7 @@
 // broadcasting work over the remaining batch axes as everywhere else.
 // Reductions release the GIL by the amount of work (elements), not by the
 // number of groups, so they use run_outputs below instead of Batch::run.
+#include <cstdint>
 #include <string>
 
 #include "batching.hpp"
@@ -187,6 +188,173 @@ py::object align_vectors_rssd(py::handle a, py::handle bv, py::handle w, py::han
                         })[0];
 }
 
+/// The float type both arrays hold, kernel-ready as they are (exact ndarrays,
+/// C-contiguous, aligned, native float64 or float32), else 0: the single-set
+/// entry points below take only such input and leave the rest to the general path.
+int ready_type(py::handle x, py::handle y = py::handle()) {
+  if (!py::isinstance<py::array>(x)) return 0;
+  const auto a = py::reinterpret_borrow<py::array>(x);
+  int t = 0;
+  if (kernel_ready(a, npy_type_num<double>())) t = npy_type_num<double>();
+  else if (kernel_ready(a, npy_type_num<float>())) t = npy_type_num<float>();
+  if (!t || !y) return t;
+  if (!py::isinstance<py::array>(y) || !kernel_ready(py::reinterpret_borrow<py::array>(y), t))
+    return 0;
+  return t;
+}
+
+/// quat_mean(q) of every quaternion of a kernel-ready q of shape (..., 4),
+/// no weights, axis=None, no out=: the sums and the finish of the general
+/// path (the same kernels, the sums rounded to q's dtype in between as
+/// there) in one call. None when the general path must run instead (other
+/// input, an empty q, a zero quaternion: it raises the errors).
+py::object quat_mean_one(py::handle q) {
+  const int tn = ready_type(q);
+  if (!tn) return py::none();
+  const auto a = py::reinterpret_borrow<py::array>(q);
+  const py::ssize_t nd = a.ndim();
+  if (nd < 1 || a.shape(nd - 1) != 4 || a.size() == 0) return py::none();
+  const index_t m = static_cast<index_t>(a.size() / 4);
+  auto go = [&](auto tag) -> py::object {
+    using T = decltype(tag);
+    const T* qp = static_cast<const T*>(a.data());
+    T sums[eigrot::kQuatMeanSums];
+    BatchStatus st;
+    auto run_sums = [&] { return kb::quat_mean_sums(qp, 0, null_like(qp), 0, 1, m, sums); };
+    if (m >= kGilReleaseMin) {
+      py::gil_scoped_release nogil;
+      st = simd::call(run_sums);
+    } else {
+      st = simd::call(run_sums);
+    }
+    if (st) return py::none();
+    const double tr = double(sums[0]) + double(sums[4]) + double(sums[7]) + double(sums[9]);
+    if (double(sums[10]) > 0 || !(tr != 0)) return py::none();
+    py::array o = new_array(npy_type_num<T>(), Shape{4});
+    T* op = static_cast<T*>(o.mutable_data());
+    auto finish = [&] { kb::quat_mean_finish(sums, op, 1); };
+    simd::call(finish);
+    return std::move(o);
+  };
+  if (tn == npy_type_num<float>()) return go(float{});
+  return go(double{});
+}
+
+/// align_vectors(a, b) of one set, kernel-ready a and b of the same dtype and
+/// shape (3,) or (N, 3), no weights: the sums, their checks, the finish and
+/// the rssd of the general path in one call. None when the general path must
+/// run instead (other input, or sums that fail a check: it raises the errors).
+py::object align_vectors_one(py::handle a_obj, py::handle b_obj, py::handle sens_arg) {
+  const bool sens = flag_arg(sens_arg, "align_vectors", "return_sensitivity");
+  const int tn = ready_type(a_obj, b_obj);
+  if (!tn) return py::none();
+  const auto a = py::reinterpret_borrow<py::array>(a_obj);
+  const auto b = py::reinterpret_borrow<py::array>(b_obj);
+  if (a.ndim() != b.ndim() || a.ndim() < 1 || a.ndim() > 2 || a.shape(a.ndim() - 1) != 3 ||
+      b.shape(b.ndim() - 1) != 3 || a.size() != b.size() || a.size() == 0)
+    return py::none();
+  const index_t m = static_cast<index_t>(a.size() / 3);
+  auto go = [&](auto tag) -> py::object {
+    using T = decltype(tag);
+    const T* ap = static_cast<const T*>(a.data());
+    const T* bp = static_cast<const T*>(b.data());
+    T s[eigrot::kAlignSums];
+    auto sums = [&] { kb::align_vectors_sums(ap, 0, bp, 0, null_like(ap), 0, 1, m, s); };
+    if (m >= kGilReleaseMin) {
+      py::gil_scoped_release nogil;
+      simd::call(sums);
+    } else {
+      simd::call(sums);
+    }
+    // _align_sums_ok of _statistics.py, on the same (dtype-rounded) sums
+    auto v = [&s](int k) { return double(s[k]); };
+    const double ninf = v(12);
+    if (v(13) > 0 || ninf > 1) return py::none();
+    if (ninf == 1 || v(11) == 1) {
+      if (sens) return py::none();
+      const int pa = ninf == 1 ? 14 : 20, pb = ninf == 1 ? 17 : 23;
+      if (!(v(pa) != 0 || v(pa + 1) != 0 || v(pa + 2) != 0)) return py::none();
+      if (!(v(pb) != 0 || v(pb + 1) != 0 || v(pb + 2) != 0)) return py::none();
+    }
+    py::array q = new_array(npy_type_num<T>(), Shape{4});
+    py::array sm = sens ? new_array(npy_type_num<T>(), Shape{3, 3}) : null_array();
+    T* qp = static_cast<T*>(q.mutable_data());
+    T* smp = sens ? static_cast<T*>(sm.mutable_data()) : nullptr;
+    T rssd_sums = 0, rssd = 0;
+    auto finish = [&] {
+      kb::align_vectors_finish(s, qp, &rssd_sums, smp, 1);
+      kb::align_vectors_rssd(ap, 0, bp, 0, null_like(ap), 0, qp, 0, 1, m, &rssd);
+    };
+    if (m >= kGilReleaseMin) {
+      py::gil_scoped_release nogil;
+      simd::call(finish);
+    } else {
+      simd::call(finish);
+    }
+    py::object r = numpy_scalar<T>(&rssd);
+    if (sens) return py::make_tuple(q, r, sm);
+    return py::make_tuple(q, r);
+  };
+  if (tn == npy_type_num<float>()) return go(float{});
+  return go(double{});
+}
+
+/// numpy's bitgen_t (numpy/random/bitgen.h: "must match the declaration in
+/// numpy/random/<any>.pxd"), the C interface every numpy BitGenerator
+/// exposes through its `capsule` attribute (a PyCapsule named "BitGenerator").
+struct NumpyBitGen {
+  void* state;
+  std::uint64_t (*next_uint64)(void* st);
+  std::uint32_t (*next_uint32)(void* st);
+  double (*next_double)(void* st);
+  std::uint64_t (*next_raw)(void* st);
+};
+
+/// An interned attribute name, made once (never freed: no destructor at exit).
+PyObject* interned(const char* s) {
+  PyObject* r = PyUnicode_InternFromString(s);
+  if (!r) throw py::error_already_set();
+  return r;
+}
+
+py::object getattr_interned(py::handle obj, PyObject* name) {
+  PyObject* r = PyObject_GetAttr(obj.ptr(), name);
+  if (!r) throw py::error_already_set();
+  return py::reinterpret_steal<py::object>(r);
+}
+
+/// random_quat() of one float64 rotation from a numpy Generator `gen`:
+/// exactly what gen.random(3) draws (numpy fills float64 uniforms with the
+/// bit generator's next_double, one after the other, holding its lock), then
+/// the quaternion of _quat_from_uniforms, without the Python-level call of
+/// gen.random (two thirds of the N = 1 cost).
+py::object random_quat_one(py::handle gen) {
+  static PyObject* const s_bitgen = interned("bit_generator");
+  static PyObject* const s_capsule = interned("capsule");
+  static PyObject* const s_lock = interned("lock");
+  static PyObject* const s_acquire = interned("acquire");
+  static PyObject* const s_release = interned("release");
+  const py::object bg = getattr_interned(gen, s_bitgen);
+  const py::object cap = getattr_interned(bg, s_capsule);
+  auto* bitgen = static_cast<NumpyBitGen*>(PyCapsule_GetPointer(cap.ptr(), "BitGenerator"));
+  if (!bitgen) throw py::error_already_set();
+  const py::object lock = getattr_interned(bg, s_lock);
+  PyObject* r = PyObject_CallMethodNoArgs(lock.ptr(), s_acquire);
+  if (!r) throw py::error_already_set();
+  Py_DECREF(r);
+  double u[3];
+  for (double& x : u) x = bitgen->next_double(bitgen->state);
+  r = PyObject_CallMethodNoArgs(lock.ptr(), s_release);
+  if (!r) throw py::error_already_set();
+  Py_DECREF(r);
+  py::array o = new_array(npy_type_num<double>(), Shape{4});
+  double* op = static_cast<double*>(o.mutable_data());
+  const double* up = u;
+  auto kernel = [&] { kb::quat_from_uniforms(up, op, 1); };
+  simd::call(kernel);
+  return std::move(o);
+}
+
 py::object quat_from_uniforms(py::handle u, py::handle out) {
   Batch<1> b("random_quat", {{{u, "u", {3}}}});
   return b.run(out, {4}, "", [](auto* o, const auto& in, const auto&, index_t n) {
@@ -207,6 +375,10 @@ void bind_statistics(py::module_& m) {
         arg("return_sensitivity") = false);
   m.def("_align_vectors_rssd", &align_vectors_rssd, arg("a"), arg("b"), arg("weights"),
         arg("q"));
+  m.def("_quat_mean_one", &quat_mean_one, arg("q"));
+  m.def("_align_vectors_one", &align_vectors_one, arg("a"), arg("b"),
+        arg("return_sensitivity") = false);
+  m.def("_random_quat_one", &random_quat_one, arg("gen"));
   m.def("_quat_from_uniforms", &quat_from_uniforms, arg("u"), arg("out") = none);
   m.attr("_QUAT_MEAN_SUMS") = eigrot::kQuatMeanSums;
   m.attr("_ALIGN_SUMS") = eigrot::kAlignSums;

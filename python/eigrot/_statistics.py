@@ -215,6 +215,12 @@ def quat_mean(q: ArrayLike, weights: ArrayLike | None = None, *, axis: object = 
     >>> eigrot.quat_mean(np.ones((5, 3, 4)), axis=0).shape
     (3, 4)
     """
+    if type(q) is np.ndarray and weights is None and axis is None and out is None:
+        # one mean of a float ndarray: sums, checks and finish in one C++ call
+        # (the same kernels); None where the general path below must decide
+        r = _core._quat_mean_one(q)
+        if r is not None:
+            return r
     # (an ndarray without weights is no dask input: no test, the N = 1 cost)
     if not (type(q) is np.ndarray and weights is None) and _lazy.any_lazy(q, weights):
         return _lazy.quat_mean(q, weights, axis, out)  # dask: a tree reduction of the same sums
@@ -400,6 +406,13 @@ def align_vectors(a: ArrayLike, b: ArrayLike, weights: ArrayLike | None = None, 
     0.141421356237
     """
     fn = "align_vectors"
+    if (weights is None and type(a) is np.ndarray and type(b) is np.ndarray
+            and (return_sensitivity is False or return_sensitivity is True)):
+        # one set of float ndarrays: sums, checks, finish and rssd in one C++ call
+        # (the same kernels); None where the general path below must decide
+        r = _core._align_vectors_one(a, b, return_sensitivity)
+        if r is not None:
+            return r
     _flag(fn, "return_sensitivity", return_sensitivity)
     if (not (type(a) is np.ndarray and type(b) is np.ndarray and weights is None)
             and _lazy.any_lazy(a, b, weights)):  # dask: a tree reduction of the same sums
@@ -455,6 +468,11 @@ def random_quat(shape: int | tuple[int, ...] = (), *,
     True
     """
     fn = "random_quat"
+    if (type(rng) is np.random.Generator and type(shape) is tuple and not shape
+            and (dtype is np.float64 or dtype is _F64)):
+        # one float64 rotation: the three uniforms gen.random(3) would draw, taken
+        # from the bit generator in C++ (the same stream; the call was 2/3 of the cost)
+        return _core._random_quat_one(rng)
     # The common arguments (the default dtype, shape () or a non-negative int)
     # without the general checks below: at N = 1 those were a third of the call.
     if dtype is np.float64 or dtype is _F64:
