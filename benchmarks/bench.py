@@ -797,6 +797,7 @@ def algebra_n1_rows():
     u, v = g.normal(size=(2, 3))
     mrp, gib = np_quat_to_mrp(q), np_quat_to_gibbs(q)
     ang = np.array([0.3, -0.4, 1.1])
+    ang2 = ang[:2]  # (sliced once: a slice per call cost the rows 0.2 us of their own)
     axes = np.eye(3)[[2, 1, 0]]
     dav = eigrot.quat_to_davenport(q, axes)
     series = np.array([[0.1, 0.2, 3.1], [0.1, 0.2, -3.1]])
@@ -842,9 +843,9 @@ def algebra_n1_rows():
          lambda: R.from_matrix(A).as_davenport(axes, "extrinsic"), ""),
         ("euler_to_matrix[z]", lambda: eigrot.euler_to_matrix(0.3, "z"),
          lambda: R.from_euler("z", 0.3).as_matrix(), "1-axis sequence"),
-        ("euler_to_quat[XY]", lambda: eigrot.euler_to_quat(ang[:2], "XY"),
-         lambda: R.from_euler("XY", ang[:2]).as_quat(scalar_first=True), "2-axis sequence"),
-        ("euler_jacobian[XY]", lambda: eigrot.euler_jacobian(ang[:2], "XY"), None, ""),
+        ("euler_to_quat[XY]", lambda: eigrot.euler_to_quat(ang2, "XY"),
+         lambda: R.from_euler("XY", ang2).as_quat(scalar_first=True), "2-axis sequence"),
+        ("euler_jacobian[XY]", lambda: eigrot.euler_jacobian(ang2, "XY"), None, ""),
         ("quat_mean", lambda: eigrot.quat_mean(q),
          lambda: R.from_quat(q, scalar_first=True).mean().as_quat(scalar_first=True),
          "of one quaternion"),

@@ -73,6 +73,16 @@ bool flag_arg(py::handle value, const char* fn, const char* arg) {
 }
 
 py::array to_array(py::handle obj, const char* fn, const char* arg, Precision& prec) {
+  if (Py_TYPE(obj.ptr()) == api().PyArray_Type_) {
+    // An exact float64 / float32 ndarray (the common case): the decision below
+    // from the descriptor's type number, without the dtype object.
+    const int tn = py::detail::array_descriptor_proxy(py::detail::array_proxy(obj.ptr())->descr)
+                       ->type_num;
+    if (tn == py::detail::npy_api::NPY_DOUBLE_ || tn == py::detail::npy_api::NPY_FLOAT_) {
+      prec = tn == py::detail::npy_api::NPY_DOUBLE_ ? Precision::f64 : Precision::f32;
+      return py::reinterpret_borrow<py::array>(obj);
+    }
+  }
   py::array a = null_array();
   const bool is_array = py::isinstance<py::array>(obj);
   if (is_array) {

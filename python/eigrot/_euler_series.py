@@ -17,6 +17,8 @@ if TYPE_CHECKING:
 
 __all__ = ["unwrap_euler"]
 
+_ndarray = np.ndarray  # (a global: `np.ndarray` is an unspecialisable lookup, N = 1 cost)
+
 
 def unwrap_euler(angles: ArrayLike, seq: str, *, axis: int = 0, degrees: bool = False
                  ) -> np.ndarray:
@@ -56,6 +58,10 @@ def unwrap_euler(angles: ArrayLike, seq: str, *, axis: int = 0, degrees: bool = 
     array([[3.1      , 0.2      , 0.       ],
            [3.183185 , 0.2      , 0.       ]])
     """
+    if (degrees is False and type(angles) is _ndarray and axis == 0 and type(axis) is int
+            and angles.ndim == 2 and angles.shape[1] == 3):
+        # one (T, 3) float series along axis 0 (the N = 1 call): the kernel directly
+        return _core._unwrap_euler(angles, seq)
     fn = "unwrap_euler"
     if degrees is not False:
         _flag(fn, "degrees", degrees)

@@ -42,6 +42,12 @@ ALIGN_SUMS: int = int(_core._ALIGN_SUMS)
 _TRACE = (0, 4, 7, 9)
 
 _F64: np.dtype[Any] = np.dtype(np.float64)
+# numpy's names as module globals: `np.ndarray` in a function is an attribute
+# lookup that Python cannot specialise (numpy's module has a __getattr__),
+# about a twentieth of a microsecond each at N = 1
+_ndarray = np.ndarray
+_float64 = np.float64
+_Generator = np.random.Generator
 
 
 def _asarray(fn: str, name: str, x: object) -> np.ndarray:
@@ -215,7 +221,7 @@ def quat_mean(q: ArrayLike, weights: ArrayLike | None = None, *, axis: object = 
     >>> eigrot.quat_mean(np.ones((5, 3, 4)), axis=0).shape
     (3, 4)
     """
-    if type(q) is np.ndarray and weights is None and axis is None and out is None:
+    if type(q) is _ndarray and weights is None and axis is None and out is None:
         # one mean of a float ndarray: sums, checks and finish in one C++ call
         # (the same kernels); None where the general path below must decide
         r = _core._quat_mean_one(q)
@@ -406,7 +412,7 @@ def align_vectors(a: ArrayLike, b: ArrayLike, weights: ArrayLike | None = None, 
     0.141421356237
     """
     fn = "align_vectors"
-    if (weights is None and type(a) is np.ndarray and type(b) is np.ndarray
+    if (weights is None and type(a) is _ndarray and type(b) is _ndarray
             and (return_sensitivity is False or return_sensitivity is True)):
         # one set of float ndarrays: sums, checks, finish and rssd in one C++ call
         # (the same kernels); None where the general path below must decide
@@ -468,8 +474,8 @@ def random_quat(shape: int | tuple[int, ...] = (), *,
     True
     """
     fn = "random_quat"
-    if (type(rng) is np.random.Generator and type(shape) is tuple and not shape
-            and (dtype is np.float64 or dtype is _F64)):
+    if (type(rng) is _Generator and type(shape) is tuple and not shape
+            and (dtype is _float64 or dtype is _F64)):
         # one float64 rotation: the three uniforms gen.random(3) would draw, taken
         # from the bit generator in C++ (the same stream; the call was 2/3 of the cost)
         return _core._random_quat_one(rng)
