@@ -267,3 +267,37 @@ def test_nearest_rotation_path_batch_and_simd_bit_identical():
             assert len(set(r)) == 1
     finally:
         _core._set_simd(default)
+
+
+# float32 (issue #14: float32 in, float32 out, within about 1 ulp of the
+# output): the kernels compute float32 elements in double and round once at
+# the store. The references are the mpmath values on the exact float32
+# inputs; for outputs in [0.5, 1) 0.5 ulp is 2^-25 = 2.98e-8.
+N32 = 600
+
+
+def _f32_quats(rng, n, angles=None, scale=None):
+    q = _rand_quats(rng, n, angles)
+    if scale is not None:
+        q = q * scale[:, None]
+    return q.astype(np.float32)
+
+
+@pytest.mark.parametrize("regime", ["random", "near identity", "near half turn", "non-unit"])
+def test_quat_to_matrix_float32(regime):
+    # max abs entry error 2.98e-8 in every regime (was 1.7-2.0e-7 in float
+    # arithmetic: benchmarks/results/accuracy.md)
+    rng = np.random.default_rng([14, 32, 1])
+    ang = {
+        "near identity": 10.0 ** rng.uniform(-7, -1, N32),
+        "near half turn": np.pi - 10.0 ** rng.uniform(-7, -1, N32),
+    }.get(regime)
+    sc = 10.0 ** rng.uniform(-3, 3, N32) if regime == "non-unit" else None
+    q = _f32_quats(rng, N32, ang, sc)
+    out = eigrot.quat_to_matrix(q)
+    assert out.dtype == np.float32
+    err = max(
+        float(np.max(np.abs(o.astype(np.float64) - ref.to_float(ref.quat_to_matrix(a)))))
+        for o, a in zip(out, q)
+    )
+    assert err < 3.1e-8

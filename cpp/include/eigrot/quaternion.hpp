@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "types.hpp"
 
@@ -68,6 +69,15 @@ inline Quat<T> quat_normalize(const Quat<T>& q) noexcept {
 }
 
 namespace detail {
+/// The working precision of the float conversions: double for float (float
+/// in, float out, computed in double and rounded once at the end: within
+/// ~0.5 ulp of the exact result, where float arithmetic gave 2-10 ulp;
+/// issue #14), T itself otherwise (the double code paths are unchanged).
+/// Building blocks shared by a single-rotation function and its batch kernel
+/// widen there, so that both stay bit for bit the same.
+template <class T>
+using work_t = std::conditional_t<std::is_same_v<T, float>, double, T>;
+
 template <class T>
 inline T rotate_entries(T w, T x, T y, T z, T vx, T vy, T vz, T& ox, T& oy, T& oz) noexcept;
 }  // namespace detail
@@ -79,7 +89,10 @@ inline T rotate_entries(T w, T x, T y, T z, T vx, T vy, T vz, T& ox, T& oy, T& o
 /// (detail::rotate_entries): max error ~5e-16 |v| for unit q (scipy's
 /// matrix product ~6e-16), ~1e-16 near identity, where the expansion
 /// v + 2 s (u x v) + 2 u x (u x v) loses up to ~9.9e-16 (its cross
-/// products round on terms of size up to 2 |v|).
+/// products round on terms of size up to 2 |v|). float: in float arithmetic
+/// (2.2-3.2e-7 |v|); in double and rounded once it reaches 4.9e-8 |v| but
+/// the blocked float kernel then takes 1.7x as long at N = 1e6 (8.1 -> 13.8
+/// ns, kernels_ab.sh), no longer 1.5x faster than float64 (issue #14).
 /// Precondition: q != 0.
 template <class T>
 inline Vec3<T> quat_rotate(const Quat<T>& q, const Vec3<T>& v) noexcept {
@@ -113,6 +126,8 @@ inline Quat<T> quat_canonical(const Quat<T>& q) noexcept {
 /// except where the entry is above 1/2 (detail::quat_to_matrix_entries),
 /// where 1 - 2(y^2+z^2)/n rounds once, on the small term: near identity
 /// every entry within ~6e-17, where the difference gave 2.9e-16.
+/// float: computed in double and rounded once (detail::work_t): 0.5 ulp,
+/// ~3e-8, where float arithmetic gave 2e-7.
 /// Precondition: q != 0.
 namespace detail {
 /// The off-diagonal entries of quat_to_matrix (e[1], e[2], e[3], e[5], e[6],
@@ -155,6 +170,13 @@ inline T diagonal_entry(T a, T b, T r, T q) noexcept {
 /// The diagonal: diagonal_entry.
 template <class T>
 inline T quat_to_matrix_entries(T w, T x, T y, T z, T (&e)[9]) noexcept {
+  if constexpr (!std::is_same_v<work_t<T>, T>) {  // float: in double, rounded once
+    using W = work_t<T>;
+    W ew[9];
+    const W n2 = quat_to_matrix_entries<W>(W(w), W(x), W(y), W(z), ew);
+    for (int k = 0; k < 9; ++k) e[k] = static_cast<T>(ew[k]);
+    return static_cast<T>(n2);
+  }
   T d[3], r;
   const T n2 = quat_matrix_parts(w, x, y, z, e, d, r);
   const T q = T(0.25) * n2;
