@@ -247,6 +247,14 @@ namespace detail {
 template <class T>
 inline void shepperd(T m00, T m01, T m02, T m10, T m11, T m12, T m20, T m21, T m22, T& w, T& x,
                      T& y, T& z) noexcept {
+  if constexpr (!std::is_same_v<work_t<T>, T>) {  // float: in double, rounded once (work_t)
+    using W = work_t<T>;
+    W a, b, c, d;
+    shepperd<W>(W(m00), W(m01), W(m02), W(m10), W(m11), W(m12), W(m20), W(m21), W(m22), a, b, c,
+                d);
+    w = static_cast<T>(a), x = static_cast<T>(b), y = static_cast<T>(c), z = static_cast<T>(d);
+    return;
+  }
   const T tr = m00 + m11 + m22;
   const T r0 = T(1) + tr;               // 4 s^2
   const T r1 = T(1) + m00 - m11 - m22;  // 4 x^2
@@ -360,11 +368,16 @@ inline void matrix_quat_entries(const T (&e)[9], T& w, T& x, T& y, T& z) noexcep
     shepperd(e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8], w, x, y, z);
     return;
   }
-  T m[9];
+  // float: the threshold is float's (the test above, in float), the steps,
+  // the quaternion and its normalisation in double, rounded once (work_t)
+  using W = work_t<T>;
+  W m[9];
   for (int k = 0; k < 9; ++k) m[k] = e[k];
   nearest_rotation_steps(m);
-  shepperd(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8], w, x, y, z);
-  normalize4(w, x, y, z);
+  W a, b, c, d;
+  shepperd(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8], a, b, c, d);
+  normalize4(a, b, c, d);
+  w = static_cast<T>(a), x = static_cast<T>(b), y = static_cast<T>(c), z = static_cast<T>(d);
 }
 }  // namespace detail
 
