@@ -301,3 +301,80 @@ def test_quat_to_matrix_float32(regime):
         for o, a in zip(out, q)
     )
     assert err < 3.1e-8
+
+
+def _f32_matrices(rng, regime, n):
+    ang = {
+        "near identity": 10.0 ** rng.uniform(-7, -1, n),
+        "near half turn": np.pi - 10.0 ** rng.uniform(-7, -1, n),
+    }.get(regime)
+    return _matrices(_rand_quats(rng, n, ang)).astype(np.float32)
+
+
+@pytest.mark.parametrize("regime", ["random", "near identity", "near half turn"])
+def test_matrix_to_quat_rotvec_float32(regime):
+    # float32 rotations (rounded to float32): the quaternion of the nearest
+    # rotation 4.8e-8 random, 3.5e-8 near identity, 4.2e-8
+    # near a half turn (was 8.7e-8..1.5e-7); the rotation vector (relative) 1.2e-7, 9.7e-8, 6.8e-8
+    # (was 1.7-2.4e-7; through the float32 quaternion, rounded once in between)
+    rng = np.random.default_rng([14, 32, 3, len(regime)])
+    m = _f32_matrices(rng, regime, N32)
+    out = eigrot.matrix_to_quat(m)
+    assert out.dtype == np.float32
+    assert max(_quat_err(o, ref.matrix_quat(a)) for o, a in zip(out, m)) < 5.5e-8
+    rv = eigrot.matrix_to_rotvec(m)
+    assert rv.dtype == np.float32
+    assert max(_rotvec_err(o, a) for o, a in zip(rv, m)) < 1.4e-7
+
+
+@pytest.mark.parametrize("regime", ["random", "near identity", "near half turn"])
+def test_rotvec_axis_angle_to_matrix_quat_float32(regime):
+    # in double, rounded once: 2.98e-8 (0.5 ulp) for all four in every regime
+    # (was 1.8-2.8e-7 for the matrices, 0.75-1.4e-7 for the quaternions)
+    rng = np.random.default_rng([14, 32, 4, len(regime)])
+    ang = {
+        "near identity": 10.0 ** rng.uniform(-7, -1, N32),
+        "near half turn": np.pi - 10.0 ** rng.uniform(-7, -1, N32),
+    }.get(regime, rng.uniform(0, np.pi, N32))
+    u = rng.standard_normal((N32, 3))
+    u /= np.linalg.norm(u, axis=1)[:, None]
+    u32, t32 = u.astype(np.float32), ang.astype(np.float32)
+    refs = [ref.axis_angle_quat(a, b) for a, b in zip(u32, t32)]
+    out = eigrot.axis_angle_to_matrix(u32, t32)
+    assert out.dtype == np.float32
+    err = max(
+        float(np.max(np.abs(o - ref.to_float(ref.quat_to_matrix(r))))) for o, r in zip(out, refs)
+    )
+    assert err < 3.1e-8
+    assert _max_quat_err(eigrot.axis_angle_to_quat(u32, t32), refs) < 3.1e-8
+    r32 = (u * ang[:, None]).astype(np.float32)
+    rrefs = []
+    for a in r32:
+        n = float(np.linalg.norm(a.astype(np.float64)))
+        rrefs.append(ref.axis_angle_quat(a, n))  # the axis is normalised there
+    out = eigrot.rotvec_to_matrix(r32)
+    err = max(
+        float(np.max(np.abs(o - ref.to_float(ref.quat_to_matrix(r))))) for o, r in zip(out, rrefs)
+    )
+    assert err < 3.1e-8
+    assert _max_quat_err(eigrot.rotvec_to_quat(r32), rrefs) < 3.1e-8
+
+
+@pytest.mark.parametrize("seq", ["XYZ", "zyx", "ZXZ", "yzy"])
+def test_euler_to_matrix_quat_float32(seq):
+    # in double, rounded once: 2.98e-8 for both (was 1.2-1.5e-7); the
+    # reference is tests/reference.py's float64 product of elementary
+    # matrices on the float32 angles (~1e-16)
+    import reference as exact
+
+    a = np.random.default_rng([14, 32, 5]).uniform(-np.pi, np.pi, (N32, 3)).astype(np.float32)
+    refm = [exact.euler_to_matrix(x.astype(np.float64), seq) for x in a]
+    out = eigrot.euler_to_matrix(a, seq)
+    assert out.dtype == np.float32
+    assert max(float(np.max(np.abs(o - r))) for o, r in zip(out, refm)) < 3.1e-8
+    out = eigrot.euler_to_quat(a, seq)
+    assert max(_quat_err(o, ref.matrix_quat(r)) for o, r in zip(out, refm)) < 3.2e-8
+    if seq == "XYZ":
+        out = eigrot.opk_to_matrix(a)
+        refm = [exact.opk_to_matrix(x.astype(np.float64)) for x in a]
+        assert max(float(np.max(np.abs(o - r))) for o, r in zip(out, refm)) < 3.1e-8
