@@ -14,7 +14,8 @@ from __future__ import annotations
 
 import math
 import operator
-from typing import TYPE_CHECKING, Any, Literal, Union, overload
+import sys
+from typing import TYPE_CHECKING, Any, Literal, Union, cast, overload
 
 import numpy as np
 
@@ -47,7 +48,9 @@ _F64: np.dtype[Any] = np.dtype(np.float64)
 # about a twentieth of a microsecond each at N = 1
 _ndarray = np.ndarray
 _float64 = np.float64
-_Generator = np.random.Generator
+# numpy.random.Generator, looked up on random_quat's first call with numpy.random
+# loaded (a Generator argument implies it): `import eigrot` must not load it
+_Generator: Any = None
 
 
 def _asarray(fn: str, name: str, x: object) -> np.ndarray:
@@ -474,11 +477,14 @@ def random_quat(shape: int | tuple[int, ...] = (), *,
     True
     """
     fn = "random_quat"
+    global _Generator
+    if _Generator is None and "numpy.random" in sys.modules:
+        _Generator = sys.modules["numpy.random"].Generator
     if (type(rng) is _Generator and type(shape) is tuple and not shape
             and (dtype is _float64 or dtype is _F64)):
         # one float64 rotation: the three uniforms gen.random(3) would draw, taken
         # from the bit generator in C++ (the same stream; the call was 2/3 of the cost)
-        return _core._random_quat_one(rng)
+        return _core._random_quat_one(cast("np.random.Generator", rng))
     # The common arguments (the default dtype, shape () or a non-negative int)
     # without the general checks below: at N = 1 those were a third of the call.
     if dtype is np.float64 or dtype is _F64:
