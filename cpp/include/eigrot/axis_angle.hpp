@@ -2,10 +2,6 @@
 //
 // Euler's rotation theorem: every rotation is a single rotation by an angle
 // theta about a unit axis u. The rotation vector is r = theta u.
-// float: every conversion here is computed in double and rounded once at the
-// end (detail::work_t; the batch kernels alike), within ~0.5-1 ulp where
-// float arithmetic gave 2-10 ulp (issue #14); matrix_to_axis_angle and
-// matrix_to_rotvec through the float quaternion of matrix_to_quat.
 // Outputs are canonical: theta in [0, pi]; at theta = 0 the axis is [1, 0, 0];
 // at theta = pi the axis is the one whose quaternion is canonical (first
 // non-zero component positive).
@@ -13,7 +9,6 @@
 
 #include <cmath>
 #include <limits>
-#include <type_traits>
 
 #include "detail/atan2.hpp"
 #include "detail/half_angle.hpp"
@@ -139,10 +134,6 @@ inline Quat<T> rotvec_quat(const Vec3<T>& r) noexcept {
 /// returns the identity; with a non-zero angle it reports an error).
 template <class T>
 inline Mat3<T> axis_angle_to_matrix(const Vec3<T>& axis, T angle) noexcept {
-  if constexpr (!std::is_same_v<detail::work_t<T>, T>) {  // float: in double, rounded once
-    using W = detail::work_t<T>;
-    return axis_angle_to_matrix<W>(axis.template cast<W>(), W(angle)).template cast<T>();
-  }
   T c, s;
   detail::sincos(T(0.5) * angle, s, c);
   return quat_to_matrix(detail::axis_angle_quat_cs(axis, c, s));
@@ -157,10 +148,6 @@ inline Mat3<T> axis_angle_to_matrix(const Vec3<T>& axis, T angle) noexcept {
 /// and s / sqrt(|u|^2) gave 4.3e-16.
 template <class T>
 inline Quat<T> axis_angle_to_quat(const Vec3<T>& axis, T angle) noexcept {
-  if constexpr (!std::is_same_v<detail::work_t<T>, T>) {  // float: in double, rounded once
-    using W = detail::work_t<T>;
-    return axis_angle_to_quat<W>(axis.template cast<W>(), W(angle)).template cast<T>();
-  }
   T c, s;
   detail::sincos(T(0.5) * angle, s, c);
   return quat_canonical(detail::axis_angle_quat_cs(axis, c, s));
@@ -220,14 +207,6 @@ inline Vec3<T> rotvec_of(const Vec3<T>& axis, T angle) noexcept {
 /// eigrot/detail/atan2.hpp's (within 2 ulp), the one the batch kernels use.
 template <class T>
 inline void quat_to_axis_angle(const Quat<T>& q_in, Vec3<T>& axis, T& angle) noexcept {
-  if constexpr (!std::is_same_v<detail::work_t<T>, T>) {  // float: in double, rounded once
-    using W = detail::work_t<T>;
-    Vec3<W> u;
-    W t;
-    quat_to_axis_angle<W>(q_in.template cast<W>(), u, t);
-    axis = u.template cast<T>(), angle = static_cast<T>(t);
-    return;
-  }
   Vec3<T> v;
   T nv, w;
   detail::quat_axis_parts(q_in, v, nv, w);
@@ -245,10 +224,6 @@ inline void matrix_to_axis_angle(const Mat3<T>& m, Vec3<T>& axis, T& angle) noex
 /// Rotation vector theta u of a quaternion (any q != 0), theta in [0, pi].
 template <class T>
 inline Vec3<T> quat_to_rotvec(const Quat<T>& q) noexcept {
-  if constexpr (!std::is_same_v<detail::work_t<T>, T>) {  // float: in double, rounded once
-    using W = detail::work_t<T>;
-    return quat_to_rotvec<W>(q.template cast<W>()).template cast<T>();
-  }
   Vec3<T> axis;
   T angle;
   quat_to_axis_angle(q, axis, angle);
@@ -268,10 +243,6 @@ inline Vec3<T> matrix_to_rotvec(const Mat3<T>& m) noexcept {
 /// theta <= 4: eigrot/detail/half_angle.hpp.)
 template <class T>
 inline Quat<T> rotvec_to_quat(const Vec3<T>& r) noexcept {
-  if constexpr (!std::is_same_v<detail::work_t<T>, T>) {  // float: in double, rounded once
-    using W = detail::work_t<T>;
-    return rotvec_to_quat<W>(r.template cast<W>()).template cast<T>();
-  }
   return quat_canonical(detail::rotvec_quat(r));
 }
 
@@ -279,10 +250,6 @@ inline Quat<T> rotvec_to_quat(const Vec3<T>& r) noexcept {
 /// rotvec_to_quat(r), see axis_angle_to_matrix for why the half-angle form.
 template <class T>
 inline Mat3<T> rotvec_to_matrix(const Vec3<T>& r) noexcept {
-  if constexpr (!std::is_same_v<detail::work_t<T>, T>) {  // float: in double, rounded once
-    using W = detail::work_t<T>;
-    return rotvec_to_matrix<W>(r.template cast<W>()).template cast<T>();
-  }
   return quat_to_matrix(detail::rotvec_quat(r));
 }
 

@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <type_traits>
 
 #include "types.hpp"
 
@@ -69,15 +68,6 @@ inline Quat<T> quat_normalize(const Quat<T>& q) noexcept {
 }
 
 namespace detail {
-/// The working precision of the float conversions: double for float (float
-/// in, float out, computed in double and rounded once at the end: within
-/// ~0.5 ulp of the exact result, where float arithmetic gave 2-10 ulp;
-/// issue #14), T itself otherwise (the double code paths are unchanged).
-/// Building blocks shared by a single-rotation function and its batch kernel
-/// widen there, so that both stay bit for bit the same.
-template <class T>
-using work_t = std::conditional_t<std::is_same_v<T, float>, double, T>;
-
 template <class T>
 inline T rotate_entries(T w, T x, T y, T z, T vx, T vy, T vz, T& ox, T& oy, T& oz) noexcept;
 }  // namespace detail
@@ -89,10 +79,7 @@ inline T rotate_entries(T w, T x, T y, T z, T vx, T vy, T vz, T& ox, T& oy, T& o
 /// (detail::rotate_entries): max error ~5e-16 |v| for unit q (scipy's
 /// matrix product ~6e-16), ~1e-16 near identity, where the expansion
 /// v + 2 s (u x v) + 2 u x (u x v) loses up to ~9.9e-16 (its cross
-/// products round on terms of size up to 2 |v|). float: in float arithmetic
-/// (2.2-3.2e-7 |v|); in double and rounded once it reaches 4.9e-8 |v| but
-/// the blocked float kernel then takes 1.7x as long at N = 1e6 (8.1 -> 13.8
-/// ns, kernels_ab.sh), no longer 1.5x faster than float64 (issue #14).
+/// products round on terms of size up to 2 |v|).
 /// Precondition: q != 0.
 template <class T>
 inline Vec3<T> quat_rotate(const Quat<T>& q, const Vec3<T>& v) noexcept {
@@ -126,8 +113,6 @@ inline Quat<T> quat_canonical(const Quat<T>& q) noexcept {
 /// except where the entry is above 1/2 (detail::quat_to_matrix_entries),
 /// where 1 - 2(y^2+z^2)/n rounds once, on the small term: near identity
 /// every entry within ~6e-17, where the difference gave 2.9e-16.
-/// float: computed in double and rounded once (detail::work_t): 0.5 ulp,
-/// ~3e-8, where float arithmetic gave 2e-7.
 /// Precondition: q != 0.
 namespace detail {
 /// The off-diagonal entries of quat_to_matrix (e[1], e[2], e[3], e[5], e[6],
@@ -170,13 +155,6 @@ inline T diagonal_entry(T a, T b, T r, T q) noexcept {
 /// The diagonal: diagonal_entry.
 template <class T>
 inline T quat_to_matrix_entries(T w, T x, T y, T z, T (&e)[9]) noexcept {
-  if constexpr (!std::is_same_v<work_t<T>, T>) {  // float: in double, rounded once
-    using W = work_t<T>;
-    W ew[9];
-    const W n2 = quat_to_matrix_entries<W>(W(w), W(x), W(y), W(z), ew);
-    for (int k = 0; k < 9; ++k) e[k] = static_cast<T>(ew[k]);
-    return static_cast<T>(n2);
-  }
   T d[3], r;
   const T n2 = quat_matrix_parts(w, x, y, z, e, d, r);
   const T q = T(0.25) * n2;
@@ -247,14 +225,6 @@ namespace detail {
 template <class T>
 inline void shepperd(T m00, T m01, T m02, T m10, T m11, T m12, T m20, T m21, T m22, T& w, T& x,
                      T& y, T& z) noexcept {
-  if constexpr (!std::is_same_v<work_t<T>, T>) {  // float: in double, rounded once (work_t)
-    using W = work_t<T>;
-    W a, b, c, d;
-    shepperd<W>(W(m00), W(m01), W(m02), W(m10), W(m11), W(m12), W(m20), W(m21), W(m22), a, b, c,
-                d);
-    w = static_cast<T>(a), x = static_cast<T>(b), y = static_cast<T>(c), z = static_cast<T>(d);
-    return;
-  }
   const T tr = m00 + m11 + m22;
   const T r0 = T(1) + tr;               // 4 s^2
   const T r1 = T(1) + m00 - m11 - m22;  // 4 x^2
@@ -368,16 +338,11 @@ inline void matrix_quat_entries(const T (&e)[9], T& w, T& x, T& y, T& z) noexcep
     shepperd(e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8], w, x, y, z);
     return;
   }
-  // float: the threshold is float's (the test above, in float), the steps,
-  // the quaternion and its normalisation in double, rounded once (work_t)
-  using W = work_t<T>;
-  W m[9];
+  T m[9];
   for (int k = 0; k < 9; ++k) m[k] = e[k];
   nearest_rotation_steps(m);
-  W a, b, c, d;
-  shepperd(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8], a, b, c, d);
-  normalize4(a, b, c, d);
-  w = static_cast<T>(a), x = static_cast<T>(b), y = static_cast<T>(c), z = static_cast<T>(d);
+  shepperd(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8], w, x, y, z);
+  normalize4(w, x, y, z);
 }
 }  // namespace detail
 

@@ -70,13 +70,12 @@ EIGROT_COLD void half_angle_redo(const T (&t)[B], const T (&slow)[B], index_t cn
 template <std::size_t K, class T, class F>
 inline BatchStatus axis_angle_blocked(const T* axis, index_t axis_step, const T* angle,
                                       index_t angle_step, T* out, index_t n, F&& finish) noexcept {
-  using W = eigrot::detail::work_t<T>;  // float: in double, rounded once in finish
   BatchStatus st;
   constexpr index_t B = kBlock;
   BlockWriter<T> wr(out, static_cast<index_t>(K) * n);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
-    W u[3][B], n2[B], t[B], c[B], s[B], odd[B];
+    T u[3][B], n2[B], t[B], c[B], s[B], odd[B];
     if (axis_step == 3) prefetch_ahead<3>(axis + 3 * i0);
     if (angle_step == 1) prefetch_ahead<1>(angle + i0);
     for (index_t j = 0; j < cnt; ++j) {
@@ -85,24 +84,24 @@ inline BatchStatus axis_angle_blocked(const T* axis, index_t axis_step, const T*
       t[j] = angle[(i0 + j) * angle_step];
     }
     if (cnt < B) {  // the last block: pad it
-      for (index_t j = cnt; j < B; ++j) u[0][j] = W(1), u[1][j] = u[2][j] = t[j] = W(0);
+      for (index_t j = cnt; j < B; ++j) u[0][j] = T(1), u[1][j] = u[2][j] = t[j] = T(0);
     }
     for (index_t j = 0; j < B; ++j) {
       n2[j] = eigrot::detail::squared_norm3(u[0][j], u[1][j], u[2][j]);
-      odd[j] = ((n2[j] >= sq_low<T>) & (n2[j] <= sq_high<T>)) ? W(0) : W(1);
+      odd[j] = ((n2[j] >= sq_low<T>) & (n2[j] <= sq_high<T>)) ? T(0) : T(1);
     }
     if (eigrot::detail::any_flag(odd)) {  // tiny, huge, zero, inf, NaN: rescale
       for (index_t j = 0; j < cnt; ++j) {
-        if (odd[j] == W(0)) continue;
-        const Vec3<W> a = load_axis_scaled(axis + (i0 + j) * axis_step).template cast<W>();
+        if (odd[j] == T(0)) continue;
+        const Vec3<T> a = load_axis_scaled(axis + (i0 + j) * axis_step);
         u[0][j] = a[0], u[1][j] = a[1], u[2][j] = a[2];
         n2[j] = eigrot::detail::squared_norm3(a[0], a[1], a[2]);
       }
     }
-    W h[B];
-    for (index_t j = 0; j < B; ++j) h[j] = W(0.5) * t[j];
+    T h[B];
+    for (index_t j = 0; j < B; ++j) h[j] = T(0.5) * t[j];
     eigrot::detail::sincos(h, s, c);
-    W q[4][B];
+    T q[4][B];
     for (index_t j = 0; j < B; ++j) {
       q[0][j] = c[j];
       for (int k = 0; k < 3; ++k) q[1 + k][j] = eigrot::detail::axis_scaled(u[k][j], s[j], n2[j]);
@@ -110,9 +109,9 @@ inline BatchStatus axis_angle_blocked(const T* axis, index_t axis_step, const T*
     T o[K][B];
     T(&res)[K][B] = finish(q, o);
     for (index_t j = 0; j < cnt; ++j) {
-      if (n2[j] != W(0)) continue;
+      if (n2[j] != T(0)) continue;
       // zero axis: the identity for a zero angle, else NaN
-      const bool ident = t[j] == W(0);
+      const bool ident = t[j] == T(0);
       if (!ident && !(t[j] != t[j])) st.flag(i0 + j);  // a NaN angle is NaN in, NaN out
       for (std::size_t k = 0; k < K; ++k)  // identity: entries 0, 4, 8 or w = 1
         res[k][j] = ident ? (k % 4 == 0 ? T(1) : T(0)) : nan_v<T>;
@@ -149,24 +148,23 @@ EIGROT_COLD void rotvec_redo(const T (&v)[3][B], const T (&slow)[B], index_t cnt
 /// Per element exactly detail::rotvec_quat (rotvec_to_quat / _matrix).
 template <std::size_t K, class T, class F>
 inline void rotvec_blocked(const T* r, T* out, index_t n, F&& finish) noexcept {
-  using W = eigrot::detail::work_t<T>;  // float: in double, rounded once in finish
   constexpr index_t B = kRotvecBlock;
   BlockWriter<T> wr(out, static_cast<index_t>(K) * n);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
-    W v[3][B];
+    T v[3][B];
     const T* in = r + 3 * i0;
     prefetch_ahead<3 * kRotvecBlock / kBlock>(in);
     for (index_t j = 0; j < cnt; ++j)
       for (index_t k = 0; k < 3; ++k) v[k][j] = in[3 * j + k];
     if (cnt < B) {  // the last block: pad it
-      for (index_t j = cnt; j < B; ++j) v[0][j] = v[1][j] = v[2][j] = W(0);
+      for (index_t j = cnt; j < B; ++j) v[0][j] = v[1][j] = v[2][j] = T(0);
     }
-    W c[B], f[B], slow[B];
+    T c[B], f[B], slow[B];
     for (index_t j = 0; j < B; ++j)
       slow[j] = eigrot::detail::half_angle(
           eigrot::detail::squared_norm3(v[0][j], v[1][j], v[2][j]), c[j], f[j]);
-    W q[4][B];
+    T q[4][B];
     for (index_t j = 0; j < B; ++j) {
       q[0][j] = c[j];
       for (int k = 0; k < 3; ++k) q[1 + k][j] = f[j] * v[k][j];
@@ -180,30 +178,20 @@ inline void rotvec_blocked(const T* r, T* out, index_t n, F&& finish) noexcept {
 /// The blocks' finishers: the K outputs of a block of quaternions q, in o
 /// or (quat_canonical) in q itself (no copy); returns the one holding them.
 /// The matrices of a block of quaternions (eigrot::quat_to_matrix).
-/// W: the working precision (eigrot::detail::work_t<T>) of q; the outputs
-/// are rounded to T once.
-template <class T, std::size_t N, class W = T>
-inline T (&matrix_block(W (&q)[4][N], T (&o)[9][N]) noexcept)[9][N] {
+template <class T, std::size_t N>
+inline T (&matrix_block(T (&q)[4][N], T (&o)[9][N]) noexcept)[9][N] {
   for (std::size_t j = 0; j < N; ++j) {
-    W e[9];
+    T e[9];
     eigrot::detail::quat_to_matrix_entries(q[0][j], q[1][j], q[2][j], q[3][j], e);
-    for (int k = 0; k < 9; ++k) o[k][j] = static_cast<T>(e[k]);
+    for (int k = 0; k < 9; ++k) o[k][j] = e[k];
   }
   return o;
 }
-/// The canonical quaternions of a block (eigrot::quat_canonical), in place
-/// (W = T), or rounded from W to T into o.
-template <class T, std::size_t N, class W = T>
-inline T (&canonical_quat_block(W (&q)[4][N], T (&o)[4][N]) noexcept)[4][N] {
+/// The canonical quaternions of a block (eigrot::quat_canonical), in place.
+template <class T, std::size_t N>
+inline T (&canonical_quat_block(T (&q)[4][N], T (&)[4][N]) noexcept)[4][N] {
   canonical_block(q[0], q[1], q[2], q[3]);
-  if constexpr (std::is_same_v<W, T>) {
-    (void)o;
-    return q;
-  } else {
-    for (int k = 0; k < 4; ++k)
-      for (std::size_t j = 0; j < N; ++j) o[k][j] = static_cast<T>(q[k][j]);
-    return o;
-  }
+  return q;
 }
 }  // namespace detail
 
@@ -211,14 +199,14 @@ template <class T>
 BatchStatus axis_angle_to_matrix(const T* axis, index_t axis_step, const T* angle,
                                  index_t angle_step, T* out, index_t n) noexcept {
   return detail::axis_angle_blocked<9>(axis, axis_step, angle, angle_step, out, n,
-                                       detail::matrix_block<T, detail::kBlock, eigrot::detail::work_t<T>>);
+                                       detail::matrix_block<T, detail::kBlock>);
 }
 
 template <class T>
 BatchStatus axis_angle_to_quat(const T* axis, index_t axis_step, const T* angle,
                                index_t angle_step, T* out, index_t n) noexcept {
   return detail::axis_angle_blocked<4>(axis, axis_step, angle, angle_step, out, n,
-                                       detail::canonical_quat_block<T, detail::kBlock, eigrot::detail::work_t<T>>);
+                                       detail::canonical_quat_block<T, detail::kBlock>);
 }
 
 
@@ -241,7 +229,6 @@ namespace detail {
 template <class T, class G, class F>
 inline BatchStatus quat_axis_angle_blocked(const T* q, index_t n, G&& zero, F&& f) noexcept {
   using eigrot::detail::select_neg;
-  using W = eigrot::detail::work_t<T>;  // float: in double; f rounds once
   BatchStatus st;
   constexpr index_t B = kBlock;
   // quat_axis_parts' direct range of |v|^2
@@ -251,35 +238,34 @@ inline BatchStatus quat_axis_angle_blocked(const T* q, index_t n, G&& zero, F&& 
     const index_t cnt = std::min(B, n - i0);
     T qw[B], qx[B], qy[B], qz[B];
     load_quat_block(q + 4 * i0, cnt, qw, qx, qy, qz);
-    W vx[B], vy[B], vz[B], nv[B], w[B], slow[B];
+    T vx[B], vy[B], vz[B], nv[B], w[B], slow[B];
     for (index_t j = 0; j < B; ++j) {
-      const W pw = qw[j], px = qx[j], py = qy[j], pz = qz[j];
-      const W n2 = (pw * pw + px * px) + (py * py + pz * pz);
+      const T n2 = (qw[j] * qw[j] + qx[j] * qx[j]) + (qy[j] * qy[j] + qz[j] * qz[j]);
       // quat_canonical for s != 0: negate (and + 0, as it does) when s < 0
-      const W sg = select_neg(pw, W(-1), W(1));
-      const W cx = sg * px + W(0), cy = sg * py + W(0), cz = sg * pz + W(0);
-      const W v2 = (cx * cx + cy * cy) + cz * cz;  // quat_axis_parts' order
+      const T sg = select_neg(qw[j], T(-1), T(1));
+      const T cx = sg * qx[j] + T(0), cy = sg * qy[j] + T(0), cz = sg * qz[j] + T(0);
+      const T v2 = (cx * cx + cy * cy) + cz * cz;  // quat_axis_parts' order
       vx[j] = cx, vy[j] = cy, vz[j] = cz;
-      w[j] = sg * pw + W(0);
+      w[j] = sg * qw[j] + T(0);
       nv[j] = std::sqrt(v2);
-      const bool ok = (n2 >= T(4) * sq_low<T>) & (n2 <= T(0.25) * sq_high<T>) & (pw != W(0)) &
-                      (((v2 >= lo) & (v2 <= hi)) | ((cx == W(0)) & (cy == W(0)) & (cz == W(0))));
-      slow[j] = ok ? W(0) : W(1);
+      const bool ok = (n2 >= T(4) * sq_low<T>) & (n2 <= T(0.25) * sq_high<T>) & (qw[j] != T(0)) &
+                      (((v2 >= lo) & (v2 <= hi)) | ((cx == T(0)) & (cy == T(0)) & (cz == T(0))));
+      slow[j] = ok ? T(0) : T(1);
     }
-    W a[B];
+    T a[B];
     eigrot::detail::atan2(nv, w, a);
-    W ux[B], uy[B], uz[B], t[B];
+    T ux[B], uy[B], uz[B], t[B];
     for (index_t j = 0; j < B; ++j) {  // quat_axis_finish for finite s
-      const W e = W(0) - nv[j];          // sign bit set iff |v| > 0
-      ux[j] = select_neg(e, vx[j] / nv[j], W(1));
-      uy[j] = select_neg(e, vy[j] / nv[j], W(0));
-      uz[j] = select_neg(e, vz[j] / nv[j], W(0));
-      t[j] = select_neg(e, W(2) * a[j], W(0));
+      const T e = T(0) - nv[j];          // sign bit set iff |v| > 0
+      ux[j] = select_neg(e, vx[j] / nv[j], T(1));
+      uy[j] = select_neg(e, vy[j] / nv[j], T(0));
+      uz[j] = select_neg(e, vz[j] / nv[j], T(0));
+      t[j] = select_neg(e, T(2) * a[j], T(0));
     }
     for (index_t j = 0; j < cnt; ++j) {
       const index_t i = i0 + j;
-      if (slow[j] == W(0)) {
-        f(i, Vec3<W>(ux[j], uy[j], uz[j]), t[j]);
+      if (slow[j] == T(0)) {
+        f(i, Vec3<T>(ux[j], uy[j], uz[j]), t[j]);
         continue;
       }
       const Quat<T> qj = load_quat_scaled(q + 4 * i);
@@ -288,9 +274,9 @@ inline BatchStatus quat_axis_angle_blocked(const T* q, index_t n, G&& zero, F&& 
         zero(i);
         continue;
       }
-      Vec3<W> u;
-      W tj;
-      eigrot::quat_to_axis_angle(qj.template cast<W>(), u, tj);
+      Vec3<T> u;
+      T tj;
+      eigrot::quat_to_axis_angle(qj, u, tj);
       f(i, u, tj);
     }
   }
@@ -305,11 +291,9 @@ template <class T>
 struct AxisAngleOut {
   T* axis;
   T* angle;
-  /// S: the working precision (T, or double for float), rounded to T here.
-  template <class S>
-  void operator()(index_t i, const Vec3<S>& u, S t) const noexcept {
-    store_vec(Vec3<T>(u.template cast<T>()), axis + 3 * i);
-    angle[i] = static_cast<T>(t);
+  void operator()(index_t i, const Vec3<T>& u, T t) const noexcept {
+    store_vec(u, axis + 3 * i);
+    angle[i] = t;
   }
   void nan(index_t i) const noexcept {
     store_nan(axis + 3 * i, 3);
@@ -319,9 +303,8 @@ struct AxisAngleOut {
 template <class T>
 struct RotvecOut {
   T* out;
-  template <class S>
-  void operator()(index_t i, const Vec3<S>& u, S t) const noexcept {
-    store_vec(Vec3<T>(eigrot::detail::rotvec_of(u, t).template cast<T>()), out + 3 * i);
+  void operator()(index_t i, const Vec3<T>& u, T t) const noexcept {
+    store_vec(eigrot::detail::rotvec_of(u, t), out + 3 * i);
   }
   void nan(index_t i) const noexcept { store_nan(out + 3 * i, 3); }
 };
@@ -336,12 +319,12 @@ BatchStatus quat_to_axis_angle(const T* q, T* axis_out, T* angle_out, index_t n)
 
 template <class T>
 void rotvec_to_matrix(const T* r, T* out, index_t n) noexcept {
-  detail::rotvec_blocked<9>(r, out, n, detail::matrix_block<T, detail::kRotvecBlock, eigrot::detail::work_t<T>>);
+  detail::rotvec_blocked<9>(r, out, n, detail::matrix_block<T, detail::kRotvecBlock>);
 }
 
 template <class T>
 void rotvec_to_quat(const T* r, T* out, index_t n) noexcept {
-  detail::rotvec_blocked<4>(r, out, n, detail::canonical_quat_block<T, detail::kRotvecBlock, eigrot::detail::work_t<T>>);
+  detail::rotvec_blocked<4>(r, out, n, detail::canonical_quat_block<T, detail::kRotvecBlock>);
 }
 
 namespace detail {
@@ -353,7 +336,6 @@ namespace detail {
 template <class T, class Out>
 inline BatchStatus matrix_axis_angle_blocked(const T* m, index_t n, bool check,
                                              const Out& out) noexcept {
-  using W = eigrot::detail::work_t<T>;  // as eigrot::quat_to_axis_angle for float
   BatchStatus st;
   constexpr index_t B = kBlock;
   if (n < B / 2) {
@@ -366,11 +348,9 @@ inline BatchStatus matrix_axis_angle_blocked(const T* m, index_t n, bool check,
         out.nan(i);
         continue;
       }
-      // eigrot::matrix_to_axis_angle's steps, the axis and angle kept in W
-      // (matrix_to_rotvec<float> multiplies them in double)
-      Vec3<W> u;
-      W t;
-      eigrot::quat_to_axis_angle(eigrot::matrix_to_quat(a).template cast<W>(), u, t);
+      Vec3<T> u;
+      T t;
+      eigrot::matrix_to_axis_angle(a, u, t);
       out(i, u, t);
     }
     return st;
@@ -389,12 +369,12 @@ inline BatchStatus matrix_axis_angle_blocked(const T* m, index_t n, bool check,
     quat_axis_angle_blocked(
         q, cnt,
         [&](index_t j) {
-          Vec3<W> u;
-          W t;
-          eigrot::quat_to_axis_angle(load_quat(q + 4 * j).template cast<W>(), u, t);
+          Vec3<T> u;
+          T t;
+          eigrot::quat_to_axis_angle(load_quat(q + 4 * j), u, t);
           out(i0 + j, u, t);
         },
-        [&](index_t j, const Vec3<W>& u, W t) { out(i0 + j, u, t); });
+        [&](index_t j, const Vec3<T>& u, T t) { out(i0 + j, u, t); });
     for (index_t j = 0; j < cnt; ++j)
       if (!accept[j]) {
         st.flag(i0 + j);
