@@ -1,5 +1,9 @@
 """No leaks: a bounded loop of many calls per function (successful calls,
-refused calls and out= calls) keeps tracemalloc and the process RSS flat."""
+refused calls and out= calls) keeps tracemalloc and the process RSS flat.
+
+Two loops: a shorter one under tracemalloc (which slows every allocation 3-5x:
+it was a third of the suite's time) for leaked Python objects, and a long one
+without it for the process RSS (memory that tracemalloc does not see)."""
 
 from __future__ import annotations
 
@@ -11,7 +15,12 @@ import numpy as np
 import pytest
 from specs import inputs, param
 
-N_CALLS = 1500
+N_CALLS = 1500  # loops for the RSS
+N_TRACED = 400  # loops under tracemalloc
+# Over N_TRACED loops the unleaky calls grow tracemalloc's count by at most ~2 kB
+# (measured over every function: 0.2-1.8 kB); one leaked object of the smallest
+# kind (24 bytes) per loop is 9.6 kB.
+TRACED_LIMIT = 8_000
 
 
 def _rss_kib() -> int:
@@ -68,15 +77,18 @@ def test_memory_flat(spec):
     loop(100)  # warm up caches and interned strings
     gc.collect()
     tracemalloc.start()
-    rss0 = _rss_kib()
     snap0 = tracemalloc.take_snapshot()
-    loop(N_CALLS)
+    loop(N_TRACED)
     gc.collect()
     snap1 = tracemalloc.take_snapshot()
-    rss1 = _rss_kib()
     tracemalloc.stop()
     grown = sum(s.size_diff for s in snap1.compare_to(snap0, "filename"))
-    # Thousands of calls, each allocating ~kB of arrays: a leak of even one
-    # small object per call shows as > 100 kB; noise stays far below.
-    assert grown < 100_000, f"tracemalloc grew by {grown} bytes over {N_CALLS} loops"
+    assert grown < TRACED_LIMIT, f"tracemalloc grew by {grown} bytes over {N_TRACED} loops"
+    gc.collect()
+    rss0 = _rss_kib()
+    loop(N_CALLS)
+    gc.collect()
+    rss1 = _rss_kib()
+    # Thousands of calls, each allocating ~kB of arrays: a leaked buffer shows as
+    # megabytes; malloc's noise stays far below.
     assert rss1 - rss0 < 8 * 1024, f"RSS grew by {rss1 - rss0} KiB over {N_CALLS} loops"
