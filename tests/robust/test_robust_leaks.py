@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from specs import inputs, param
 
-N_CALLS = 1500  # loops for the RSS
+N_CALLS = 500  # loops for the RSS
 N_TRACED = 400  # loops under tracemalloc
 # Over N_TRACED loops the unleaky calls grow tracemalloc's count by at most ~2 kB
 # (measured over every function: 0.2-1.8 kB); one leaked object of the smallest
@@ -89,6 +89,7 @@ def test_memory_flat(spec):
     loop(N_CALLS)
     gc.collect()
     rss1 = _rss_kib()
-    # Thousands of calls, each allocating ~kB of arrays: a leaked buffer shows as
-    # megabytes; malloc's noise stays far below.
-    assert rss1 - rss0 < 8 * 1024, f"RSS grew by {rss1 - rss0} KiB over {N_CALLS} loops"
+    # A leaked buffer of 3 kB per loop (memory that tracemalloc does not see) grows the
+    # RSS by ~1.5 MiB (checked with malloc'd buffers); the unleaky calls grew it by at
+    # most 64 KiB over 500-1500 loops (measured over every function, most by 0).
+    assert rss1 - rss0 < 1024, f"RSS grew by {rss1 - rss0} KiB over {N_CALLS} loops"
