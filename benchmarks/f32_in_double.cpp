@@ -4,6 +4,11 @@
 // -isystem EIGEN benchmarks/f32_in_double.cpp. Measured on the loaded host (one run):
 // N=4096 f64 9.30 f32 5.77 f32-in-double 11.00 ns; N=1e6 23.20 / 13.08 / 14.96 ns;
 // max error 1.9e-7 (f32) -> 2.98e-8 (f32-in-double, 0.5 ulp). Not in the library.
+// k_qm32b (twelfth session): the block converted to double arrays first, the double
+// entries computed in a loop of their own, the results rounded in a third: the same
+// results bit for bit as k_qm32d; one run beside a CI job (noisy): N=4096 13.35 vs 15.09
+// ns (f64 11.29, f64 blocked 12.82, f32 9.37), N=1e6 16.46 vs 18.62 (f64 27.93, f32
+// 12.03), i.e. 1.70x faster than float64 where the per-element widening gave 1.50x.
 #include <eigrot/eigrot.hpp>
 #include <chrono>
 #include <cmath>
@@ -31,6 +36,28 @@ KERNEL void k_qm32d(const float* q, float* out, index_t n) {
     wr.write(i0, cnt, o);
   }
 }
+KERNEL void k_qm32b(const float* q, float* out, index_t n) {
+  constexpr index_t B = bd::kBlock;
+  bd::BlockWriter<float> wr(out, 9 * n);
+  for (index_t i0 = 0; i0 < n; i0 += B) {
+    const index_t cnt = std::min(B, n - i0);
+    float qw[B], qx[B], qy[B], qz[B];
+    bd::load_quat_block(q + 4 * i0, cnt, qw, qx, qy, qz);
+    double dw[B], dx[B], dy[B], dz[B];
+    for (index_t j = 0; j < B; ++j) dw[j] = qw[j], dx[j] = qx[j], dy[j] = qy[j], dz[j] = qz[j];
+    double de[9][B];
+    for (index_t j = 0; j < B; ++j) {
+      double e[9];
+      eigrot::detail::quat_to_matrix_entries<double>(dw[j], dx[j], dy[j], dz[j], e);
+      for (int k = 0; k < 9; ++k) de[k][j] = e[k];
+    }
+    float o[9][B];
+    for (int k = 0; k < 9; ++k)
+      for (index_t j = 0; j < B; ++j) o[k][j] = static_cast<float>(de[k][j]);
+    wr.write(i0, cnt, o);
+  }
+}
+KERNEL void k_qm64b(const double* q, double* o, index_t n) { bd::quat_to_matrix_blocked(q, o, n); }
 template <class F> double best(F f, index_t n) {
   const int it = int(3e6 / double(n)) + 1; double b = 1e30; f();
   for (int r = 0; r < 7; ++r) { auto t0 = std::chrono::steady_clock::now(); for (int i = 0; i < it; ++i) f();
@@ -47,6 +74,12 @@ int main() {
     const double t64 = best([&] { k_qm(qd.data(), od.data(), n); }, n);
     const double t32 = best([&] { k_qm(qf.data(), of.data(), n); }, n);
     const double t32d = best([&] { k_qm32d(qf.data(), of2.data(), n); }, n);
+    std::vector<float> of3(9 * n);
+    const double t32b = best([&] { k_qm32b(qf.data(), of3.data(), n); }, n);
+    const double t64b = best([&] { k_qm64b(qd.data(), od.data(), n); }, n);
+    bool same = true;
+    for (index_t i = 0; i < 9 * n; ++i) same &= of3[i] == of2[i];
+    std::printf("  block-converted f32-in-double %6.2f ns (same results as per element: %s); f64 blocked %6.2f\n", t32b, same ? "yes" : "NO", t64b);
     double e32 = 0, e32d = 0;
     for (index_t i = 0; i < n; ++i) {
       long double w = qf[4*i], x = qf[4*i+1], y = qf[4*i+2], z = qf[4*i+3], nn = w*w+x*x+y*y+z*z;
