@@ -6,9 +6,9 @@
 // max error 1.9e-7 (f32) -> 2.98e-8 (f32-in-double, 0.5 ulp). Not in the library.
 // k_qm32b (twelfth session): the block converted to double arrays first, the double
 // entries computed in a loop of their own, the results rounded in a third: the same
-// results bit for bit as k_qm32d; one run beside a CI job (noisy): N=4096 13.35 vs 15.09
-// ns (f64 11.29, f64 blocked 12.82, f32 9.37), N=1e6 16.46 vs 18.62 (f64 27.93, f32
-// 12.03), i.e. 1.70x faster than float64 where the per-element widening gave 1.50x.
+// results bit for bit as k_qm32d, and no faster. A first run beside a CI job gave 16.5 vs
+// 18.6 ns at N=1e6; six later runs, host at load ~1, spread over each other: N=4096
+// 13.1-15.8 vs 11.4-14.5 ns, N=1e6 17.3-21.1 vs 14.6-23.4 (f64 25.4-31.3, f32 8.6-14.7).
 #include <eigrot/eigrot.hpp>
 #include <chrono>
 #include <cmath>
@@ -20,29 +20,35 @@ namespace batch = eigrot::batch;
 namespace bd = eigrot::batch::detail;
 #define KERNEL __attribute__((target("avx2"), flatten, noinline))
 template <class T> KERNEL void k_qm(const T* q, T* o, index_t n) { batch::quat_to_matrix(q, o, n); }
-KERNEL void k_qm32d(const float* q, float* out, index_t n) {
-  constexpr index_t B = bd::kBlock;
+constexpr index_t B = bd::kBlock;
+/// The blocked float kernel's frame (load a block of quaternions, write its 9 x B
+/// entries); body(qw, qx, qy, qz, o) computes the entries: the variants differ only there.
+template <class F>
+inline void quat_blocks(const float* q, float* out, index_t n, F&& body) {
   bd::BlockWriter<float> wr(out, 9 * n);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
-    float qw[B], qx[B], qy[B], qz[B];
+    float qw[B], qx[B], qy[B], qz[B], o[9][B];
     bd::load_quat_block(q + 4 * i0, cnt, qw, qx, qy, qz);
-    float o[9][B];
+    body(qw, qx, qy, qz, o);
+    wr.write(i0, cnt, o);
+  }
+}
+// Widened element by element.
+KERNEL void k_qm32d(const float* q, float* out, index_t n) {
+  quat_blocks(q, out, n, [](const float* qw, const float* qx, const float* qy, const float* qz,
+                            float (&o)[9][B]) {
     for (index_t j = 0; j < B; ++j) {
       double e[9];
       eigrot::detail::quat_to_matrix_entries<double>(qw[j], qx[j], qy[j], qz[j], e);
       for (int k = 0; k < 9; ++k) o[k][j] = static_cast<float>(e[k]);
     }
-    wr.write(i0, cnt, o);
-  }
+  });
 }
+// Widened block by block: converted, computed and rounded in three loops.
 KERNEL void k_qm32b(const float* q, float* out, index_t n) {
-  constexpr index_t B = bd::kBlock;
-  bd::BlockWriter<float> wr(out, 9 * n);
-  for (index_t i0 = 0; i0 < n; i0 += B) {
-    const index_t cnt = std::min(B, n - i0);
-    float qw[B], qx[B], qy[B], qz[B];
-    bd::load_quat_block(q + 4 * i0, cnt, qw, qx, qy, qz);
+  quat_blocks(q, out, n, [](const float* qw, const float* qx, const float* qy, const float* qz,
+                            float (&o)[9][B]) {
     double dw[B], dx[B], dy[B], dz[B];
     for (index_t j = 0; j < B; ++j) dw[j] = qw[j], dx[j] = qx[j], dy[j] = qy[j], dz[j] = qz[j];
     double de[9][B];
@@ -51,11 +57,9 @@ KERNEL void k_qm32b(const float* q, float* out, index_t n) {
       eigrot::detail::quat_to_matrix_entries<double>(dw[j], dx[j], dy[j], dz[j], e);
       for (int k = 0; k < 9; ++k) de[k][j] = e[k];
     }
-    float o[9][B];
     for (int k = 0; k < 9; ++k)
       for (index_t j = 0; j < B; ++j) o[k][j] = static_cast<float>(de[k][j]);
-    wr.write(i0, cnt, o);
-  }
+  });
 }
 KERNEL void k_qm64b(const double* q, double* o, index_t n) { bd::quat_to_matrix_blocked(q, o, n); }
 template <class F> double best(F f, index_t n) {
@@ -79,7 +83,6 @@ int main() {
     const double t64b = best([&] { k_qm64b(qd.data(), od.data(), n); }, n);
     bool same = true;
     for (index_t i = 0; i < 9 * n; ++i) same &= of3[i] == of2[i];
-    std::printf("  block-converted f32-in-double %6.2f ns (same results as per element: %s); f64 blocked %6.2f\n", t32b, same ? "yes" : "NO", t64b);
     double e32 = 0, e32d = 0;
     for (index_t i = 0; i < n; ++i) {
       long double w = qf[4*i], x = qf[4*i+1], y = qf[4*i+2], z = qf[4*i+3], nn = w*w+x*x+y*y+z*z;
@@ -89,5 +92,6 @@ int main() {
     }
     std::printf("qm n=%-8ld f64 %6.2f  f32 %6.2f  f32-in-double %6.2f ns/elt; max err f32 %.2e, f32-in-double %.2e\n",
                 long(n), t64, t32, t32d, e32, e32d);
+    std::printf("  block-converted f32-in-double %6.2f ns (same results as per element: %s); f64 blocked %6.2f\n", t32b, same ? "yes" : "NO", t64b);
   }
 }

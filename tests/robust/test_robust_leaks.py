@@ -1,9 +1,9 @@
 """No leaks: a bounded loop of many calls per function (successful calls,
 refused calls and out= calls) keeps tracemalloc and the process RSS flat.
 
-Two loops: a shorter one under tracemalloc (which slows every allocation 3-5x:
-it was a third of the suite's time) for leaked Python objects, and a long one
-without it for the process RSS (memory that tracemalloc does not see)."""
+Two loops: one under tracemalloc (which slows every allocation 3-5x: 1500
+traced loops were a third of the suite's time) for leaked Python objects, and
+one without it for the process RSS (memory that tracemalloc does not see)."""
 
 from __future__ import annotations
 
