@@ -9,7 +9,9 @@
 #
 # Usage: PYTHON=/path/to/venv/bin/python .ci/cpp-tests.sh [build-root]
 # Environment: PYTHON (default python3), CMAKE (default: cmake on PATH, else the
-# one next to $PYTHON), RELEASE_FLAGS (default "-O2 -DNDEBUG"), CONFIGS (default
+# one next to $PYTHON), RELEASE_FLAGS (default "-O2 -DNDEBUG"), BUILD_NICE (a niceness
+# for the compilation, not for the tests: .ci/run compiles in the background at 19 while
+# its Python steps run), CONFIGS (default
 # "g++:Release clang++:Debug"; all four:
 # "g++:Debug g++:Release clang++:Debug clang++:Release"). g++ must exist; a
 # missing clang++ is reported and skipped. Exits non-zero on the first failure.
@@ -62,7 +64,7 @@ for config in $configs; do
     -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE="$bt" \
     -DCMAKE_CXX_FLAGS_RELEASE="${RELEASE_FLAGS:--O2 -DNDEBUG}" \
     -DEIGROT_BUILD_TESTS=ON -DEIGROT_WERROR=ON -DEIGROT_BUILD_PYTHON=OFF
-  "$CMAKE" --build "$dir" --parallel
+  nice -n "${BUILD_NICE:-0}" "$CMAKE" --build "$dir" --parallel
   "$CTEST" --test-dir "$dir" --output-on-failure --no-tests=error -j "$(nproc)"
   ran=$((ran + 1))
 done

@@ -12,8 +12,9 @@
 #      tests (shapes, dtypes, layouts, out=, aliasing), and a short
 #      hypothesis-driven fuzz run of the bindings,
 #      with libasan preloaded into the uninstrumented interpreter;
-#   3. the C++ unit tests (ctest) under the same flags, if tests/cpp exists: with
-#      clang++ in Debug and -Werror when installed (CI's clang configuration).
+#   3. the C++ unit tests (ctest) under the same flags (.ci/sanitize-cpp.sh): with
+#      clang++ in Debug and -Werror when installed (CI's clang configuration);
+#      SANITIZE_CPP=0 leaves them out.
 # Python leaks by design at exit, so detect_leaks=0; any UB report is fatal.
 # Bounded: a few minutes on 2 cores. FUZZ_SECONDS (default 30) sets step 2's fuzzing.
 set -euo pipefail
@@ -107,22 +108,9 @@ echo "sanitize.sh: fuzzing clean under ASan/UBSan in $((t3 - t2)) s"
 cd "$ROOT"
 
 # --- 3. C++ unit tests -----------------------------------------------------
-if [ -f tests/cpp/CMakeLists.txt ]; then
-  # clang++ in Debug (Eigen's assertions on) with -Werror when installed: this build is
-  # also CI's clang configuration (.ci/run runs .ci/cpp-tests.sh for g++ Release only),
-  # so the C++ tests are compiled twice in CI, not three times. Else the compiler above.
-  CPP_CXX="$CXX"; CPP_BT=Sanitize
-  if command -v clang++ >/dev/null 2>&1; then CPP_CXX=clang++; CPP_BT=Debug; fi
-  PREFIX="$("$PY" -m cmeel cmake)"
-  "$VENV/bin/cmake" -S . -B build/asan-cpp -G Ninja -DCMAKE_MAKE_PROGRAM="$VENV/bin/ninja" \
-    -DEIGROT_BUILD_TESTS=ON -DEIGROT_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE="$CPP_BT" \
-    -DCMAKE_CXX_COMPILER="$CPP_CXX" -DEIGROT_WERROR=ON -DEIGROT_TEST_LAYERING=OFF \
-    -DCMAKE_CXX_FLAGS="$SAN -O0 -g1" -DCMAKE_EXE_LINKER_FLAGS="$SAN" \
-    -DCMAKE_PREFIX_PATH="$PREFIX" -DPython_EXECUTABLE="$PY"
-  "$VENV/bin/cmake" --build build/asan-cpp -j "$(nproc)"
-  (cd build/asan-cpp && "$VENV/bin/ctest" --output-on-failure -j "$(nproc)" --timeout 300)
-  echo "sanitize.sh: C++ tests ($CPP_CXX, $CPP_BT, -Werror) clean under ASan/UBSan in $(($(date +%s) - t3)) s"
-else
-  echo "sanitize.sh: tests/cpp/CMakeLists.txt not found; skipping the C++ tests"
+# .ci/sanitize-cpp.sh (clang++ in Debug under the same flags); SANITIZE_CPP=0 skips it
+# (.ci/run runs it on its own, in the background, beside the steps above).
+if [ "${SANITIZE_CPP:-1}" != 0 ]; then
+  PYTHON="$PY" bash "$ROOT/.ci/sanitize-cpp.sh"
 fi
 echo "sanitize.sh: all clean, $(($(date +%s) - t0)) s in total"

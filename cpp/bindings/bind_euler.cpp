@@ -74,6 +74,23 @@ using eigrot::index_t;
 namespace kb = eigrot::batch;
 
 constexpr const char* kZeroQ = "zero-norm quaternion in argument 'q' (it is no rotation)";
+
+/// kb::quat_to_euler as a named function object, shared by quat_to_euler and quat_to_opk
+/// (kb::quat_to_opk is quat_to_euler of the opk sequence, passive): simd::call compiles
+/// one flattened AVX2 copy of it per dtype, where a lambda per binding made one per
+/// binding (~75 KB of code each). Its instructions per element are those of the copy per
+/// binding (callgrind: quat_to_opk 207 -> 206). matrix_to_opk keeps a copy of its own:
+/// there the opk sequence folded in as a constant saves 7 % (193 vs 207 per element).
+struct QuatToEuler {
+  EulerSequence seq;
+  bool passive;
+  double atol;
+  BatchStatus* gimbal;
+  template <class T, class In, class Step>
+  BatchStatus operator()(T* o, const In& in, const Step&, index_t n) const {
+    return kb::quat_to_euler(in[0], o, n, seq, passive, static_cast<T>(atol), *gimbal);
+  }
+};
 py::object euler_to_matrix(py::handle angles, py::handle seq, py::handle passive_arg,
                            py::handle out) {
   const bool passive = flag_arg(passive_arg, "euler_to_matrix", "passive");
@@ -123,12 +140,7 @@ py::tuple quat_to_euler(py::handle qa, py::handle seq, py::handle passive_arg, d
   const EulerSequence q = parse_seq("quat_to_euler", seq);
   Batch<1> b("quat_to_euler", {{{qa, "q", {4}}}});
   BatchStatus g;
-  py::object r = b.run(out, {3}, kZeroQ,
-                       [&g, q, passive, atol](auto* o, const auto& in, const auto&, index_t n) {
-                         using T = scalar_of<decltype(in[0])>;
-                         return kb::quat_to_euler(in[0], o, n, q, passive, static_cast<T>(atol),
-                                                  g);
-                       });
+  py::object r = b.run(out, {3}, kZeroQ, QuatToEuler{q, passive, atol, &g});
   return with_gimbal(b, std::move(r), g);
 }
 
@@ -177,11 +189,8 @@ py::tuple matrix_to_opk(py::handle M, py::handle check_arg, double atol, py::han
 py::tuple quat_to_opk(py::handle qa, double atol, py::handle out) {
   Batch<1> b("quat_to_opk", {{{qa, "q", {4}}}});
   BatchStatus g;
-  py::object r =
-      b.run(out, {3}, kZeroQ, [&g, atol](auto* o, const auto& in, const auto&, index_t n) {
-        using T = scalar_of<decltype(in[0])>;
-        return kb::quat_to_opk(in[0], o, n, static_cast<T>(atol), g);
-      });
+  // kb::quat_to_opk, through quat_to_euler's copy
+  py::object r = b.run(out, {3}, kZeroQ, QuatToEuler{eigrot::opk_sequence, true, atol, &g});
   return with_gimbal(b, std::move(r), g);
 }
 

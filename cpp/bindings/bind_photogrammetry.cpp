@@ -22,35 +22,61 @@ constexpr const char* kCamNotRotation =
     "argument 'camera_to_body' is not a rotation matrix (M M^T - I or cof(M) - M exceeds 1e-4, "
     "e.g. a reflection, a scaled matrix or garbage)";
 
+/// kb::ypr_to_opk / kb::opk_to_ypr of gathered arguments (cam nullptr: the nadir mount).
+/// Both bindings of a direction (with and without camera_to_body) call it through
+/// simd::call with the same argument types: one flattened AVX2 copy per direction and
+/// dtype, where a kernel per Batch<2> / Batch<3> lambda made two (each ~75 KB of code,
+/// with euler_to_matrix and matrix_to_euler inlined).
+template <bool Forward>
+struct ChainKernel {
+  double atol;
+  BatchStatus* gimbal;
+  template <class T>
+  BatchStatus operator()(T* o, const T* const angles, const index_t angles_step,
+                         const T* const conv, const index_t conv_step, const T* const cam,
+                         const index_t cam_step, const index_t n) const {
+    if constexpr (Forward) {
+      return kb::ypr_to_opk(angles, angles_step, conv, conv_step, cam, cam_step, o, n,
+                            static_cast<T>(atol), *gimbal);
+    } else {
+      return kb::opk_to_ypr(angles, angles_step, conv, conv_step, cam, cam_step, o, n,
+                            static_cast<T>(atol), *gimbal);
+    }
+  }
+};
+
 /// ypr_to_opk / opk_to_ypr: (angles, convergence[, camera_to_body]).
 template <bool Forward>
 py::tuple chain(const char* fn, const char* angles_name, py::handle angles, py::handle conv,
                 py::handle cam, double atol, py::handle out) {
-  auto kernel = [](auto&&... a) {
-    if constexpr (Forward) {
-      return kb::ypr_to_opk(a...);
-    } else {
-      return kb::opk_to_ypr(a...);
-    }
-  };
   BatchStatus g;
+  // the batch's arguments gathered into the same types for both lambdas below
+  auto gathered = [&g, atol](auto* o, const auto* const a, const index_t as, const auto* c,
+                             const index_t cs, const auto* m, const index_t ms, index_t n) {
+    using T = std::remove_pointer_t<decltype(o)>;
+    ChainKernel<Forward> k{atol, &g};
+    const T* const a_ = a;
+    const T* const c_ = c;
+    const T* const m_ = m;
+    const index_t as_ = as, cs_ = cs, ms_ = ms, n_ = n;
+    return simd::call(k, o, a_, as_, c_, cs_, m_, ms_, n_);
+  };
   if (cam.is_none()) {
     Batch<2> b(fn, {{{angles, angles_name, {3}}, {conv, "convergence", {}}}});
-    py::object r = b.run(out, {3}, "", [&](auto* o, const auto& in, const auto& step, index_t n) {
-      using T = scalar_of<decltype(in[0])>;
-      return kernel(in[0], step[0], in[1], step[1], static_cast<const T*>(nullptr), index_t(0), o,
-                    n, static_cast<T>(atol), g);
-    });
+    py::object r = b.run(out, {3}, "",
+                         simd::Direct{[&](auto* o, const auto& in, const auto& step, index_t n) {
+                           using T = scalar_of<decltype(in[0])>;
+                           return gathered(o, in[0], step[0], in[1], step[1],
+                                           static_cast<const T*>(nullptr), index_t(0), n);
+                         }});
     return with_gimbal(b, std::move(r), g);
   }
   Batch<3> b(fn, {{{angles, angles_name, {3}}, {conv, "convergence", {}},
                    {cam, "camera_to_body", {3, 3}}}});
-  py::object r =
-      b.run(out, {3}, kCamNotRotation, [&](auto* o, const auto& in, const auto& step, index_t n) {
-        using T = scalar_of<decltype(in[0])>;
-        return kernel(in[0], step[0], in[1], step[1], in[2], step[2], o, n, static_cast<T>(atol),
-                      g);
-      });
+  py::object r = b.run(out, {3}, kCamNotRotation,
+                       simd::Direct{[&](auto* o, const auto& in, const auto& step, index_t n) {
+                         return gathered(o, in[0], step[0], in[1], step[1], in[2], step[2], n);
+                       }});
   return with_gimbal(b, std::move(r), g);
 }
 

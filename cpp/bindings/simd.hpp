@@ -63,4 +63,21 @@ inline decltype(auto) call(F& f, A&... a) {
   return f(a...);
 }
 
+/// A kernel that dispatches inside itself: `call` runs it as it is. For bindings whose
+/// lambdas differ only in how they gather their arguments (a Batch<2> without an
+/// optional input and a Batch<3> with it): each forwards the same argument types to one
+/// function object through `call`, so that there is one flattened AVX2 copy of the
+/// kernel, not one per lambda.
+template <class F>
+struct Direct {
+  F f;
+};
+template <class F>
+Direct(F) -> Direct<F>;
+
+template <class F, class... A>
+inline decltype(auto) call(Direct<F>& d, A&... a) {
+  return d.f(a...);
+}
+
 }  // namespace eigrot_py::simd
