@@ -9,7 +9,7 @@
 #
 # Usage: PYTHON=/path/to/venv/bin/python .ci/cpp-tests.sh [build-root]
 # Environment: PYTHON (default python3), CMAKE (default: cmake on PATH, else the
-# one next to $PYTHON), RELEASE_FLAGS (default "-O2 -DNDEBUG"), BUILD_NICE (a niceness
+# one next to $PYTHON), RELEASE_FLAGS (default "-O1 -DNDEBUG"), BUILD_NICE (a niceness
 # for the compilation, not for the tests: .ci/run compiles in the background at 19 while
 # its Python steps run), CONFIGS (default
 # "g++:Release clang++:Debug"; all four:
@@ -55,17 +55,21 @@ for config in $configs; do
     continue
   fi
   dir="$build_root/$cxx-$bt"
+  t_cfg=$(date +%s)
   echo "=== cpp-tests: $cxx ($("$cxx" --version | head -n1)), $bt, in $dir"
-  # Release at -O2 (RELEASE_FLAGS), not CMake's -O3: GCC's flow-based warnings and
-  # its vectoriser are on at -O2 too, and the tests compile in 27% less CPU
-  # (tests/cpp/batch/test_euler.cpp: 28.5 vs 38.9 s). The kernels' -O3 code is
-  # what the Python extension is built with, and the Python suite runs it.
+  # Release at -O1 (RELEASE_FLAGS), not CMake's -O3: the optimiser is on, so GCC's
+  # flow-based warnings (-Wmaybe-uninitialized) are too and the tests run optimised
+  # code, and the unity units compile in 28% less CPU than at -O2 (46 vs 64 s for
+  # tests/cpp's unity_3; -O2 took 27% less than -O3). The vectorised -O3 code of the
+  # kernels is what the Python extension is built with, and the Python suite runs it
+  # (batch == single and AVX2 == portable bit for bit included).
   "$CMAKE" -S "$here" -B "$dir" "${generator[@]}" "${eigen_args[@]}" \
     -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE="$bt" \
-    -DCMAKE_CXX_FLAGS_RELEASE="${RELEASE_FLAGS:--O2 -DNDEBUG}" \
+    -DCMAKE_CXX_FLAGS_RELEASE="${RELEASE_FLAGS:--O1 -DNDEBUG}" \
     -DEIGROT_BUILD_TESTS=ON -DEIGROT_WERROR=ON -DEIGROT_BUILD_PYTHON=OFF
   nice -n "${BUILD_NICE:-0}" "$CMAKE" --build "$dir" --parallel
   "$CTEST" --test-dir "$dir" --output-on-failure --no-tests=error -j "$(nproc)"
+  echo "cpp-tests: $cxx $bt built and passed in $(($(date +%s) - t_cfg)) s"
   ran=$((ran + 1))
 done
 if [[ $ran -eq 0 ]]; then echo "cpp-tests: nothing ran" >&2; exit 1; fi

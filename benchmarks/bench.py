@@ -784,6 +784,37 @@ def check_deriv_targets(records):
 
 
 # ---------------------------------------------------------------------------
+# N = 1e6 targets of the wave's algebra (issue #15): slerp, power, MRP and Gibbs
+# conversions >= 10x faster than scipy's equivalents or within 1.5x of the memory
+# bound of their bytes (the fresh bound: a call without out=); the mean and the
+# alignment of 1e6 rotations / vector pairs >= 5x faster than scipy's.
+
+ALGEBRA_10X_OPS = ("quat_slerp", "quat_power", "quat_to_mrp", "mrp_to_quat", "matrix_to_mrp",
+                   "mrp_to_matrix", "quat_to_gibbs", "gibbs_to_quat", "matrix_to_gibbs",
+                   "gibbs_to_matrix")
+ALGEBRA_5X_OPS = ("quat_mean", "align_vectors")
+
+
+def check_algebra_targets(records):
+    t = []
+    big_n = max((r["N"] for r in records if r["dtype"] == "float64"), default=0)
+    for r in records:
+        if r["dtype"] != "float64" or r["N"] != big_n or big_n < 2 or "scipy" not in r:
+            continue
+        e, sp = r["eigrot"]["median"], r["scipy"]["median"]
+        if r["op"] in ALGEBRA_10X_OPS:
+            fb = r["bound_fresh"]["median"]
+            t.append({"what": f"N={big_n:g}: {r['op']} >= 10x faster than scipy or <= 1.5x "
+                              "fresh bound",
+                      "met": sp >= 10 * e or e <= 1.5 * fb,
+                      "detail": f"scipy/e {sp / e:.1f}x, e/fresh bound {e / fb:.2f}"})
+        elif r["op"] in ALGEBRA_5X_OPS:
+            t.append({"what": f"N={big_n:g}: {r['op']} >= 5x faster than scipy",
+                      "met": sp >= 5 * e, "detail": f"scipy/e {sp / e:.1f}x"})
+    return t
+
+
+# ---------------------------------------------------------------------------
 # N = 1 of the wave's algebra functions (issue #15: "N = 1 each at most 1 us per
 # call"), each next to scipy's equivalent where scipy has one (--algebra-n1).
 
@@ -1554,6 +1585,7 @@ def check_targets(records, imp, thr):
                                           " float32 >= 1.5x faster than float64",
                                   "met": s >= 1.5, "detail": f"{s:.2f}x"})
     t += check_deriv_targets(records)  # derivatives (issue #16)
+    t += check_algebra_targets(records)  # algebra at N = 1e6 (issue #15)
     if imp.get("eigrot"):
         ms = imp["eigrot"]["median"] * 1e3
         t.append({"what": "import eigrot <= 20 ms after numpy", "met": ms <= 20,
