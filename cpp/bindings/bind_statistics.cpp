@@ -228,8 +228,9 @@ py::object quat_mean_one(py::handle q) {
       st = simd::call(run_sums);
     }
     if (st) return py::none();
-    const double tr = double(sums[0]) + double(sums[4]) + double(sums[7]) + double(sums[9]);
-    if (double(sums[10]) > 0 || !(tr != 0)) return py::none();
+    double sd[eigrot::kQuatMeanSums];
+    for (int k = 0; k < eigrot::kQuatMeanSums; ++k) sd[k] = double(sums[k]);
+    if (!eigrot::quat_mean_sums_ok(sd)) return py::none();
     py::array o = new_array(npy_type_num<T>(), Shape{4});
     T* op = static_cast<T*>(o.mutable_data());
     auto finish = [&] { kb::quat_mean_finish(sums, op, 1); };
@@ -238,6 +239,45 @@ py::object quat_mean_one(py::handle q) {
   };
   if (tn == npy_type_num<float>()) return go(float{});
   return go(double{});
+}
+
+/// Whether one set's packed align_vectors sums pass every test of
+/// align_vectors (eigrot::align_sums_status, and no sensitivity matrix where
+/// the primary pair decides the rotation: an infinite weight or N = 1).
+bool align_sums_ok(const double* p, bool sens) {
+  if (eigrot::align_sums_status(p) != eigrot::AlignStatus::ok) return false;
+  return !(sens && (p[12] == 1.0 || p[11] == 1.0));
+}
+
+/// The packed sums of one set (1-D, `k` entries, float32 or float64) as
+/// doubles in `d`; false for anything else (the caller's general path).
+bool one_set_sums(py::handle sums, int k, double* d) {
+  if (!py::isinstance<py::array>(sums)) return false;
+  const auto a = py::reinterpret_borrow<py::array>(sums);
+  if (a.ndim() != 1 || a.shape(0) != k) return false;
+  if (py::isinstance<py::array_t<double>>(a)) {
+    const auto v = a.unchecked<double, 1>();
+    for (int i = 0; i < k; ++i) d[i] = v(i);
+    return true;
+  }
+  if (py::isinstance<py::array_t<float>>(a)) {
+    const auto v = a.unchecked<float, 1>();
+    for (int i = 0; i < k; ++i) d[i] = double(v(i));
+    return true;
+  }
+  return false;
+}
+
+/// _statistics.py's test of one set's sums before the finish (the errors
+/// come from its general checks when this is False).
+bool align_sums_ok_py(py::handle sums, bool sens) {
+  double d[eigrot::kAlignSums];
+  return one_set_sums(sums, eigrot::kAlignSums, d) && align_sums_ok(d, sens);
+}
+
+bool quat_mean_sums_ok_py(py::handle sums) {
+  double d[eigrot::kQuatMeanSums];
+  return one_set_sums(sums, eigrot::kQuatMeanSums, d) && eigrot::quat_mean_sums_ok(d);
 }
 
 /// align_vectors(a, b) of one set, kernel-ready a and b of the same dtype and
@@ -266,16 +306,10 @@ py::object align_vectors_one(py::handle a_obj, py::handle b_obj, py::handle sens
     } else {
       simd::call(sums);
     }
-    // _align_sums_ok of _statistics.py, on the same (dtype-rounded) sums
-    auto v = [&s](int k) { return double(s[k]); };
-    const double ninf = v(12);
-    if (v(13) > 0 || ninf > 1) return py::none();
-    if (ninf == 1 || v(11) == 1) {
-      if (sens) return py::none();
-      const int pa = ninf == 1 ? 14 : 20, pb = ninf == 1 ? 17 : 23;
-      if (!(v(pa) != 0 || v(pa + 1) != 0 || v(pa + 2) != 0)) return py::none();
-      if (!(v(pb) != 0 || v(pb + 1) != 0 || v(pb + 2) != 0)) return py::none();
-    }
+    // the general path's test, on the same (dtype-rounded) sums
+    double sd[eigrot::kAlignSums];
+    for (int k = 0; k < eigrot::kAlignSums; ++k) sd[k] = double(s[k]);
+    if (!align_sums_ok(sd, sens)) return py::none();
     py::array q = new_array(npy_type_num<T>(), Shape{4});
     py::array sm = sens ? new_array(npy_type_num<T>(), Shape{3, 3}) : null_array();
     T* qp = static_cast<T*>(q.mutable_data());
@@ -376,6 +410,8 @@ void bind_statistics(py::module_& m) {
   m.def("_align_vectors_rssd", &align_vectors_rssd, arg("a"), arg("b"), arg("weights"),
         arg("q"));
   m.def("_quat_mean_one", &quat_mean_one, arg("q"));
+  m.def("_align_sums_ok", &align_sums_ok_py, arg("sums"), arg("return_sensitivity"));
+  m.def("_quat_mean_sums_ok", &quat_mean_sums_ok_py, arg("sums"));
   m.def("_align_vectors_one", &align_vectors_one, arg("a"), arg("b"),
         arg("return_sensitivity") = false);
   m.def("_random_quat_one", &random_quat_one, arg("gen"));

@@ -158,10 +158,8 @@ def _quat_mean_finish(sums: ArrayLike, *, out: NDArray[np.floating] | None = Non
     all zero."""
     fn = "quat_mean"
     s = np.asarray(sums)
-    if s.ndim == 1:  # one mean: the tests below on Python floats, when they pass
-        v = s.tolist()
-        if not v[10] > 0 and v[_TRACE[0]] + v[_TRACE[1]] + v[_TRACE[2]] + v[_TRACE[3]] != 0:
-            return _core._quat_mean_finish(s, out)
+    if s.ndim == 1 and _core._quat_mean_sums_ok(s):  # one mean that passes the tests below
+        return _core._quat_mean_finish(s, out)
     neg = s[..., 10] > 0
     if np.any(neg):
         raise ValueError(f"{fn}: argument 'weights' must be >= 0, got {int(s[..., 10].sum())} "
@@ -284,25 +282,9 @@ def _align_vectors_sums(a: ArrayLike, b: ArrayLike, weights: ArrayLike | None = 
     return _core._align_vectors_sums(aa, ba, weights)
 
 
-def _align_sums_ok(v: list[float], return_sensitivity: bool) -> bool:
-    """Whether the sums of one set (as a list) pass every test of
-    :func:`_check_align_sums`: the same tests on Python floats (NaN included),
-    which for one set cost a fraction of the numpy calls'."""
-    ninf = v[12]
-    if v[13] > 0 or ninf > 1:
-        return False
-    if not (ninf == 1 or v[11] == 1):
-        return True
-    if return_sensitivity:
-        return False
-    pa, pb = (v[14:17], v[17:20]) if ninf == 1 else (v[20:23], v[23:26])
-    # (written out: two generator expressions cost more than the rest at N = 1)
-    return (pa[0] != 0 or pa[1] != 0 or pa[2] != 0) and (pb[0] != 0 or pb[1] != 0 or pb[2] != 0)
-
-
 def _check_align_sums(s: np.ndarray, return_sensitivity: bool) -> None:
     fn = "align_vectors"
-    if s.ndim == 1 and _align_sums_ok(s.tolist(), return_sensitivity):
+    if s.ndim == 1 and _core._align_sums_ok(s, return_sensitivity):
         return  # one set that passes (the errors come from the tests below)
     if np.any(s[..., 13] > 0):
         raise ValueError(f"{fn}: argument 'weights' must be >= 0, got {int(s[..., 13].sum())} "

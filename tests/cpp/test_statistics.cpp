@@ -10,7 +10,9 @@
 
 #include <doctest/doctest.h>
 
+#include <array>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <vector>
 
@@ -208,6 +210,45 @@ TEST_CASE_TEMPLATE("align_vectors: an infinite weight aligns that pair exactly",
   CHECK(eigrot::align_vectors(z2, a2, zinf, 2).status == eigrot::AlignStatus::zero_primary);
   const Vec3<T> nan2[2] = {Vec3<T>(std::numeric_limits<T>::quiet_NaN(), 0, 0), Vec3<T>(0, 1, 0)};
   CHECK(std::isnan(eigrot::align_vectors(nan2, a2, static_cast<const T*>(nullptr), 2).q.w()));
+}
+
+TEST_CASE("quat_mean_sums_ok and align_sums_status: the callers' tests of packed sums") {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  // quat_mean: a mean exists for no negative weight and a non-zero total weight
+  eigrot::QuatMeanSums m;
+  CHECK_FALSE(eigrot::quat_mean_sums_ok(m.s));  // no weight at all
+  CHECK(m.add(Quat<double>(1, 2, 3, 4), 0.0));
+  CHECK_FALSE(eigrot::quat_mean_sums_ok(m.s));  // all weights zero
+  CHECK(m.add(Quat<double>(0, 1, 0, 0), 2.0));
+  CHECK(eigrot::quat_mean_sums_ok(m.s));
+  CHECK(m.add(Quat<double>(0, 0, 1, 0), -1.0));
+  CHECK_FALSE(eigrot::quat_mean_sums_ok(m.s));  // a negative weight, whatever the total
+  eigrot::QuatMeanSums n;
+  CHECK(n.add(Quat<double>(nan, 0, 0, 0)));
+  CHECK(eigrot::quat_mean_sums_ok(n.s));  // NaN passes: its mean is NaN
+  // align_vectors: the errors of align_vectors_from_sums, zero primary vectors
+  // also where other sums are not finite
+  using S = eigrot::AlignStatus;
+  const auto status = [](std::initializer_list<std::array<double, 7>> pairs) {
+    eigrot::AlignSums a;  // each pair: a (3), b (3), weight
+    for (const auto& p : pairs)
+      a.add(Vec3<double>(p[0], p[1], p[2]), Vec3<double>(p[3], p[4], p[5]), p[6]);
+    CHECK(eigrot::align_vectors_from_sums<double>(a.s).status ==
+          (eigrot::align_sums_status(a.s) == S::zero_primary && !std::isfinite(a.s[0])
+               ? S::ok : eigrot::align_sums_status(a.s)));
+    return eigrot::align_sums_status(a.s);
+  };
+  CHECK(status({{1, 0, 0, 0, 1, 0, 1}, {0, 1, 0, 1, 0, 0, 1}}) == S::ok);
+  CHECK(status({{1, 0, 0, 0, 1, 0, 1}}) == S::ok);                          // one pair
+  CHECK(status({{0, 0, 0, 0, 1, 0, 1}}) == S::zero_primary);                // its a is zero
+  CHECK(status({{1, 0, 0, 0, 0, 0, 1}}) == S::zero_primary);                // its b is zero
+  CHECK(status({{0, 0, 0, 0, 1, 0, 1}, {0, 1, 0, 1, 0, 0, 1}}) == S::ok);   // not primary
+  CHECK(status({{0, 0, 0, 0, 1, 0, inf}, {0, 1, 0, 1, 0, 0, 1}}) == S::zero_primary);
+  CHECK(status({{1, 0, 0, 0, 1, 0, inf}, {0, 1, 0, 1, 0, 0, inf}}) == S::several_infinite);
+  CHECK(status({{1, 0, 0, 0, 1, 0, -1}, {0, 1, 0, 1, 0, 0, inf}}) == S::negative_weight);
+  CHECK(status({{0, 0, 0, 0, 1, 0, inf}, {nan, 1, 0, 1, 0, 0, 1}}) == S::zero_primary);
+  CHECK(status({{nan, 0, 0, 0, 1, 0, 1}}) == S::ok);  // NaN: no error, NaN results
 }
 
 // ---------------------------------------------------------------------------

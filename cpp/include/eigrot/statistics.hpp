@@ -89,6 +89,14 @@ struct QuatMeanSums {
   double weight() const noexcept { return s[0] + s[4] + s[7] + s[9]; }
 };
 
+/// Whether packed mean sums p (see kQuatMeanSums) have a mean: no negative
+/// weight and a non-zero total weight (all-zero weights leave the mean
+/// undefined). NaN sums pass (their mean is NaN). The one test of the
+/// callers' fast paths; the errors themselves are the callers' to raise.
+inline bool quat_mean_sums_ok(const double* p) noexcept {
+  return !(p[10] > 0.0) && (p[0] + p[4] + p[7] + p[9]) != 0.0;
+}
+
 /// Markley's mean from packed sums p[0..9] (see kQuatMeanSums): the unit
 /// eigenvector of the largest eigenvalue of K, canonical sign.
 ///
@@ -188,6 +196,25 @@ enum class AlignStatus : int {
   several_infinite,  ///< more than one infinite weight
   zero_primary,      ///< the infinitely weighted (or only) pair has a zero vector
 };
+
+/// The caller's error that packed align_vectors sums p (see kAlignSums)
+/// report, if any: negative weights, more than one infinite weight, a zero
+/// vector in the primary pair (the one of infinite weight, or the only
+/// pair; reported even where other sums are not finite, which
+/// align_vectors_from_sums would give NaN for). Non-finite sums are no error
+/// otherwise. The one test of the callers' fast paths (eigrot.align_vectors
+/// raises these errors before the finish).
+inline AlignStatus align_sums_status(const double* p) noexcept {
+  if (p[13] > 0.0) return AlignStatus::negative_weight;
+  if (p[12] > 1.0) return AlignStatus::several_infinite;
+  if (p[12] == 1.0 || p[11] == 1.0) {
+    const int o = p[12] == 1.0 ? 14 : 20;
+    if ((p[o] == 0.0 && p[o + 1] == 0.0 && p[o + 2] == 0.0) ||
+        (p[o + 3] == 0.0 && p[o + 4] == 0.0 && p[o + 5] == 0.0))
+      return AlignStatus::zero_primary;
+  }
+  return AlignStatus::ok;
+}
 
 /// The result of align_vectors: quat_rotate(q, b_i) best matches a_i.
 template <class T>
