@@ -256,8 +256,11 @@ class BlockWriter {
   /// Outputs of at least this many bytes are streamed.
   static constexpr std::size_t kStreamBytes = std::size_t(8) << 20;
 
-  /// `policy` off: plain stores whatever streaming() says (the kernels whose
-  /// arithmetic outweighs their stores, where streaming measured slower).
+  /// Streams when both decisions allow it: the kernel's (`policy` off: plain
+  /// stores always, for the kernels whose arithmetic outweighs their stores,
+  /// where streaming measured slower whatever the output) and the caller's
+  /// (the thread's streaming(): off for outputs whose pages are new), and the
+  /// output is at least kStreamBytes.
   BlockWriter(T* out, index_t n_scalars, Streaming policy = Streaming::automatic) noexcept
       : out_(out),
         stream_(kCanStream && policy == Streaming::automatic &&
