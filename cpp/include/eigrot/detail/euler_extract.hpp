@@ -74,9 +74,14 @@ inline T canonical_outer(T t) noexcept {
 ///    set to 0 and the determined sum or difference carried by the first.
 ///    4 eps covers the rounding noise of those entries in matrices built at
 ///    exact lock (measured up to 2.7 eps for quat_to_matrix of a locked
-///    quaternion), so locked input gives a 0 third angle deterministically;
-///    zeroing costs at most 2 * 4 eps (~1.8e-15 in float64) in those two
-///    entries of the reproduced matrix.
+///    quaternion), so locked input gives a 0 third angle deterministically.
+///    The middle angle's factor (|cos x2| Tait-Bryan, |sin x2| proper) is then
+///    taken as max(d_x, 0), the projection of the direct pair d = h (cos t,
+///    sin t) on the direction (1, 0) of the zeroed angle, instead of its
+///    length h: the four entries that carry the factor (the direct pair and
+///    the other angle's pair) are then off by h |sin t| (h for cos t < 0),
+///    where the length h made them off by 2 h |sin(t / 2)|, up to 2 h: at
+///    most 4 eps (~8.9e-16 in float64) instead of 8 eps.
 /// This is the matrix counterpart of the half-angle quaternion method of
 /// E. Bernardes and S. Viollet, "Quaternion to Euler angles conversion: a
 /// direct, general and computationally efficient method", PLOS ONE 17(11),
@@ -108,8 +113,9 @@ inline Vec3<T> extract_euler_scalar(const Mat3<T>& m_in, const EulerSequence& se
     const Dir<T> w{A(1, 1) + A(2, 0), A(1, 0) - A(2, 1)};  // (1 - sin x2) dir(x3 - x1)
     const Dir<T> d = zero_first ? p : v;
     const T h = std::hypot(d.x, d.y);  // |cos x2|
-    x2 = std::atan2(sb, h);
-    distance = std::atan2(h, std::abs(sb));  // pi/2 - |x2|, without cancellation
+    const T hx = h <= tiny ? (d.x > T(0) ? d.x : T(0)) : h;  // locked: see above
+    x2 = std::atan2(sb, hx);
+    distance = std::atan2(hx, std::abs(sb));  // pi/2 - |x2|, without cancellation
     const bool up = sb >= T(0);              // near +pi/2 the sum, near -pi/2 the difference
     if (!zero_first) {
       if (h <= tiny) {
@@ -140,8 +146,9 @@ inline Vec3<T> extract_euler_scalar(const Mat3<T>& m_in, const EulerSequence& se
     const Dir<T> w{A(1, 1) - A(2, 2), A(2, 1) + A(1, 2)};  // (1 - cos x2) dir(x1 - x3)
     const Dir<T> d = zero_first ? p : v;
     const T h = std::hypot(d.x, d.y);  // |sin x2|
-    x2 = std::atan2(sg * h, cb);
-    distance = std::atan2(h, std::abs(cb));  // min(|x2|, pi - |x2|)
+    const T hx = h <= tiny ? (d.x > T(0) ? d.x : T(0)) : h;  // locked: see above
+    x2 = std::atan2(sg * hx, cb);
+    distance = std::atan2(hx, std::abs(cb));  // min(|x2|, pi - |x2|)
     const bool up = cb >= T(0);              // near 0 the sum, near pi the difference
     if (!zero_first) {
       if (h <= tiny) {
@@ -211,10 +218,13 @@ inline T euler_args(T a00, T a01, T a02, T a10, T a11, T a12, T a20, T a21, T a2
   }
   const T h2 = px * px + py * py;
   const T h = std::sqrt(h2);  // |cos x2| (Tait-Bryan), |sin x2| (proper)
+  const T e_lock = tiny - h;  // sign bit set iff h > tiny (unlocked); NaN: slow anyway
+  // locked: the factor max(px, +0) instead of h (extract_euler_scalar's comment)
+  const T hx = select_neg(e_lock, h, px > T(0) ? px : T(0));
   if constexpr (!Proper) {
-    my = a02, mx = h;  // x2 = atan2(sin x2, |cos x2|); distance atan2(|cos|, |sin|)
+    my = a02, mx = hx;  // x2 = atan2(sin x2, |cos x2|); distance atan2(|cos|, |sin|)
   } else {
-    my = sg * h, mx = a00;  // x2 = atan2(sg |sin x2|, cos x2); distance atan2(|sin|, |cos|)
+    my = sg * hx, mx = a00;  // x2 = atan2(sg |sin x2|, cos x2); distance atan2(|sin|, |cos|)
   }
   // The other angle, unlocked: the sum or difference, whichever has the
   // factor >= 1 (up or not), minus the direct angle, as one atan2.
@@ -236,7 +246,6 @@ inline T euler_args(T a00, T a01, T a02, T a10, T a11, T a12, T a20, T a21, T a2
   // difference alone (up: angle(u); down: +-angle(w)).
   const bool neg_w = (!Proper && !ZeroFirst) || (Proper && ZeroFirst);
   const T lyd = neg_w ? -wy : wy;
-  const T e_lock = tiny - h;  // sign bit set iff h > tiny (unlocked); NaN: slow anyway
   dy = select_neg(e_lock, py, T(0));
   dx = select_neg(e_lock, px, T(1));
   oy = select_neg(e_lock, select_neg(e_up, dyn, uyn), select_neg(e_up, lyd, uy));
