@@ -346,6 +346,14 @@ def _close(a, b, tol):
                                atol=tol, rtol=0)
 
 
+def _gibbs_close(a, b, tol):
+    """Gibbs vectors compared as the rotations they denote: near a half turn they
+    reach 1e5 and more, where an error of float32 rounding in the input's w
+    (~1e-7 / w relative) is the conditioning of the map, not a wrong result."""
+    _same_rotation_q(np_gibbs_to_quat(np.asarray(a, np.float64)),
+                     np_gibbs_to_quat(np.asarray(b, np.float64)), tol)
+
+
 def _euler_close(seq):
     def cmp(a, b, tol):  # compare the rotations the angles denote
         _close(np_euler_to_matrix(np.asarray(a, np.float64), seq),
@@ -656,7 +664,7 @@ def algebra_ops():
            lambda p: np_quat_to_matrix(np_mrp_to_quat(p)), lambda p: R.from_mrp(p).as_matrix(),
            (3, 3)),
         Op("quat_to_gibbs", lambda n, dt, g: (_unit_quats(n, dt, g),), _e("quat_to_gibbs"),
-           np_quat_to_gibbs, _sp_gibbs, (3,),
+           np_quat_to_gibbs, _sp_gibbs, (3,), cmp=_gibbs_close,
            note="scipy: from_quat(q).as_quat(canonical=True), then v / w"),
         Op("gibbs_to_quat", lambda n, dt, g: (_gibbs(n, dt, g),), _e("gibbs_to_quat"),
            np_gibbs_to_quat,
@@ -666,7 +674,7 @@ def algebra_ops():
         Op("matrix_to_gibbs", lambda n, dt, g: (_matrices(n, dt, g),), _e("matrix_to_gibbs"),
            lambda M: np_quat_to_gibbs(np_matrix_to_quat(M)),
            lambda M: _sp_gibbs(R.from_matrix(M).as_quat(scalar_first=True)), (3,),
-           note="scipy: from_matrix(M).as_quat(canonical=True), then v / w"),
+           cmp=_gibbs_close, note="scipy: from_matrix(M).as_quat(canonical=True), then v / w"),
         Op("gibbs_to_matrix", lambda n, dt, g: (_gibbs(n, dt, g),), _e("gibbs_to_matrix"),
            lambda x: np_quat_to_matrix(np_gibbs_to_quat(x)),
            lambda x: R.from_quat(np.concatenate([x, np.ones(x.shape[:-1] + (1,))], -1)
