@@ -522,6 +522,23 @@ def euler_to_matrix(angles, seq: str, passive: bool = False) -> np.ndarray:
     return m.T.copy() if passive else m
 
 
+def euler_to_matrix_longdouble(angles, seq: str) -> np.ndarray:
+    """Euler angles ``(..., 3)`` to matrices ``(..., 3, 3)`` in numpy's long double
+    (80-bit on x86-64), vectorised: the product of the active elementary matrices in
+    the order of :func:`euler_to_matrix`, of sin and cos in long double, for measuring
+    float64 results to below their own rounding."""
+    a = np.asarray(angles).astype(np.longdouble)
+    lo = seq.lower()
+    m = []
+    for k in range(3):
+        c, s = np.cos(a[..., k]), np.sin(a[..., k])
+        o, z = np.ones_like(c), np.zeros_like(c)
+        rows = {"x": ((o, z, z), (z, c, -s), (z, s, c)), "y": ((c, z, s), (z, o, z), (-s, z, c)),
+                "z": ((c, -s, z), (s, c, z), (z, z, o))}[lo[k]]
+        m.append(np.stack([np.stack(r, -1) for r in rows], -2))
+    return m[0] @ m[1] @ m[2] if seq.isupper() else m[2] @ m[1] @ m[0]
+
+
 def opk_to_matrix(opk) -> np.ndarray:
     """Omega-phi-kappa to the object-to-image matrix ``M_z(kappa) M_y(phi) M_x(omega)``
     (passive elementary matrices; Wolf, *Elements of Photogrammetry*)."""

@@ -223,20 +223,6 @@ def test_exact_lock_sets_third_angle_to_zero(seq):
     np.testing.assert_array_equal(gq[:, 2], 0.0)
 
 
-def _elementary_ld(axis: str, t: np.ndarray) -> np.ndarray:
-    """Active elementary rotations in long double (80-bit on x86-64)."""
-    c, s = np.cos(t), np.sin(t)
-    o, z = np.ones_like(t), np.zeros_like(t)
-    rows = {"x": ((o, z, z), (z, c, -s), (z, s, c)), "y": ((c, z, s), (z, o, z), (-s, z, c)),
-            "z": ((c, -s, z), (s, c, z), (z, z, o))}[axis]
-    return np.stack([np.stack(r, -1) for r in rows], -2)
-
-
-def _euler_to_matrix_ld(a: np.ndarray, seq: str) -> np.ndarray:
-    m = [_elementary_ld(ax, a[:, k].astype(np.longdouble)) for k, ax in enumerate(seq.lower())]
-    return m[0] @ m[1] @ m[2] if seq.isupper() else m[2] @ m[1] @ m[0]
-
-
 @pytest.mark.skipif(np.finfo(np.longdouble).eps >= np.finfo(np.float64).eps,
                     reason="needs a long double wider than float64")
 @pytest.mark.parametrize("seq", ["XYZ", "zyx", "ZXZ", "yzy"])
@@ -254,11 +240,12 @@ def test_zeroed_band_reproduces_matrix_to_4_eps(seq):
     else:
         mid = np.where(g.random(n) < 0.5, np.pi / 2 - d, -np.pi / 2 + d)
     a = np.stack([g.uniform(-3, 3, n), mid, g.uniform(-3, 3, n)], -1)
-    M = _euler_to_matrix_ld(a, seq).astype(np.float64)
+    M = ref.euler_to_matrix_longdouble(a, seq).astype(np.float64)
     got = eigrot.matrix_to_euler(M, seq, gimbal="ignore")
     band = got[:, 2] == 0
     assert band.sum() > n // 4  # the band is reached
-    err = np.abs(_euler_to_matrix_ld(got, seq) - M.astype(np.longdouble)).max(axis=(1, 2))
+    err = np.abs(ref.euler_to_matrix_longdouble(got, seq) - M.astype(np.longdouble))
+    err = err.max(axis=(1, 2))
     eps = np.finfo(np.float64).eps
     assert float(err[band].max()) <= 4.5 * eps
     assert float(err[~band].max()) <= 2 * eps

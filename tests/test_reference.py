@@ -529,14 +529,6 @@ needs_ld = pytest.mark.skipif(np.finfo(np.longdouble).eps > 1e-18,
                               reason="long double is not extended precision here")
 
 
-def _ld_elementary(axis, t):
-    c, s = np.cos(LD(t)), np.sin(LD(t))
-    z, o = LD(0), LD(1)
-    return {"x": np.array([[o, z, z], [z, c, -s], [z, s, c]]),
-            "y": np.array([[c, z, s], [z, o, z], [-s, z, c]]),
-            "z": np.array([[c, -s, z], [s, c, z], [z, z, o]])}[axis]
-
-
 @needs_ld
 @pytest.mark.parametrize("seq", ALL_SEQS)
 def test_euler_accuracy_longdouble(seq, rng):
@@ -544,9 +536,7 @@ def test_euler_accuracy_longdouble(seq, rng):
     # so it is within ~2 ulps of the true product (scipy, via quaternions, is not
     # always: that is what the 1e-15 margin above absorbs).
     for x in rng.uniform(-PI, PI, (30, 3)):
-        a = seq.lower()
-        e = [_ld_elementary(a[i], x[i]) for i in range(3)]
-        t = e[0] @ e[1] @ e[2] if seq.isupper() else e[2] @ e[1] @ e[0]
+        t = ref.euler_to_matrix_longdouble(x, seq)
         assert np.abs(ref.euler_to_matrix(x, seq) - t).max() <= 2 * EPS
 
 

@@ -50,16 +50,12 @@ template <bool Forward>
 py::tuple chain(const char* fn, const char* angles_name, py::handle angles, py::handle conv,
                 py::handle cam, double atol, py::handle out) {
   BatchStatus g;
-  // the batch's arguments gathered into the same types for both lambdas below
-  auto gathered = [&g, atol](auto* o, const auto* const a, const index_t as, const auto* c,
-                             const index_t cs, const auto* m, const index_t ms, index_t n) {
-    using T = std::remove_pointer_t<decltype(o)>;
+  // both lambdas below call this one with the batch's arguments, so that simd::call
+  // sees the same argument types from both
+  auto gathered = [&g, atol](auto* o, const auto* a, index_t as, const auto* c, index_t cs,
+                             const auto* m, index_t ms, index_t n) {
     ChainKernel<Forward> k{atol, &g};
-    const T* const a_ = a;
-    const T* const c_ = c;
-    const T* const m_ = m;
-    const index_t as_ = as, cs_ = cs, ms_ = ms, n_ = n;
-    return simd::call(k, o, a_, as_, c_, cs_, m_, ms_, n_);
+    return simd::call(k, o, a, as, c, cs, m, ms, n);
   };
   if (cam.is_none()) {
     Batch<2> b(fn, {{{angles, angles_name, {3}}, {conv, "convergence", {}}}});

@@ -249,23 +249,20 @@ bool align_sums_ok(const double* p, bool sens) {
   return !(sens && (p[12] == 1.0 || p[11] == 1.0));
 }
 
-/// The packed sums of one set (1-D, `k` entries, float32 or float64) as
-/// doubles in `d`; false for anything else (the caller's general path).
+/// The packed sums of one set (kernel-ready as ready_type says, 1-D, `k`
+/// entries) as doubles in `d`; false for anything else (the caller's general path).
 bool one_set_sums(py::handle sums, int k, double* d) {
-  if (!py::isinstance<py::array>(sums)) return false;
+  const int tn = ready_type(sums);
+  if (!tn) return false;
   const auto a = py::reinterpret_borrow<py::array>(sums);
   if (a.ndim() != 1 || a.shape(0) != k) return false;
-  if (py::isinstance<py::array_t<double>>(a)) {
-    const auto v = a.unchecked<double, 1>();
-    for (int i = 0; i < k; ++i) d[i] = v(i);
-    return true;
-  }
-  if (py::isinstance<py::array_t<float>>(a)) {
-    const auto v = a.unchecked<float, 1>();
-    for (int i = 0; i < k; ++i) d[i] = double(v(i));
-    return true;
-  }
-  return false;
+  auto copy = [&](auto tag) {
+    const auto* p = static_cast<const decltype(tag)*>(a.data());
+    for (int i = 0; i < k; ++i) d[i] = double(p[i]);
+  };
+  if (tn == npy_type_num<float>()) copy(float{});
+  else copy(double{});
+  return true;
 }
 
 /// _statistics.py's test of one set's sums before the finish (the errors

@@ -283,15 +283,11 @@ inline AlignResult<T> align_vectors_from_sums(const double* p) noexcept {
   r.q = Quat<T>(nan_v<T>, nan_v<T>, nan_v<T>, nan_v<T>);
   r.rssd = nan_v<T>;
   r.sensitivity.setConstant(nan_v<T>);
+  r.status = align_sums_status(p);
+  // (a zero primary vector is reported below, after the test of finite sums)
+  if (r.status == AlignStatus::negative_weight || r.status == AlignStatus::several_infinite)
+    return r;
   r.status = AlignStatus::ok;
-  if (p[13] > 0.0) {
-    r.status = AlignStatus::negative_weight;
-    return r;
-  }
-  if (p[12] > 1.0) {
-    r.status = AlignStatus::several_infinite;
-    return r;
-  }
   Eigen::Matrix3d B;
   B << p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8];
   bool finite = B.allFinite() && std::isfinite(p[9]) && std::isfinite(p[10]);
