@@ -112,13 +112,16 @@ py::object davenport_to_quat(py::handle axes, py::handle angles, py::handle orde
   });
 }
 
-py::tuple with_gimbal(const shape_t& batch, py::object angles, const BatchStatus& g) {
-  return py::make_tuple(std::move(angles), g.count,
-                        g.count ? index_str(g.first, batch) : std::string());
+/// The angles alone when no rotation is near gimbal lock (the common case:
+/// no tuple to build and unpack at N = 1), else (angles, n_gimbal,
+/// first_gimbal_index) for the Python wrapper's gimbal policy.
+py::object with_gimbal(const shape_t& batch, py::object angles, const BatchStatus& g) {
+  if (!g.count) return angles;
+  return py::make_tuple(std::move(angles), g.count, index_str(g.first, batch));
 }
 
-py::tuple matrix_to_davenport(py::handle M, py::handle axes, py::handle order,
-                              py::handle check_arg, double atol, py::handle out) {
+py::object matrix_to_davenport(py::handle M, py::handle axes, py::handle order,
+                               py::handle check_arg, py::handle out, double atol) {
   const char* fn = "matrix_to_davenport";
   const bool intrinsic = parse_order(fn, order);
   const bool check = flag_arg(check_arg, fn, "check");
@@ -136,8 +139,8 @@ py::tuple matrix_to_davenport(py::handle M, py::handle axes, py::handle order,
   return with_gimbal(b.batch_shape(), std::move(r), g);
 }
 
-py::tuple quat_to_davenport(py::handle q, py::handle axes, py::handle order, double atol,
-                            py::handle out) {
+py::object quat_to_davenport(py::handle q, py::handle axes, py::handle order, py::handle out,
+                             double atol) {
   const char* fn = "quat_to_davenport";
   const bool intrinsic = parse_order(fn, order);
   Batch<2> b(fn, {{{q, "q", {4}}, {axes, "axes", {3, 3}}}});
@@ -195,10 +198,11 @@ void bind_davenport(py::module_& m) {
         arg("order") = "e", arg("out") = none);
   m.def("davenport_to_quat", &davenport_to_quat, arg("axes"), arg("angles"), arg("order") = "e",
         arg("out") = none);
+  // atol last, after out: the Python wrappers pass it only to change it
   m.def("matrix_to_davenport", &matrix_to_davenport, arg("M"), arg("axes"), arg("order") = "e",
-        arg("check") = true, arg("atol") = eigrot::gimbal_atol<double>, arg("out") = none);
+        arg("check") = true, arg("out") = none, arg("atol") = eigrot::gimbal_atol<double>);
   m.def("quat_to_davenport", &quat_to_davenport, arg("q"), arg("axes"), arg("order") = "e",
-        arg("atol") = eigrot::gimbal_atol<double>, arg("out") = none);
+        arg("out") = none, arg("atol") = eigrot::gimbal_atol<double>);
   m.def("_unwrap_euler", &unwrap_euler, arg("angles"), arg("seq"));
 }
 

@@ -225,16 +225,16 @@ def matrix_to_davenport(
     axes: ArrayLike,
     order: str = 'e',
     check: bool = True,
-    atol: float = 1e-06,
     out: _Floats | None = None,
-) -> _AnglesGimbal: ...
+    atol: float = 1e-06,
+) -> _Floats | _AnglesGimbal: ...
 def quat_to_davenport(
     q: ArrayLike,
     axes: ArrayLike,
     order: str = 'e',
-    atol: float = 1e-06,
     out: _Floats | None = None,
-) -> _AnglesGimbal: ...
+    atol: float = 1e-06,
+) -> _Floats | _AnglesGimbal: ...
 def _unwrap_euler(angles: ArrayLike, seq: str) -> _Floats: ...
 
 # bind_rodrigues.cpp

@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import _core
-from ._euler import GIMBAL_ATOL, Gimbal, _check_gimbal
+from ._euler import Gimbal, _check_gimbal
 from ._euler import _angles_out as _euler_angles_out
 from ._lazy import core_signature, defer
 from ._util import flag as _flag
@@ -64,13 +64,17 @@ def _axes_for(axes: ArrayLike, data: object) -> ArrayLike:
 
 
 _F64 = np.dtype(np.float64)
+_ndarray = np.ndarray
   # float64 data: the axes as they are, without _axes_for's call (N = 1 cost)
 
 
-def _angles_out(fn: str, res: tuple[np.ndarray, int, str], gimbal: str, degrees: bool
-                ) -> np.ndarray:
-    """eigrot's one gimbal policy (warn / raise / ignore; once per lazy compute)."""
-    return _euler_angles_out(fn, res, gimbal, degrees, None, _WHAT)
+def _angles_out(fn: str, res: np.ndarray | tuple[np.ndarray, int, str], gimbal: str,
+                degrees: bool) -> np.ndarray:
+    """eigrot's one gimbal policy (warn / raise / ignore; once per lazy compute).
+    The kernels return the angles alone when no rotation is near gimbal lock,
+    else (angles, count, first index)."""
+    full = res if isinstance(res, tuple) else (res, 0, "")
+    return _euler_angles_out(fn, full, gimbal, degrees, None, _WHAT)
 
 
 @core_signature("(3)->(3,3)", args=('angles',))
@@ -182,9 +186,9 @@ def matrix_to_davenport(M: ArrayLike, axes: ArrayLike, order: str = "e", *,
         if gimbal != "warn":
             _check_gimbal("matrix_to_davenport", gimbal)
         ax = axes if getattr(M, "dtype", None) is _F64 else _axes_for(axes, M)
-        res = _core.matrix_to_davenport(M, ax, order, check, GIMBAL_ATOL, out)
-        if not res[1] and not degrees:
-            return res[0]
+        res = _core.matrix_to_davenport(M, ax, order, check, out)
+        if type(res) is _ndarray and not degrees:  # no rotation near gimbal lock
+            return res
         return _angles_out("matrix_to_davenport", res, gimbal, degrees)
     except _core.LazyArrayInput:
         return defer(matrix_to_davenport, locals())
@@ -209,9 +213,9 @@ def quat_to_davenport(q: ArrayLike, axes: ArrayLike, order: str = "e", *, degree
         if gimbal != "warn":
             _check_gimbal("quat_to_davenport", gimbal)
         ax = axes if getattr(q, "dtype", None) is _F64 else _axes_for(axes, q)
-        res = _core.quat_to_davenport(q, ax, order, GIMBAL_ATOL, out)
-        if not res[1] and not degrees:
-            return res[0]
+        res = _core.quat_to_davenport(q, ax, order, out)
+        if type(res) is _ndarray and not degrees:  # no rotation near gimbal lock
+            return res
         return _angles_out("quat_to_davenport", res, gimbal, degrees)
     except _core.LazyArrayInput:
         return defer(quat_to_davenport, locals())

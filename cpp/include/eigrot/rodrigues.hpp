@@ -63,17 +63,19 @@ inline T quat_to_mrp_fast(T w, T x, T y, T z, T& px, T& py, T& pz) noexcept {
   return ((n2 >= rod_lo<T>) & (n2 <= rod_hi<T>)) ? T(0) : T(1);
 }
 
-/// mrp_to_quat for |p|^2 <= rod_hi giving w > 0 (so no canonical fix needed);
-/// |p| > 1 through the shadow -p / |p|^2 (|shadow|^2 = 1 / |p|^2).
+/// mrp_to_quat for |p|^2 <= rod_hi giving w > 0 (so no canonical fix needed):
+/// (1 - |p|^2, 2 p) / (1 + |p|^2), and for |p| > 1 the same of the shadow
+/// s = -p / |p|^2, (1 - 1 / |p|^2, -2 p / |p|^2) / (1 + 1 / |p|^2)
+/// = (|p|^2 - 1, -2 p) / (|p|^2 + 1): one reciprocal d = 1 / (1 + |p|^2)
+/// for both, w = 1 - 2 d for |p| > 1 (exact to 0.5 ulp for huge p, where
+/// (|p|^2 - 1) d is off by 3).
 template <class T>
 inline T mrp_to_quat_fast(T px, T py, T pz, T& w, T& x, T& y, T& z) noexcept {
   const T n2 = px * px + py * py + pz * pz;
   const bool big = n2 > T(1);
-  const T inv2 = T(1) / n2;
-  const T s2 = big ? inv2 : n2;
-  const T r = T(1) / (T(1) + s2);
-  const T f = big ? -(T(2) * r) * inv2 : T(2) * r;
-  w = (T(1) - s2) * r + T(0);  // + 0: -0 -> +0, as quat_canonical
+  const T d = T(1) / (T(1) + n2);
+  const T f = (big ? T(-2) : T(2)) * d;
+  w = (big ? T(1) - T(2) * d : (T(1) - n2) * d) + T(0);  // + 0: -0 -> +0, as quat_canonical
   x = f * px + T(0);
   y = f * py + T(0);
   z = f * pz + T(0);

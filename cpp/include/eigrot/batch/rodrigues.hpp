@@ -40,14 +40,13 @@ inline BatchStatus rodrigues_blocked(const T* in, T* out, index_t n, const T (&p
     const index_t cnt = std::min(B, n - i0);
     constexpr std::size_t Bs = static_cast<std::size_t>(B);
     T a[KI][Bs], o[KO][Bs], slow[Bs];
+    prefetch_ahead<static_cast<index_t>(KI)>(in + static_cast<index_t>(KI) * i0);
     for (index_t j = 0; j < cnt; ++j)
       for (std::size_t k = 0; k < KI; ++k) a[k][j] = in[static_cast<index_t>(KI) * (i0 + j) + static_cast<index_t>(k)];
     for (index_t j = cnt; j < B; ++j)
       for (std::size_t k = 0; k < KI; ++k) a[k][j] = pad[k];
     for (index_t j = 0; j < B; ++j) slow[j] = lane(a, o, j);
-    for (index_t j = 0; j < cnt; ++j)
-      for (std::size_t k = 0; k < KO; ++k)
-        out[static_cast<index_t>(KO) * (i0 + j) + static_cast<index_t>(k)] = o[k][j];
+    store_aos(out + static_cast<index_t>(KO) * i0, cnt, o);
     if (eigrot::detail::any_flag(slow)) {
       for (index_t j = 0; j < cnt; ++j)
         if (slow[j] != T(0)) {

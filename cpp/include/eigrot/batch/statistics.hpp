@@ -106,6 +106,20 @@ inline bool quat_mean_group(const T* q, const T* w, index_t m, double* s) noexce
       redo.add(one);
     }
   };
+  if (m < Li) {
+    // No full block (one quaternion, or a few): the elements one by one into
+    // one lane. A padded block would add the same terms in the same order
+    // (its lanes' sum is 0 + t_0 + t_1 + ...), so the sums are the same bit
+    // for bit, without a block's 16 lanes (the cost of an N = 1 call).
+    double acc1[10][1] = {};
+    double neg1[1] = {};
+    for (index_t j = 0; j < m; ++j)
+      if (quat_mean_block<HasW, T, 1>(q + 4 * j, HasW ? w + j : nullptr, acc1, neg1))
+        redo_block(j, 1);
+    for (int k = 0; k < 10; ++k) s[k] = (0.0 + acc1[k][0]) + redo.s[k];
+    s[10] = 0.0 + neg1[0];
+    return !zero;
+  }
   index_t i = 0;
   for (; i + Li <= m; i += Li)
     if (quat_mean_block<HasW, T, L>(q + 4 * i, HasW ? w + i : nullptr, acc, neg))
@@ -174,6 +188,14 @@ template <bool HasW, class T>
 inline void align_group(const T* a, const T* b, const T* w, index_t m, double* s) noexcept {
   constexpr std::size_t L = std::size_t(kStatBlock);
   constexpr index_t Li = kStatBlock;
+  if (m < Li) {  // no full block: one lane, the same sums (quat_mean_group)
+    double acc1[kAlignLanes][1] = {};
+    for (index_t j = 0; j < m; ++j)
+      align_block<HasW, T, 1>(a + 3 * j, b + 3 * j, HasW ? w + j : nullptr, acc1);
+    for (int k = 0; k < kAlignSums; ++k) s[k] = 0.0 + acc1[k][0];
+    s[11] = double(m);
+    return;
+  }
   double acc[kAlignLanes][L] = {};
   index_t i = 0;
   for (; i + Li <= m; i += Li)
@@ -270,23 +292,30 @@ inline void align_vectors_rssd(const T* a, index_t a_step, const T* b, index_t b
     const T* ag = a + g * a_step;
     const T* bg = b + g * b_step;
     const T* wg = w ? w + g * w_step : nullptr;
-    double acc[L] = {};
-    for (index_t i0 = 0; i0 < m; i0 += Li) {
-      const index_t cnt = m - i0 < Li ? m - i0 : Li;
-      for (std::size_t j = 0; j < L; ++j) {
-        const bool in = index_t(j) < cnt;
-        const index_t e = i0 + (in ? index_t(j) : 0);
-        const double b0 = double(bg[3 * e]), b1 = double(bg[3 * e + 1]), b2 = double(bg[3 * e + 2]);
-        const double d0 = double(ag[3 * e]) - (R(0, 0) * b0 + R(0, 1) * b1 + R(0, 2) * b2);
-        const double d1 = double(ag[3 * e + 1]) - (R(1, 0) * b0 + R(1, 1) * b1 + R(1, 2) * b2);
-        const double d2 = double(ag[3 * e + 2]) - (R(2, 0) * b0 + R(2, 1) * b1 + R(2, 2) * b2);
-        const double wt = wg ? double(wg[e]) : 1.0;
-        const double r2 = d0 * d0 + d1 * d1 + d2 * d2;
-        acc[j] += (!in || wt == inf) ? 0.0 : wt * r2;
-      }
-    }
+    // w_e |a_e - R b_e|^2 (0 for an infinite weight)
+    auto term = [&](index_t e) {
+      const double b0 = double(bg[3 * e]), b1 = double(bg[3 * e + 1]), b2 = double(bg[3 * e + 2]);
+      const double d0 = double(ag[3 * e]) - (R(0, 0) * b0 + R(0, 1) * b1 + R(0, 2) * b2);
+      const double d1 = double(ag[3 * e + 1]) - (R(1, 0) * b0 + R(1, 1) * b1 + R(1, 2) * b2);
+      const double d2 = double(ag[3 * e + 2]) - (R(2, 0) * b0 + R(2, 1) * b1 + R(2, 2) * b2);
+      const double wt = wg ? double(wg[e]) : 1.0;
+      return wt == inf ? 0.0 : wt * (d0 * d0 + d1 * d1 + d2 * d2);
+    };
     double t = 0.0;
-    for (std::size_t j = 0; j < L; ++j) t += acc[j];
+    if (m < Li) {  // no full block: the lanes' sum of the block below, term by term
+      for (index_t e = 0; e < m; ++e) t += term(e);
+    } else {
+      double acc[L] = {};
+      for (index_t i0 = 0; i0 < m; i0 += Li) {
+        const index_t cnt = m - i0 < Li ? m - i0 : Li;
+        for (std::size_t j = 0; j < L; ++j) {
+          const bool in = index_t(j) < cnt;
+          const double x = term(i0 + (in ? index_t(j) : 0));
+          acc[j] += in ? x : 0.0;
+        }
+      }
+      for (std::size_t j = 0; j < L; ++j) t += acc[j];
+    }
     out[g] = T(std::sqrt(t));
   }
 }
