@@ -14,7 +14,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 PY="${PYTHON:-python3}"
 BUILD="${1:-build/asan-cpp}"
-SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+# shellcheck source=.ci/san-flags.sh
+. .ci/san-flags.sh  # SAN, shared with the other sanitizer script
 t0=$(date +%s)
 if [ ! -f tests/cpp/CMakeLists.txt ]; then
   echo "sanitize-cpp.sh: tests/cpp/CMakeLists.txt not found; nothing to test"

@@ -23,7 +23,8 @@ ROOT="$PWD"
 export PIP_DISABLE_PIP_VERSION_CHECK=1
 BASE_PY="${PYTHON:-python3}"
 VENV="${ASAN_VENV:-$ROOT/build/asan-venv}"
-SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+# shellcheck source=.ci/san-flags.sh
+. .ci/san-flags.sh  # SAN, shared with the other sanitizer script
 # Build type "Sanitize" adds no flags of its own, so -O0 -g1 below is what the
 # compiler sees (RelWithDebInfo would append -O2). -O0 compiles the Eigen-heavy
 # bindings about 2.5x faster than -O1 and hides nothing from the sanitizers. -g1
