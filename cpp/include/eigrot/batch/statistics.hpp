@@ -86,8 +86,6 @@ template <bool HasW, class T>
 inline bool quat_mean_group(const T* q, const T* w, index_t m, double* s) noexcept {
   constexpr std::size_t L = std::size_t(kStatBlock);
   constexpr index_t Li = kStatBlock;
-  double acc[10][L] = {};
-  double neg[L] = {};
   bool zero = false;
   QuatMeanSums redo;
   // the masked elements of the block at i0 (cnt of them), one by one, rescaled
@@ -120,6 +118,8 @@ inline bool quat_mean_group(const T* q, const T* w, index_t m, double* s) noexce
     s[10] = 0.0 + neg1[0];
     return !zero;
   }
+  double acc[10][L] = {};
+  double neg[L] = {};
   index_t i = 0;
   for (; i + Li <= m; i += Li)
     if (quat_mean_block<HasW, T, L>(q + 4 * i, HasW ? w + i : nullptr, acc, neg))
