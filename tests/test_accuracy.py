@@ -267,3 +267,31 @@ def test_nearest_rotation_path_batch_and_simd_bit_identical():
             assert len(set(r)) == 1
     finally:
         _core._set_simd(default)
+
+
+N32 = 600
+
+
+@pytest.mark.parametrize("seq", ["XYZ", "zyx", "ZXZ", "yzy"])
+def test_euler_to_matrix_quat_float32(seq):
+    # float32 angles: computed in double and rounded once, 2.98e-8 (0.5 ulp of
+    # float) for matrices and quaternions, where float arithmetic gave
+    # 1.2-1.5e-7 (issue #14); the reference is tests/reference.py's float64
+    # product of elementary matrices of the float32 angles (~1e-16). Batch and
+    # single agree bit for bit (the short batches run the single function).
+    import reference as exact
+
+    a = np.random.default_rng([14, 32, 5]).uniform(-np.pi, np.pi, (N32, 3)).astype(np.float32)
+    refm = [exact.euler_to_matrix(x.astype(np.float64), seq) for x in a]
+    out = eigrot.euler_to_matrix(a, seq)
+    assert out.dtype == np.float32
+    assert max(float(np.max(np.abs(o - r))) for o, r in zip(out, refm)) < 3.1e-8
+    assert out.tobytes() == np.stack([eigrot.euler_to_matrix(x, seq) for x in a]).tobytes()
+    q = eigrot.euler_to_quat(a, seq)
+    assert q.dtype == np.float32
+    assert max(_quat_err(o, ref.matrix_quat(r)) for o, r in zip(q, refm)) < 3.2e-8
+    assert q.tobytes() == np.stack([eigrot.euler_to_quat(x, seq) for x in a]).tobytes()
+    if seq == "XYZ":
+        out = eigrot.opk_to_matrix(a)
+        refm = [exact.opk_to_matrix(x.astype(np.float64)) for x in a]
+        assert max(float(np.max(np.abs(o - r))) for o, r in zip(out, refm)) < 3.1e-8

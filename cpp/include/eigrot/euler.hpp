@@ -33,6 +33,7 @@
 #include <cstddef>
 #include <optional>
 #include <string_view>
+#include <type_traits>
 
 #include "detail/euler_extract.hpp"
 #include "detail/euler_relabel.hpp"
@@ -185,10 +186,15 @@ inline Mat3<T> euler_to_matrix_cs(const T* c, const T* s, const EulerSequence& s
 /// Intrinsic: R_a1(t1) R_a2(t2) R_a3(t3); extrinsic: R_a3(t3) R_a2(t2) R_a1(t1);
 /// passive: the transpose. Equals scipy's Rotation.from_euler(seq, angles).as_matrix().
 /// One sincos per angle (eigrot/detail/sincos.hpp, the one the batch kernels use),
-/// then the closed-form product (see file comment).
+/// then the closed-form product (see file comment). float: computed in
+/// double and rounded once (detail::work_t; the batch kernel alike).
 template <class T>
 inline Mat3<T> euler_to_matrix(const Vec3<T>& angles, const EulerSequence& seq,
                                bool passive = false) noexcept {
+  if constexpr (!std::is_same_v<detail::work_t<T>, T>) {  // float: in double, rounded once
+    using W = detail::work_t<T>;
+    return euler_to_matrix<W>(angles.template cast<W>(), seq, passive).template cast<T>();
+  }
   T c[3], s[3];
   for (int k = 0; k < 3; ++k) detail::sincos(angles[k], s[k], c[k]);
   return detail::euler_to_matrix_cs(c, s, seq, passive);
@@ -292,6 +298,10 @@ inline Quat<T> euler_to_quat_cs(const T* c, const T* s, const EulerSequence& seq
 template <class T>
 inline Quat<T> euler_to_quat(const Vec3<T>& angles, const EulerSequence& seq,
                              bool passive = false) noexcept {
+  if constexpr (!std::is_same_v<detail::work_t<T>, T>) {  // float: in double, rounded once
+    using W = detail::work_t<T>;
+    return euler_to_quat<W>(angles.template cast<W>(), seq, passive).template cast<T>();
+  }
   T c[3], s[3];
   for (int k = 0; k < 3; ++k) detail::sincos(T(0.5) * angles[k], s[k], c[k]);
   return detail::euler_to_quat_cs(c, s, seq, passive);

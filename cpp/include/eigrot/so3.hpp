@@ -82,9 +82,9 @@ enum class So3Jacobian { right, left, right_inverse, left_inverse };
 
 namespace detail {
 
-/// The working precision of the SO(3) Jacobians: double for float.
+/// The working precision of the SO(3) Jacobians: double for float (work_t).
 template <class T>
-using so3_work_t = std::conditional_t<std::is_same_v<T, float>, double, T>;
+using so3_work_t = work_t<T>;
 
 /// (t - sin t) / t^3 for 0 <= t < 1: its Taylor series, 10 terms (the next
 /// is below 1e-20 relative).

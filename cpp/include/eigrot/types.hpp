@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <limits>
+#include <type_traits>
 
 namespace eigrot {
 
@@ -102,5 +103,18 @@ inline void store_vec(const Vec3<T>& v, T* p) noexcept {
   p[1] = v[1];
   p[2] = v[2];
 }
+
+namespace detail {
+/// The working precision of the conversions that compute float in double and
+/// round once at the end (issue #14: within ~0.5 ulp of float where float
+/// arithmetic gave 2-10 ulp): double for float, T itself otherwise. Used where
+/// the float kernel is compute-bound, not where float's halved memory traffic
+/// is the point (quat_to_matrix, rotvec_to_quat, the quaternion algebra keep
+/// float arithmetic). A building block that a single-rotation function and
+/// its batch kernel share widens in one place, so that both stay bit for bit
+/// the same.
+template <class T>
+using work_t = std::conditional_t<std::is_same_v<T, float>, double, T>;
+}  // namespace detail
 
 }  // namespace eigrot

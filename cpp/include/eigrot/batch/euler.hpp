@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <type_traits>
 
 #include "../detail/atan2.hpp"
 #include "../detail/block_util.hpp"
@@ -43,25 +44,27 @@ namespace euler_detail {
 /// angles are all loaded before f stores anything (in-place safety).
 /// NA: angles per element in the input (1 or 2 for scipy's short sequences,
 /// eigrot::EulerAxes): the missing ones are 0, as the single-rotation
-/// functions pad them.
-template <index_t NA = 3, class T, class F>
+/// functions pad them. W: the precision of c and s (void: T; float kernels
+/// pass eigrot::detail::work_t<T>, double).
+template <index_t NA = 3, class W = void, class T, class F>
 inline void for_each_sincos_block(const T* angles, index_t n, T scale, F&& f) noexcept {
   static_assert(NA >= 1 && NA <= 3, "1, 2 or 3 angles per element");
+  using V = std::conditional_t<std::is_void_v<W>, T, W>;
   constexpr index_t B = detail::kBlock;
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
-    T a[3 * B], s[3 * B], c[3 * B];
+    V a[3 * B], s[3 * B], c[3 * B];
     const T* in = angles + NA * i0;
     detail::prefetch_ahead<NA>(in);
     for (index_t j = 0; j < cnt; ++j)
-      for (index_t k = 0; k < NA; ++k) a[k * B + j] = scale * in[NA * j + k];
+      for (index_t k = 0; k < NA; ++k) a[k * B + j] = V(scale) * V(in[NA * j + k]);
     if constexpr (NA < 3) {
       for (index_t k = NA; k < 3; ++k)
-        for (index_t j = 0; j < B; ++j) a[k * B + j] = T(0);
+        for (index_t j = 0; j < B; ++j) a[k * B + j] = V(0);
     }
     if (cnt < B) {  // the last block: pad it
       for (index_t j = cnt; j < B; ++j)
-        for (index_t k = 0; k < 3; ++k) a[k * B + j] = T(0);
+        for (index_t k = 0; k < 3; ++k) a[k * B + j] = V(0);
     }
     eigrot::detail::sincos(a, s, c);
     f(i0, cnt, c, s);
@@ -93,37 +96,38 @@ void euler_to_matrix_n(const T* angles, T* out, index_t n, EulerSequence seq,
     }
     return;
   }
+  using W = eigrot::detail::work_t<T>;  // float: in double, rounded once at the store
   const eigrot::detail::AngleForm f = eigrot::detail::angle_form(seq);
-  const T sg = T(f.r.s);
+  const W sg = W(f.r.s);
   // A(row, col) is M(p[row], p[col]) (passive: M(p[col], p[row])).
   int dst[9];
   for (int row = 0; row < 3; ++row)
     for (int col = 0; col < 3; ++col)
       dst[3 * row + col] = passive ? 3 * f.r.p[col] + f.r.p[row] : 3 * f.r.p[row] + f.r.p[col];
   detail::BlockWriter<T> wr(out, 9 * n);
-  euler_detail::for_each_sincos_block<NA>(angles, n, T(1), [&](index_t i0, index_t cnt, const T* c,
-                                                           const T* s) {
-    const T *c1 = c + f.k1 * B, *s1 = s + f.k1 * B, *c2 = c + B, *s2 = s + B;
-    const T *c3 = c + f.k3 * B, *s3 = s + f.k3 * B;
-    T a[9][B];
+  euler_detail::for_each_sincos_block<NA, W>(angles, n, T(1), [&](index_t i0, index_t cnt,
+                                                              const W* c, const W* s) {
+    const W *c1 = c + f.k1 * B, *s1 = s + f.k1 * B, *c2 = c + B, *s2 = s + B;
+    const W *c3 = c + f.k3 * B, *s3 = s + f.k3 * B;
+    W a[9][B];
     if (f.r.proper) {
       for (index_t j = 0; j < B; ++j) {
-        T e[9];
+        W e[9];
         eigrot::detail::xyx_entries(c1[j], sg * s1[j], c2[j], sg * s2[j], c3[j], sg * s3[j], e);
         for (int k = 0; k < 9; ++k) a[k][j] = e[k];
       }
     } else {
       for (index_t j = 0; j < B; ++j) {
-        T e[9];
+        W e[9];
         eigrot::detail::xyz_entries(c1[j], sg * s1[j], c2[j], sg * s2[j], c3[j], sg * s3[j], e);
         for (int k = 0; k < 9; ++k) a[k][j] = e[k];
       }
     }
-    const T* src[9];
+    const W* src[9];
     for (int k = 0; k < 9; ++k) src[dst[k]] = a[k];
     wr.template write<9>(i0, cnt, [&](T* o) {
       for (index_t j = 0; j < cnt; ++j)
-        for (int k = 0; k < 9; ++k) o[9 * j + k] = src[k][j];
+        for (int k = 0; k < 9; ++k) o[9 * j + k] = static_cast<T>(src[k][j]);
     });
   });
 }
@@ -143,18 +147,19 @@ void euler_to_quat_n(const T* angles, T* out, index_t n, EulerSequence seq,
     }
     return;
   }
+  using W = eigrot::detail::work_t<T>;  // float: in double, rounded once at the store
   const eigrot::detail::AngleForm f = eigrot::detail::angle_form(seq);
-  const T sg = T(f.r.s);
-  const T sv = passive ? -sg : sg;  // passive: the conjugate
+  const W sg = W(f.r.s);
+  const W sv = passive ? -sg : sg;  // passive: the conjugate
   detail::BlockWriter<T> wr(out, 4 * n);
-  euler_detail::for_each_sincos_block<NA>(angles, n, T(0.5), [&](index_t i0, index_t cnt, const T* c,
-                                                             const T* s) {
-    const T *c1 = c + f.k1 * B, *s1 = s + f.k1 * B, *c2 = c + B, *s2 = s + B;
-    const T *c3 = c + f.k3 * B, *s3 = s + f.k3 * B;
-    T o[4][B], v[3][B];
+  euler_detail::for_each_sincos_block<NA, W>(angles, n, T(0.5), [&](index_t i0, index_t cnt,
+                                                                const W* c, const W* s) {
+    const W *c1 = c + f.k1 * B, *s1 = s + f.k1 * B, *c2 = c + B, *s2 = s + B;
+    const W *c3 = c + f.k3 * B, *s3 = s + f.k3 * B;
+    W o[4][B], v[3][B];
     const bool proper = f.r.proper;
     for (index_t j = 0; j < B; ++j) {
-      T w, u[3];
+      W w, u[3];
       eigrot::detail::euler_quat_parts(proper, c1[j], sg * s1[j], c2[j], sg * s2[j], c3[j],
                                        sg * s3[j], w, u);
       o[0][j] = w;
@@ -163,7 +168,14 @@ void euler_to_quat_n(const T* angles, T* out, index_t n, EulerSequence seq,
     for (int k = 0; k < 3; ++k)
       for (index_t j = 0; j < B; ++j) o[1 + f.r.p[k]][j] = v[k][j];
     detail::canonical_block(o[0], o[1], o[2], o[3]);
-    wr.write(i0, cnt, o);
+    if constexpr (std::is_same_v<W, T>) {
+      wr.write(i0, cnt, o);
+    } else {
+      T r[4][B];
+      for (int k = 0; k < 4; ++k)
+        for (index_t j = 0; j < B; ++j) r[k][j] = static_cast<T>(o[k][j]);
+      wr.write(i0, cnt, r);
+    }
   });
 }
 
