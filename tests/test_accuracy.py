@@ -295,3 +295,36 @@ def test_euler_to_matrix_quat_float32(seq):
         out = eigrot.opk_to_matrix(a)
         refm = [exact.opk_to_matrix(x.astype(np.float64)) for x in a]
         assert max(float(np.max(np.abs(o - r))) for o, r in zip(out, refm)) < 3.1e-8
+
+
+@pytest.mark.parametrize("seq", ["XYZ", "zyx", "ZXZ", "yzy"])
+def test_matrix_quat_to_euler_float32(seq):
+    # float32 rotations and quaternions are extracted in double and rounded
+    # once (issue #14). A quaternion's angles away from gimbal lock (random
+    # samples) are then exactly its float64 angles rounded to float32 (float
+    # arithmetic gave other angles: up to 4x scipy's error in accuracy.py).
+    # A float32 matrix counts as a rotation to float precision (no nearest
+    # rotation first, unlike the same matrix in float64), and its angles
+    # reproduce it to about half an ulp of each angle, as scipy's float64
+    # computation rounded. Batch and single agree bit for bit.
+    import reference as exact
+
+    q = _rand_quats(np.random.default_rng([14, 32, 6]), N32)
+    m = _matrices(q).astype(np.float32)
+    out = eigrot.matrix_to_euler(m, seq, gimbal="ignore")
+    assert out.dtype == np.float32
+    err = max(
+        float(np.max(np.abs(exact.euler_to_matrix(a.astype(np.float64), seq)
+                            - ref.to_float(ref.nearest_rotation(b.astype(np.float64))))))
+        for a, b in zip(out, m)
+    )
+    assert err < 1.9e-7  # (float arithmetic: up to 2.0e-7 on these samples)
+    one = np.stack([eigrot.matrix_to_euler(b, seq, gimbal="ignore") for b in m])
+    assert out.tobytes() == one.tobytes()
+    q32 = q.astype(np.float32)
+    out = eigrot.quat_to_euler(q32, seq, gimbal="ignore")
+    assert out.dtype == np.float32
+    wide = eigrot.quat_to_euler(q32.astype(np.float64), seq, gimbal="ignore")
+    assert np.array_equal(out, wide.astype(np.float32))
+    one = np.stack([eigrot.quat_to_euler(b, seq, gimbal="ignore") for b in q32])
+    assert out.tobytes() == one.tobytes()

@@ -401,7 +401,16 @@ TEST_CASE_TEMPLATE("quat_to_euler round trip, and equals matrix_to_euler of its 
         bool lock = true;
         const Vec3<T> a = eigrot::quat_to_euler(q, f.seq, passive, &lock);
         CHECK(in_canonical_ranges(a, proper(f)));
-        CHECK(a == eigrot::matrix_to_euler(eigrot::quat_to_matrix(q), f.seq, passive));
+        if constexpr (std::is_same_v<T, float>) {
+          // float: in double from the quaternion on (its matrix too), rounded once
+          double d = 0;
+          const Quat<double> qd = q.template cast<double>();
+          CHECK(a == eigrot::detail::matrix_to_euler_impl<double, float>(
+                         eigrot::quat_to_matrix(qd), f.seq, passive, d)
+                         .template cast<T>());
+        } else {
+          CHECK(a == eigrot::matrix_to_euler(eigrot::quat_to_matrix(q), f.seq, passive));
+        }
         CHECK(rotation_diff(eigrot::euler_to_quat(a, f.seq, passive), q) <= tol<T>(16));
         // a non-unit quaternion is the rotation of q / |q|
         Quat<T> q3 = q;

@@ -211,6 +211,25 @@ inline Mat3<T> euler_to_matrix(const Eigen::Matrix<T, K, 1>& angles, const Euler
   return euler_to_matrix(detail::pad_angles(angles), axes.seq, passive);
 }
 
+namespace detail {
+/// matrix_to_euler in precision T for data of precision P, and the distance d.
+template <class T, class P>
+inline Vec3<T> matrix_to_euler_impl(const Mat3<T>& M, const EulerSequence& seq, bool passive,
+                                    T& d) noexcept {
+  T e[9] = {M(0, 0), M(0, 1), M(0, 2), M(1, 0), M(1, 1), M(1, 2), M(2, 0), M(2, 1), M(2, 2)};
+  // the test on the entries relabelled as the extraction reads them (the
+  // batch kernel computes it there, with its rotation test's Gram entries)
+  const detail::EulerPlan pl = detail::euler_plan(seq, passive);
+  T rel[9];
+  for (int k = 0; k < 9; ++k) rel[k] = e[pl.idx[k]];
+  if (!needs_nearest_rotation<T, P>(rel)) return extract_euler<T, P>(M, seq, passive, d);
+  nearest_rotation_steps(e);
+  Mat3<T> r;
+  r << e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8];
+  return extract_euler<T, P>(r, seq, passive, d);
+}
+}  // namespace detail
+
 /// Euler angles [t1, t2, t3] of a rotation matrix in sequence `seq`, in the
 /// canonical ranges: t1, t3 in (-pi, pi]; t2 in [-pi/2, pi/2] (Tait-Bryan)
 /// or [0, pi] (proper Euler). `passive`: M is the passive (transposed) form.
@@ -226,28 +245,20 @@ inline Mat3<T> euler_to_matrix(const Eigen::Matrix<T, K, 1>& angles, const Euler
 /// as matrix_to_quat does, rather than of some nearby rotation.
 /// Precondition: M is a rotation (off by rounding at most); for other
 /// matrices the result is finite but meaningless (NaN in, NaN out).
+///
+/// float: computed in double and rounded once (detail::work_t), the angles
+/// zeroed where float's rounding level says the split is undetermined (the
+/// batch kernel alike): 0.5-2 ulp of float where float arithmetic gave up to
+/// 7 (issue #14).
 template <class T>
 inline Vec3<T> matrix_to_euler(const Mat3<T>& M, const EulerSequence& seq, bool passive = false,
                                bool* gimbal_lock = nullptr,
                                typename Mat3<T>::Scalar atol = gimbal_atol<T>) noexcept {
-  T d;
-  T e[9] = {M(0, 0), M(0, 1), M(0, 2), M(1, 0), M(1, 1), M(1, 2), M(2, 0), M(2, 1), M(2, 2)};
-  // the test on the entries relabelled as the extraction reads them (the
-  // batch kernel computes it there, with its rotation test's Gram entries)
-  const detail::EulerPlan pl = detail::euler_plan(seq, passive);
-  T rel[9];
-  for (int k = 0; k < 9; ++k) rel[k] = e[pl.idx[k]];
-  Vec3<T> a;
-  if (!detail::needs_nearest_rotation(rel)) {
-    a = detail::extract_euler(M, seq, passive, d);
-  } else {
-    detail::nearest_rotation_steps(e);
-    Mat3<T> r;
-    r << e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8];
-    a = detail::extract_euler(r, seq, passive, d);
-  }
-  if (gimbal_lock) *gimbal_lock = d <= atol;
-  return a;
+  using W = detail::work_t<T>;
+  W d;
+  const Vec3<W> a = detail::matrix_to_euler_impl<W, T>(M.template cast<W>(), seq, passive, d);
+  if (gimbal_lock) *gimbal_lock = d <= W(atol);
+  return a.template cast<T>();
 }
 
 /// Distance (radians) of the middle Euler angle of M from its singular value
@@ -255,6 +266,10 @@ inline Vec3<T> matrix_to_euler(const Mat3<T>& M, const EulerSequence& seq, bool 
 template <class T>
 inline T gimbal_distance(const Mat3<T>& M, const EulerSequence& seq,
                          bool passive = false) noexcept {
+  if constexpr (!std::is_same_v<detail::work_t<T>, T>) {  // float: in double, as matrix_to_euler
+    using W = detail::work_t<T>;
+    return static_cast<T>(gimbal_distance<W>(M.template cast<W>(), seq, passive));
+  }
   T d;
   detail::extract_euler(M, seq, passive, d);
   return d;
@@ -264,6 +279,10 @@ inline T gimbal_distance(const Mat3<T>& M, const EulerSequence& seq,
 template <class T>
 inline bool is_gimbal_lock(const Mat3<T>& M, const EulerSequence& seq, bool passive = false,
                            typename Mat3<T>::Scalar atol = gimbal_atol<T>) noexcept {
+  if constexpr (!std::is_same_v<detail::work_t<T>, T>) {  // float: compared in double
+    using W = detail::work_t<T>;
+    return gimbal_distance<W>(M.template cast<W>(), seq, passive) <= W(atol);
+  }
   return gimbal_distance(M, seq, passive) <= atol;
 }
 
@@ -324,7 +343,12 @@ template <class T>
 inline Vec3<T> quat_to_euler(const Quat<T>& q, const EulerSequence& seq, bool passive = false,
                              bool* gimbal_lock = nullptr,
                              typename Mat3<T>::Scalar atol = gimbal_atol<T>) noexcept {
-  return matrix_to_euler(quat_to_matrix(q), seq, passive, gimbal_lock, atol);
+  using W = detail::work_t<T>;  // float: in double, rounded once (as matrix_to_euler)
+  W d;
+  const Vec3<W> a = detail::matrix_to_euler_impl<W, T>(quat_to_matrix(Quat<W>(q.template cast<W>())),
+                                                      seq, passive, d);
+  if (gimbal_lock) *gimbal_lock = d <= W(atol);
+  return a.template cast<T>();
 }
 
 // --------------------------------------------------------------------------

@@ -287,10 +287,13 @@ inline constexpr T nearest_rotation_threshold = T(16) * std::numeric_limits<T>::
 /// and below 1/16. Further off (only with check=False: no rotation at all,
 /// huge or tiny entries, where the Newton-Schulz steps would overflow) and
 /// NaN: the plain path, finite but meaningless (NaN for NaN), as documented.
-template <class T>
+/// P: the precision of the data, whose rounding sets the threshold (T, or
+/// float for float data computed in double: float32-rounded rotations are
+/// rotations to their own precision).
+template <class T, class P = T>
 inline bool needs_nearest_rotation(const T (&m)[9]) noexcept {
   const T d = row_gram_deviation(m);
-  return (d > nearest_rotation_threshold<T>) & (d < T(0.0625));
+  return (d > T(nearest_rotation_threshold<P>)) & (d < T(0.0625));
 }
 
 /// M -> the nearest rotation (polar factor, the rotation closest in the

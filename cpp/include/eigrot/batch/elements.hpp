@@ -178,8 +178,8 @@ inline void canonical_block(T (&w)[N], T (&x)[N], T (&y)[N], T (&z)[N]) noexcept
 /// acceptable_rotation itself.
 /// In the same pass (the same Gram entries), slow[j] = 1 where the matrix
 /// as loaded needs eigrot::detail::nearest_rotation_steps
-/// (needs_nearest_rotation), else 0.
-template <class T>
+/// (needs_nearest_rotation; P: the data's precision), else 0.
+template <class T, class P = T>
 inline void fast_accept_block(const T (&a)[9][kBlock], bool (&accept)[kBlock],
                               T (&slow)[kBlock]) noexcept {
   const T lim = T(0.5) * matrix_check_tolerance<T>;
@@ -189,7 +189,7 @@ inline void fast_accept_block(const T (&a)[9][kBlock], bool (&accept)[kBlock],
     const T m10 = a[3][j], m11 = a[4][j], m12 = a[5][j];
     const T m20 = a[6][j], m21 = a[7][j], m22 = a[8][j];
     const T ent[9] = {m00, m01, m02, m10, m11, m12, m20, m21, m22};
-    slow[j] = eigrot::detail::needs_nearest_rotation(ent) ? T(1) : T(0);
+    slow[j] = eigrot::detail::needs_nearest_rotation<T, P>(ent) ? T(1) : T(0);
     T d = T(0);
     auto acc = [&d](T v) { d = std::max(d, std::abs(v)); };
     // M M^T - I (rows orthonormal)
@@ -222,8 +222,8 @@ inline void fast_accept_block(const T (&a)[9][kBlock], bool (&accept)[kBlock],
 /// slow[j] = 1 where the loaded (relabelled) matrix needs the nearest
 /// rotation first (eigrot::detail::needs_nearest_rotation), else 0: with
 /// `check`, computed in fast_accept_block's pass, which has the same
-/// Gram entries.
-template <class T, class Index>
+/// Gram entries. P: the data's precision (needs_nearest_rotation).
+template <class T, class Index, class P = T>
 inline void load_checked_block(const T* m, index_t cnt, bool check, T (&a)[9][kBlock],
                                bool (&accept)[kBlock], T (&slow)[kBlock], Index idx) noexcept {
   prefetch_ahead<9>(m);
@@ -236,12 +236,12 @@ inline void load_checked_block(const T* m, index_t cnt, bool check, T (&a)[9][kB
     for (index_t j = 0; j < kBlock; ++j) {
       const T e[9] = {a[0][j], a[1][j], a[2][j], a[3][j], a[4][j],
                       a[5][j], a[6][j], a[7][j], a[8][j]};
-      slow[j] = eigrot::detail::needs_nearest_rotation(e) ? T(1) : T(0);
+      slow[j] = eigrot::detail::needs_nearest_rotation<T, P>(e) ? T(1) : T(0);
     }
     for (index_t j = 0; j < kBlock; ++j) accept[j] = true;
     return;
   }
-  fast_accept_block(a, accept, slow);
+  fast_accept_block<T, P>(a, accept, slow);
   for (index_t j = 0; j < cnt; ++j)
     if (!accept[j]) accept[j] = acceptable_rotation(load_mat(m + 9 * j));
 }

@@ -226,8 +226,8 @@ namespace euler_detail {
 /// is false (their outputs are not used). Angles go to ang[k][j], the
 /// distance to dist[j]; without Angles only the distance is computed. The
 /// same steps as eigrot::detail::extract_euler, so the same results bit for
-/// bit.
-template <bool Proper, bool ZeroFirst, bool Angles, class T>
+/// bit. P: the data's precision (eigrot::detail::extract_euler_scalar).
+template <bool Proper, bool ZeroFirst, bool Angles, class T, class P = T>
 inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequence& seq,
                           bool passive, const T (&A)[9][detail::kBlock], const T* m,
                           index_t cnt, const bool* use, T (&ang)[3][detail::kBlock],
@@ -236,7 +236,7 @@ inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequen
   const T sg = T(pl.s);
   T my[B], mx[B], dy[B], dx[B], oy[B], ox[B], slow[B];
   for (index_t j = 0; j < B; ++j)
-    slow[j] = eigrot::detail::euler_args<Proper, ZeroFirst>(
+    slow[j] = eigrot::detail::euler_args<Proper, ZeroFirst, T, P>(
         A[0][j], A[1][j], A[2][j], A[3][j], A[4][j], A[5][j], A[6][j], A[7][j], A[8][j], sg,
         my[j], mx[j], dy[j], dx[j], oy[j], ox[j]);
   T mid[B];
@@ -253,13 +253,14 @@ inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequen
     for (index_t j = 0; j < cnt; ++j)
       if (slow[j] != T(0) && use[j]) {
         const Vec3<T> v =
-            eigrot::detail::extract_euler_fallback(load_mat(m + 9 * j), seq, passive, dist[j]);
+            eigrot::detail::extract_euler_fallback<T, P>(load_mat(m + 9 * j), seq, passive,
+                                                         dist[j]);
         for (int k = 0; k < 3; ++k) ang[k][j] = v[k];
       }
   }
 }
 
-template <bool Angles, class T>
+template <bool Angles, class T, class P = T>
 inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequence& seq,
                           bool passive, const T (&A)[9][detail::kBlock], const T* m,
                           index_t cnt, const bool* use, T (&ang)[3][detail::kBlock],
@@ -269,21 +270,22 @@ inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequen
     // costs less than a whole padded block.
     for (index_t j = 0; j < cnt; ++j)
       if (use[j]) {
-        const Vec3<T> v = eigrot::detail::extract_euler(load_mat(m + 9 * j), seq, passive, dist[j]);
+        const Vec3<T> v =
+            eigrot::detail::extract_euler<T, P>(load_mat(m + 9 * j), seq, passive, dist[j]);
         for (int k = 0; k < 3; ++k) ang[k][j] = v[k];
       }
     return;
   }
   if (!pl.proper) {
     if (pl.zero_first)
-      extract_block<false, true, Angles>(pl, seq, passive, A, m, cnt, use, ang, dist);
+      extract_block<false, true, Angles, T, P>(pl, seq, passive, A, m, cnt, use, ang, dist);
     else
-      extract_block<false, false, Angles>(pl, seq, passive, A, m, cnt, use, ang, dist);
+      extract_block<false, false, Angles, T, P>(pl, seq, passive, A, m, cnt, use, ang, dist);
   } else {
     if (pl.zero_first)
-      extract_block<true, true, Angles>(pl, seq, passive, A, m, cnt, use, ang, dist);
+      extract_block<true, true, Angles, T, P>(pl, seq, passive, A, m, cnt, use, ang, dist);
     else
-      extract_block<true, false, Angles>(pl, seq, passive, A, m, cnt, use, ang, dist);
+      extract_block<true, false, Angles, T, P>(pl, seq, passive, A, m, cnt, use, ang, dist);
   }
 }
 
@@ -294,8 +296,8 @@ inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequen
 /// element by element, only accept, element by element too. slow[j]:
 /// whether the relabelled matrix needs the nearest rotation first
 /// (eigrot::detail::needs_nearest_rotation, as eigrot::matrix_to_euler
-/// tests it).
-template <class T>
+/// tests it; P: the data's precision).
+template <class T, class P = T>
 inline void load_block(const T* m, index_t cnt, bool check, const eigrot::detail::EulerPlan& pl,
                        T (&a)[9][detail::kBlock], bool (&accept)[detail::kBlock],
                        T (&slow)[detail::kBlock]) noexcept {
@@ -304,13 +306,13 @@ inline void load_block(const T* m, index_t cnt, bool check, const eigrot::detail
       accept[j] = !check || acceptable_rotation(load_mat(m + 9 * j));
       T e[9];
       for (int k = 0; k < 9; ++k) e[k] = m[9 * j + pl.idx[k]];
-      slow[j] = eigrot::detail::needs_nearest_rotation(e) ? T(1) : T(0);
+      slow[j] = eigrot::detail::needs_nearest_rotation<T, P>(e) ? T(1) : T(0);
     }
     for (index_t j = cnt; j < detail::kBlock; ++j) slow[j] = T(0);
     return;
   }
-  detail::load_checked_block(m, cnt, check, a, accept, slow,
-                             [&pl](int k) { return pl.idx[k]; });
+  const auto idx = [&pl](int k) { return pl.idx[k]; };
+  detail::load_checked_block<T, decltype(idx), P>(m, cnt, check, a, accept, slow, idx);
 }
 
 /// Store a block's angles: elements with use[j] false get NaN and are
@@ -342,12 +344,37 @@ inline void store_block(const T (&ang)[3][detail::kBlock], const T (&dist)[detai
 }
 }  // namespace euler_detail
 
-/// `check`: count (and set to NaN) matrices that are clearly no rotation
-/// (eigrot::acceptable_rotation, by detail::load_checked_block); returned.
-/// Gimbal-lock elements: `gimbal`. Blocked (euler_detail::extract_block).
-template <class T>
-BatchStatus matrix_to_euler(const T* m, T* out, index_t n, EulerSequence seq, bool passive,
-                            bool check, T atol, BatchStatus& gimbal) noexcept {
+namespace euler_detail {
+/// A float kernel computed in double (issue #14; eigrot::detail::work_t):
+/// chunks of the input (KI scalars per element) widened, f(in, out, cnt,
+/// status, gimbal) (the double kernel) on each, its KO outputs per element
+/// rounded once, the statuses merged at the chunk's offset. Per element the
+/// double kernel's result rounded (its batch == single holds for any chunk).
+template <std::size_t KI, std::size_t KO, class T, class F>
+inline BatchStatus widened(const T* in, T* out, index_t n, BatchStatus& gimbal, F&& f) noexcept {
+  using W = eigrot::detail::work_t<T>;
+  constexpr index_t C = 4 * detail::kBlock;
+  constexpr index_t ki = static_cast<index_t>(KI), ko = static_cast<index_t>(KO);
+  BatchStatus st;
+  for (index_t i0 = 0; i0 < n; i0 += C) {
+    const index_t cnt = std::min(C, n - i0);
+    W a[KI * static_cast<std::size_t>(C)], o[KO * static_cast<std::size_t>(C)];
+    for (index_t j = 0; j < ki * cnt; ++j) a[j] = W(in[ki * i0 + j]);
+    BatchStatus s, g;
+    f(static_cast<const W*>(a), static_cast<W*>(o), cnt, s, g);
+    for (index_t j = 0; j < ko * cnt; ++j) out[ko * i0 + j] = static_cast<T>(o[j]);
+    st.merge(s, i0);
+    gimbal.merge(g, i0);
+  }
+  return st;
+}
+}  // namespace euler_detail
+
+namespace euler_detail {
+/// batch::matrix_to_euler in precision T for data of precision P.
+template <class T, class P>
+BatchStatus matrix_to_euler_impl(const T* m, T* out, index_t n, EulerSequence seq, bool passive,
+                                 bool check, T atol, BatchStatus& gimbal) noexcept {
   BatchStatus st;
   constexpr index_t B = detail::kBlock;
   const eigrot::detail::EulerPlan pl = eigrot::detail::euler_plan(seq, passive);
@@ -362,7 +389,7 @@ BatchStatus matrix_to_euler(const T* m, T* out, index_t n, EulerSequence seq, bo
     // with the rotation test's Gram entries; the rare matrices it flags are
     // corrected in a copy of the block, relabelled again).
     T slow[B];
-    euler_detail::load_block(mb, cnt, check, pl, a, accept, slow);
+    euler_detail::load_block<T, P>(mb, cnt, check, pl, a, accept, slow);
     T fixed[B][9];
     if (eigrot::detail::any_flag(slow)) {
       for (index_t i = 0; i < cnt; ++i)
@@ -373,21 +400,42 @@ BatchStatus matrix_to_euler(const T* m, T* out, index_t n, EulerSequence seq, bo
       if (cnt >= B / 2) detail::load_matrices_soa(mb, cnt, a, [&pl](int k) { return pl.idx[k]; });
     }
     T ang[3][B], dist[B];
-    euler_detail::extract_block<true>(pl, seq, passive, a, mb, cnt, accept, ang, dist);
+    euler_detail::extract_block<true, T, P>(pl, seq, passive, a, mb, cnt, accept, ang, dist);
     euler_detail::store_block(ang, dist, accept, i0, cnt, atol, out, st, gimbal);
   }
   return st;
 }
+}  // namespace euler_detail
 
-/// Zero quaternions get NaN and are counted in the returned status. Each
+/// `check`: count (and set to NaN) matrices that are clearly no rotation
+/// (eigrot::acceptable_rotation, by detail::load_checked_block); returned.
+/// Gimbal-lock elements: `gimbal`. Blocked (euler_detail::extract_block).
+/// float: computed in double (euler_detail::widened), locked where float's
+/// rounding level says so, rounded once, as eigrot::matrix_to_euler.
+template <class T>
+BatchStatus matrix_to_euler(const T* m, T* out, index_t n, EulerSequence seq, bool passive,
+                            bool check, T atol, BatchStatus& gimbal) noexcept {
+  using W = eigrot::detail::work_t<T>;
+  if constexpr (!std::is_same_v<W, T>) {
+    return euler_detail::widened<9, 3>(
+        m, out, n, gimbal, [&](const W* a, W* o, index_t c, BatchStatus& s, BatchStatus& g) {
+          s = euler_detail::matrix_to_euler_impl<W, T>(a, o, c, seq, passive, check, W(atol), g);
+        });
+  } else {
+    return euler_detail::matrix_to_euler_impl<T, T>(m, out, n, seq, passive, check, atol, gimbal);
+  }
+}
+
+namespace euler_detail {
+/// batch::quat_to_euler in precision T for data of precision P. Each
 /// block's matrices are computed in one vectorised pass of
 /// quat_to_matrix_entries (the arithmetic of eigrot::quat_to_matrix); the
 /// quaternions that need rescaling (|q|^2 outside [sq_low, sq_high]: 1e300,
 /// 1e-300, zero, inf, NaN) are redone from load_quat_scaled. Then
 /// euler_detail::extract_block, on the entries relabelled by the plan.
-template <class T>
-BatchStatus quat_to_euler(const T* q, T* out, index_t n, EulerSequence seq, bool passive, T atol,
-                          BatchStatus& gimbal) noexcept {
+template <class T, class P>
+BatchStatus quat_to_euler_impl(const T* q, T* out, index_t n, EulerSequence seq, bool passive,
+                               T atol, BatchStatus& gimbal) noexcept {
   BatchStatus st;
   constexpr index_t B = detail::kBlock;
   if (n < B / 2) {
@@ -409,7 +457,7 @@ BatchStatus quat_to_euler(const T* q, T* out, index_t n, EulerSequence seq, bool
         M = eigrot::quat_to_matrix(a);
       }
       T dist;
-      store_vec(eigrot::detail::extract_euler(M, seq, passive, dist), out + 3 * j);
+      store_vec(eigrot::detail::extract_euler<T, P>(M, seq, passive, dist), out + 3 * j);
       if (dist <= atol) gimbal.flag(j);
     }
     return st;
@@ -445,16 +493,45 @@ BatchStatus quat_to_euler(const T* q, T* out, index_t n, EulerSequence seq, bool
     for (int k = 0; k < 9; ++k)
       for (index_t j = 0; j < B; ++j) a[k][j] = e[pl.idx[k]][j];
     T ang[3][B], dist[B];
-    euler_detail::extract_block<true>(pl, seq, passive, a, mats, cnt, nonzero, ang, dist);
+    euler_detail::extract_block<true, T, P>(pl, seq, passive, a, mats, cnt, nonzero, ang, dist);
     euler_detail::store_block(ang, dist, nonzero, i0, cnt, atol, out, st, gimbal);
   }
   return st;
+}
+}  // namespace euler_detail
+
+/// Zero quaternions get NaN and are counted in the returned status (see
+/// euler_detail::quat_to_euler_impl). float: computed in double, rounded
+/// once (as matrix_to_euler).
+template <class T>
+BatchStatus quat_to_euler(const T* q, T* out, index_t n, EulerSequence seq, bool passive, T atol,
+                          BatchStatus& gimbal) noexcept {
+  using W = eigrot::detail::work_t<T>;
+  if constexpr (!std::is_same_v<W, T>) {
+    return euler_detail::widened<4, 3>(
+        q, out, n, gimbal, [&](const W* a, W* o, index_t c, BatchStatus& s, BatchStatus& g) {
+          s = euler_detail::quat_to_euler_impl<W, T>(a, o, c, seq, passive, W(atol), g);
+        });
+  } else {
+    return euler_detail::quat_to_euler_impl<T, T>(q, out, n, seq, passive, atol, gimbal);
+  }
 }
 
 /// Blocked like matrix_to_euler, the distance only.
 template <class T>
 void is_gimbal_lock(const T* m, bool* out, index_t n, EulerSequence seq, bool passive,
                     T atol) noexcept {
+  using W = eigrot::detail::work_t<T>;
+  if constexpr (!std::is_same_v<W, T>) {  // float: in double, as matrix_to_euler
+    constexpr index_t C = 4 * detail::kBlock;
+    for (index_t i0 = 0; i0 < n; i0 += C) {
+      const index_t cnt = std::min(C, n - i0);
+      W a[9 * static_cast<std::size_t>(C)];
+      for (index_t j = 0; j < 9 * cnt; ++j) a[j] = W(m[9 * i0 + j]);
+      is_gimbal_lock<W>(a, out + i0, cnt, seq, passive, W(atol));
+    }
+    return;
+  }
   constexpr index_t B = detail::kBlock;
   const eigrot::detail::EulerPlan pl = eigrot::detail::euler_plan(seq, passive);
   bool use[B];

@@ -87,7 +87,10 @@ inline T canonical_outer(T t) noexcept {
 /// direct, general and computationally efficient method", PLOS ONE 17(11),
 /// e0276302, 2022 (sum and difference of the outer angles from the well
 /// conditioned pairs of components).
-template <class T>
+///
+/// P: the precision of the data, whose rounding level defines "locked"
+/// (T itself, or float for float input computed in double: detail::work_t).
+template <class T, class P = T>
 inline Vec3<T> extract_euler_scalar(const Mat3<T>& m_in, const EulerSequence& seq, bool passive,
                              T& distance) noexcept {
   // The formulas below read 7 of the 9 entries; a NaN in the other two must
@@ -102,7 +105,7 @@ inline Vec3<T> extract_euler_scalar(const Mat3<T>& m_in, const EulerSequence& se
   const auto A = [&](int row, int col) { return m(r.p[row], r.p[col]); };
   // Extrinsic: the sequence's third angle is the intrinsic form's first.
   const bool zero_first = f.reversed;
-  const T tiny = T(4) * std::numeric_limits<T>::epsilon();
+  const T tiny = T(4) * T(std::numeric_limits<P>::epsilon());
   T x1, x2, x3;  // angles of A (the relabelled, intrinsic form)
   if (!r.proper) {
     // A = R_x(x1) R_y(x2) R_z(x3):
@@ -194,11 +197,11 @@ inline constexpr T euler_h2_low = std::is_same_v<T, float> ? T(0x1p-100f) : T(0x
 /// cover (an entry NaN or inf, or the sum of the entries' magnitudes above
 /// euler_entry_max; h^2 below euler_h2_low but not 0, where underflow costs
 /// accuracy), which go to extract_euler_fallback instead, else 0.
-/// Branch-free: a loop over it vectorises.
-template <bool Proper, bool ZeroFirst, class T>
+/// Branch-free: a loop over it vectorises. P: as extract_euler_scalar.
+template <bool Proper, bool ZeroFirst, class T, class P = T>
 inline T euler_args(T a00, T a01, T a02, T a10, T a11, T a12, T a20, T a21, T a22, T sg, T& my,
                     T& mx, T& dy, T& dx, T& oy, T& ox) noexcept {
-  const T tiny = T(4) * std::numeric_limits<T>::epsilon();
+  const T tiny = T(4) * T(std::numeric_limits<P>::epsilon());
   T px, py, ux, uy, wx, wy, e_up;
   if constexpr (!Proper) {
     // A = R_x(x1) R_y(x2) R_z(x3); p = cos x2 (cos, sin) of the direct angle
@@ -274,7 +277,7 @@ inline void euler_finish(T s, T other, T mid, T direct, T& o0, T& o1, T& o2) noe
 /// rescaled by a power of two (exact; the angles of a rotation's multiple
 /// are its own) when its entries are finite but some exceeds euler_entry_max,
 /// where the products of the formulas would overflow (NaN out otherwise).
-template <class T>
+template <class T, class P = T>
 EIGROT_COLD Vec3<T> extract_euler_fallback(const Mat3<T>& m, const EulerSequence& seq,
                                            bool passive, T& distance) noexcept {
   if (!m.hasNaN()) {
@@ -283,21 +286,21 @@ EIGROT_COLD Vec3<T> extract_euler_fallback(const Mat3<T>& m, const EulerSequence
       Mat3<T> a = m;
       const int e = std::ilogb(big);
       for (Eigen::Index k = 0; k < 9; ++k) a(k) = std::scalbn(a(k), -e);
-      return extract_euler_scalar(a, seq, passive, distance);
+      return extract_euler_scalar<T, P>(a, seq, passive, distance);
     }
   }
-  return extract_euler_scalar(m, seq, passive, distance);
+  return extract_euler_scalar<T, P>(m, seq, passive, distance);
 }
 
-template <bool Proper, bool ZeroFirst, class T>
+template <bool Proper, bool ZeroFirst, class T, class P = T>
 inline Vec3<T> extract_euler_one(const Mat3<T>& m_in, const EulerSequence& seq, bool passive,
                                  const EulerPlan& pl, T& distance) noexcept {
   T a[9];
   for (int k = 0; k < 9; ++k) a[k] = m_in(pl.idx[k] / 3, pl.idx[k] % 3);
   T my, mx, dy, dx, oy, ox;
-  if (euler_args<Proper, ZeroFirst>(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8],
-                                    T(pl.s), my, mx, dy, dx, oy, ox) != T(0))
-    return extract_euler_fallback(m_in, seq, passive, distance);
+  if (euler_args<Proper, ZeroFirst, T, P>(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8],
+                                          T(pl.s), my, mx, dy, dx, oy, ox) != T(0))
+    return extract_euler_fallback<T, P>(m_in, seq, passive, distance);
   T mid;
   atan2_pair<!Proper>(my, mx, mid, distance);
   const T direct = eigrot::detail::atan2(dy, dx), other = eigrot::detail::atan2(oy, ox);
@@ -314,16 +317,17 @@ inline Vec3<T> extract_euler_one(const Mat3<T>& m_in, const EulerSequence& seq, 
 /// kernels run the same steps on blocks (the loops vectorise), so their
 /// results are these bit for bit. Matrices euler_args does not cover
 /// (non-finite, huge or tiny entries) go to extract_euler_fallback.
-template <class T>
+/// P: as extract_euler_scalar.
+template <class T, class P = T>
 inline Vec3<T> extract_euler(const Mat3<T>& m, const EulerSequence& seq, bool passive,
                              T& distance) noexcept {
   const EulerPlan pl = euler_plan(seq, passive);
   if (!pl.proper) {
-    return pl.zero_first ? extract_euler_one<false, true>(m, seq, passive, pl, distance)
-                         : extract_euler_one<false, false>(m, seq, passive, pl, distance);
+    return pl.zero_first ? extract_euler_one<false, true, T, P>(m, seq, passive, pl, distance)
+                         : extract_euler_one<false, false, T, P>(m, seq, passive, pl, distance);
   }
-  return pl.zero_first ? extract_euler_one<true, true>(m, seq, passive, pl, distance)
-                       : extract_euler_one<true, false>(m, seq, passive, pl, distance);
+  return pl.zero_first ? extract_euler_one<true, true, T, P>(m, seq, passive, pl, distance)
+                       : extract_euler_one<true, false, T, P>(m, seq, passive, pl, distance);
 }
 
 }  // namespace eigrot::detail
