@@ -328,3 +328,31 @@ def test_matrix_quat_to_euler_float32(seq):
     assert np.array_equal(out, wide.astype(np.float32))
     one = np.stack([eigrot.quat_to_euler(b, seq, gimbal="ignore") for b in q32])
     assert out.tobytes() == one.tobytes()
+
+
+@pytest.mark.parametrize("regime", ["random", "near identity", "near half turn"])
+def test_quat_to_rotvec_axis_angle_float32(regime):
+    # float32 quaternions: axis-angle and rotation vector computed in double
+    # and rounded once (issue #14), so exactly the float64 results of the same
+    # data rounded to float32 (float arithmetic: 1.4-1.5e-7 against scipy's
+    # 5.5e-8 in accuracy.py); through a float32 matrix the same steps after
+    # matrix_to_quat. Batch and single agree bit for bit.
+    rng = np.random.default_rng([14, 32, 7, len(regime)])
+    ang = {
+        "near identity": 10.0 ** rng.uniform(-7, -1, N32),
+        "near half turn": np.pi - 10.0 ** rng.uniform(-7, -1, N32),
+    }.get(regime)
+    q32 = _rand_quats(rng, N32, ang).astype(np.float32)
+    q64 = q32.astype(np.float64)
+    rv = eigrot.quat_to_rotvec(q32)
+    assert rv.dtype == np.float32
+    assert np.array_equal(rv, eigrot.quat_to_rotvec(q64).astype(np.float32))
+    axis, angle = eigrot.quat_to_axis_angle(q32)
+    axis64, angle64 = eigrot.quat_to_axis_angle(q64)
+    assert np.array_equal(axis, axis64.astype(np.float32))
+    assert np.array_equal(angle, angle64.astype(np.float32))
+    assert rv.tobytes() == np.stack([eigrot.quat_to_rotvec(a) for a in q32]).tobytes()
+    m32 = eigrot.quat_to_matrix(q32)
+    mq = eigrot.matrix_to_quat(m32)
+    assert np.array_equal(eigrot.matrix_to_rotvec(m32),
+                          eigrot.quat_to_rotvec(mq.astype(np.float64)).astype(np.float32))

@@ -205,8 +205,19 @@ inline Vec3<T> rotvec_of(const Vec3<T>& axis, T angle) noexcept {
 /// Axis and angle of a quaternion (any q != 0): theta = 2 atan2(|v|, |s|) in
 /// [0, pi], accurate at every angle (no acos of a value near 1). The atan2 is
 /// eigrot/detail/atan2.hpp's (within 2 ulp), the one the batch kernels use.
+/// float: computed in double and rounded once (detail::work_t; the batch
+/// kernels alike): within ~1 ulp of float where float arithmetic gave 2-3.
 template <class T>
 inline void quat_to_axis_angle(const Quat<T>& q_in, Vec3<T>& axis, T& angle) noexcept {
+  if constexpr (!std::is_same_v<detail::work_t<T>, T>) {
+    using W = detail::work_t<T>;
+    Vec3<W> u;
+    W t;
+    quat_to_axis_angle(Quat<W>(q_in.template cast<W>()), u, t);
+    axis = u.template cast<T>();
+    angle = static_cast<T>(t);
+    return;
+  }
   Vec3<T> v;
   T nv, w;
   detail::quat_axis_parts(q_in, v, nv, w);
@@ -222,8 +233,13 @@ inline void matrix_to_axis_angle(const Mat3<T>& m, Vec3<T>& axis, T& angle) noex
 }
 
 /// Rotation vector theta u of a quaternion (any q != 0), theta in [0, pi].
+/// float: computed in double (the product too) and rounded once.
 template <class T>
 inline Vec3<T> quat_to_rotvec(const Quat<T>& q) noexcept {
+  if constexpr (!std::is_same_v<detail::work_t<T>, T>) {
+    using W = detail::work_t<T>;
+    return quat_to_rotvec(Quat<W>(q.template cast<W>())).template cast<T>();
+  }
   Vec3<T> axis;
   T angle;
   quat_to_axis_angle(q, axis, angle);

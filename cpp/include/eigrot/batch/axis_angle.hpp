@@ -226,8 +226,27 @@ namespace detail {
 /// to zero(i) instead and are counted in the returned status. Either way
 /// per element exactly eigrot::quat_to_axis_angle (the same operations in
 /// the same order); a block is loaded before anything is stored.
+///
+/// float: computed in double (eigrot::detail::work_t), as the single
+/// function: chunks of the quaternions widened and the double steps run on
+/// them, f receiving the double axis and angle (its outputs round them once).
 template <class T, class G, class F>
 inline BatchStatus quat_axis_angle_blocked(const T* q, index_t n, G&& zero, F&& f) noexcept {
+  using W = eigrot::detail::work_t<T>;
+  if constexpr (!std::is_same_v<W, T>) {
+    constexpr index_t C = 4 * kBlock;
+    BatchStatus st;
+    for (index_t i0 = 0; i0 < n; i0 += C) {
+      const index_t cnt = std::min(C, n - i0);
+      W qd[4 * static_cast<std::size_t>(C)];
+      for (index_t j = 0; j < 4 * cnt; ++j) qd[j] = W(q[4 * i0 + j]);
+      st.merge(quat_axis_angle_blocked(
+                   static_cast<const W*>(qd), cnt, [&](index_t j) { zero(i0 + j); },
+                   [&](index_t j, const Vec3<W>& u, W t) { f(i0 + j, u, t); }),
+               i0);
+    }
+    return st;
+  }
   using eigrot::detail::select_neg;
   BatchStatus st;
   constexpr index_t B = kBlock;
@@ -291,9 +310,11 @@ template <class T>
 struct AxisAngleOut {
   T* axis;
   T* angle;
-  void operator()(index_t i, const Vec3<T>& u, T t) const noexcept {
-    store_vec(u, axis + 3 * i);
-    angle[i] = t;
+  /// (S: T, or double for float computed in double, rounded here once)
+  template <class S>
+  void operator()(index_t i, const Vec3<S>& u, S t) const noexcept {
+    store_vec(Vec3<T>(u.template cast<T>()), axis + 3 * i);
+    angle[i] = static_cast<T>(t);
   }
   void nan(index_t i) const noexcept {
     store_nan(axis + 3 * i, 3);
@@ -303,8 +324,11 @@ struct AxisAngleOut {
 template <class T>
 struct RotvecOut {
   T* out;
-  void operator()(index_t i, const Vec3<T>& u, T t) const noexcept {
-    store_vec(eigrot::detail::rotvec_of(u, t), out + 3 * i);
+  /// (S: T, or double for float computed in double: the product t u in
+  /// double, rounded once, as eigrot::quat_to_rotvec)
+  template <class S>
+  void operator()(index_t i, const Vec3<S>& u, S t) const noexcept {
+    store_vec(Vec3<T>(eigrot::detail::rotvec_of(u, t).template cast<T>()), out + 3 * i);
   }
   void nan(index_t i) const noexcept { store_nan(out + 3 * i, 3); }
 };
@@ -338,9 +362,18 @@ inline BatchStatus matrix_axis_angle_blocked(const T* m, index_t n, bool check,
                                              const Out& out) noexcept {
   BatchStatus st;
   constexpr index_t B = kBlock;
+  // quat_to_axis_angle of one quaternion in the working precision (float in
+  // double, as quat_axis_angle_blocked), its outputs rounded by out
+  using W = eigrot::detail::work_t<T>;
+  auto one = [&out](index_t i, const Quat<T>& qf) {
+    Vec3<W> u;
+    W t;
+    eigrot::quat_to_axis_angle(Quat<W>(qf.template cast<W>()), u, t);
+    out(i, u, t);
+  };
   if (n < B / 2) {
-    // A short batch: the single-rotation functions (the same results) cost
-    // less than a whole padded block.
+    // A short batch: the single-rotation functions' steps (the same results)
+    // cost less than a whole padded block.
     for (index_t i = 0; i < n; ++i) {
       const Mat3<T> a = load_mat(m + 9 * i);
       if (check && !acceptable_rotation(a)) {
@@ -348,10 +381,7 @@ inline BatchStatus matrix_axis_angle_blocked(const T* m, index_t n, bool check,
         out.nan(i);
         continue;
       }
-      Vec3<T> u;
-      T t;
-      eigrot::matrix_to_axis_angle(a, u, t);
-      out(i, u, t);
+      one(i, eigrot::matrix_to_quat(a));
     }
     return st;
   }
@@ -368,13 +398,8 @@ inline BatchStatus matrix_axis_angle_blocked(const T* m, index_t n, bool check,
     // that is no error here, and gets what eigrot::quat_to_axis_angle gives.
     quat_axis_angle_blocked(
         q, cnt,
-        [&](index_t j) {
-          Vec3<T> u;
-          T t;
-          eigrot::quat_to_axis_angle(load_quat(q + 4 * j), u, t);
-          out(i0 + j, u, t);
-        },
-        [&](index_t j, const Vec3<T>& u, T t) { out(i0 + j, u, t); });
+        [&](index_t j) { one(i0 + j, load_quat(q + 4 * j)); },
+        [&](index_t j, const auto& u, auto t) { out(i0 + j, u, t); });
     for (index_t j = 0; j < cnt; ++j)
       if (!accept[j]) {
         st.flag(i0 + j);
