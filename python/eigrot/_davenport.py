@@ -64,8 +64,8 @@ def _axes_for(axes: ArrayLike, data: object) -> ArrayLike:
 
 
 _F64 = np.dtype(np.float64)
-_ndarray = np.ndarray
   # float64 data: the axes as they are, without _axes_for's call (N = 1 cost)
+_ndarray = np.ndarray  # the kernels' result without gimbal lock (no tuple)
 
 
 def _angles_out(fn: str, res: np.ndarray | tuple[np.ndarray, int, str], gimbal: str,

@@ -323,7 +323,7 @@ template <class T>
 inline Vec3<T> euler_rates(const Vec3<T>& angles, const Vec3<T>& omega_in,
                            const EulerSequence& seq, Frame frame = Frame::body,
                            T* distance = nullptr) noexcept {
-  using W = detail::so3_work_t<T>;
+  using W = detail::work_t<T>;
   T ct[3], st[3];
   for (int k = 0; k < 3; ++k) detail::sincos(angles[k], st[k], ct[k]);
   const W c[3] = {W(ct[0]), W(ct[1]), W(ct[2])}, s[3] = {W(st[0]), W(st[1]), W(st[2])};
@@ -355,7 +355,7 @@ inline Vec3<T> euler_rates(const Vec3<T>& angles, const Vec3<T>& omega_in,
 /// rounded (the subtraction can cancel). Precondition: q != 0.
 template <class T>
 inline QuatMatrixJacobian<T> quat_to_matrix_jacobian(const Quat<T>& q_in) noexcept {
-  using W = detail::so3_work_t<T>;
+  using W = detail::work_t<T>;
   const Quat<W> qw = q_in.template cast<W>();
   const int e = detail::quat_scale_exponent(qw);
   const Quat<W> q = detail::quat_scaled(qw, e);
@@ -379,7 +379,7 @@ inline QuatMatrixJacobian<T> quat_to_matrix_jacobian(const Quat<T>& q_in) noexce
 template <class T>
 inline void quat_rotate_jacobian(const Quat<T>& q_in, const Vec3<T>& v_in, Mat34<T>& d_q,
                                  Mat3<T>& d_v) noexcept {
-  using W = detail::so3_work_t<T>;
+  using W = detail::work_t<T>;
   if (q_in.coeffs().hasNaN() || v_in.hasNaN()) {
     d_q.setConstant(nan_v<T>);
     d_v.setConstant(nan_v<T>);
@@ -439,7 +439,7 @@ inline Quat<T> quat_rate(const Quat<T>& q, const Vec3<T>& omega,
 template <class T>
 inline Vec3<T> angular_velocity(const Quat<T>& q_in, const Quat<T>& q_dot_in,
                                 Frame frame = Frame::body) noexcept {
-  using W = detail::so3_work_t<T>;
+  using W = detail::work_t<T>;
   const Quat<W> qw = q_in.template cast<W>();
   const Quat<W> q_dot = q_dot_in.template cast<W>();
   const int e = detail::quat_scale_exponent(qw);

@@ -219,7 +219,7 @@ inline Vec3<T> matrix_to_euler_impl(const Mat3<T>& M, const EulerSequence& seq, 
   T e[9] = {M(0, 0), M(0, 1), M(0, 2), M(1, 0), M(1, 1), M(1, 2), M(2, 0), M(2, 1), M(2, 2)};
   // the test on the entries relabelled as the extraction reads them (the
   // batch kernel computes it there, with its rotation test's Gram entries)
-  const detail::EulerPlan pl = detail::euler_plan(seq, passive);
+  const EulerPlan pl = euler_plan(seq, passive);
   T rel[9];
   for (int k = 0; k < 9; ++k) rel[k] = e[pl.idx[k]];
   if (!needs_nearest_rotation<T, P>(rel)) return extract_euler<T, P>(M, seq, passive, d);
@@ -246,10 +246,12 @@ inline Vec3<T> matrix_to_euler_impl(const Mat3<T>& M, const EulerSequence& seq, 
 /// Precondition: M is a rotation (off by rounding at most); for other
 /// matrices the result is finite but meaningless (NaN in, NaN out).
 ///
-/// float: computed in double and rounded once (detail::work_t), the angles
-/// zeroed where float's rounding level says the split is undetermined (the
-/// batch kernel alike): 0.5-2 ulp of float where float arithmetic gave up to
-/// 7 (issue #14).
+/// float: computed in double and rounded once (detail::work_t; the batch
+/// kernel alike), with float's rounding level deciding the zeroed band and
+/// the nearest-rotation test (so a float rotation needs no correction and
+/// locked float input keeps t3 = 0): away from lock within about 1 ulp of
+/// float, up to ~4 ulp near the band's edge (issue #14; float arithmetic gave
+/// up to ~7).
 template <class T>
 inline Vec3<T> matrix_to_euler(const Mat3<T>& M, const EulerSequence& seq, bool passive = false,
                                bool* gimbal_lock = nullptr,
@@ -345,8 +347,8 @@ inline Vec3<T> quat_to_euler(const Quat<T>& q, const EulerSequence& seq, bool pa
                              typename Mat3<T>::Scalar atol = gimbal_atol<T>) noexcept {
   using W = detail::work_t<T>;  // float: in double, rounded once (as matrix_to_euler)
   W d;
-  const Vec3<W> a = detail::matrix_to_euler_impl<W, T>(quat_to_matrix(Quat<W>(q.template cast<W>())),
-                                                      seq, passive, d);
+  const Mat3<W> m = quat_to_matrix(Quat<W>(q.template cast<W>()));
+  const Vec3<W> a = detail::matrix_to_euler_impl<W, T>(m, seq, passive, d);
   if (gimbal_lock) *gimbal_lock = d <= W(atol);
   return a.template cast<T>();
 }

@@ -82,10 +82,6 @@ enum class So3Jacobian { right, left, right_inverse, left_inverse };
 
 namespace detail {
 
-/// The working precision of the SO(3) Jacobians: double for float (work_t).
-template <class T>
-using so3_work_t = work_t<T>;
-
 /// (t - sin t) / t^3 for 0 <= t < 1: its Taylor series, 10 terms (the next
 /// is below 1e-20 relative).
 template <class T>
@@ -186,7 +182,7 @@ inline Mat3<W> so3_jacobian_w(const Vec3<W>& r, So3Jacobian which) noexcept {
 /// the file comment for conventions, formulas and the behaviour at 2 pi k).
 template <class T>
 inline Mat3<T> so3_jacobian(const Vec3<T>& r, So3Jacobian which) noexcept {
-  using W = detail::so3_work_t<T>;
+  using W = detail::work_t<T>;
   return detail::so3_jacobian_w<W>(r.template cast<W>(), which).template cast<T>();
 }
 

@@ -234,17 +234,13 @@ template <class T, class G, class F>
 inline BatchStatus quat_axis_angle_blocked(const T* q, index_t n, G&& zero, F&& f) noexcept {
   using W = eigrot::detail::work_t<T>;
   if constexpr (!std::is_same_v<W, T>) {
-    constexpr index_t C = 4 * kBlock;
     BatchStatus st;
-    for (index_t i0 = 0; i0 < n; i0 += C) {
-      const index_t cnt = std::min(C, n - i0);
-      W qd[4 * static_cast<std::size_t>(C)];
-      for (index_t j = 0; j < 4 * cnt; ++j) qd[j] = W(q[4 * i0 + j]);
+    for_each_widened_chunk<4>(q, n, [&](index_t i0, index_t cnt, const W* qd) {
       st.merge(quat_axis_angle_blocked(
-                   static_cast<const W*>(qd), cnt, [&](index_t j) { zero(i0 + j); },
+                   qd, cnt, [&](index_t j) { zero(i0 + j); },
                    [&](index_t j, const Vec3<W>& u, W t) { f(i0 + j, u, t); }),
                i0);
-    }
+    });
     return st;
   }
   using eigrot::detail::select_neg;

@@ -59,6 +59,27 @@ inline constexpr index_t kBlock = 16;
 /// faster there (more independent work per loop); slower in the others.
 inline constexpr index_t kRotvecBlock = 2 * kBlock;
 
+/// Elements per chunk of for_each_widened_chunk.
+inline constexpr index_t kWideChunk = 4 * kBlock;
+
+/// float data computed in double (eigrot::detail::work_t, issue #14): the n
+/// elements of K scalars at `in` in chunks of kWideChunk, each widened into a
+/// local array `a`, then f(i0, cnt, a) (i0: the chunk's first element). The
+/// float kernels that run their double form this way (the Euler extraction,
+/// the quaternion's axis-angle) give per element the double result, so their
+/// batch == single holds for any chunk.
+template <std::size_t K, class T, class F>
+inline void for_each_widened_chunk(const T* in, index_t n, F&& f) noexcept {
+  using W = eigrot::detail::work_t<T>;
+  constexpr index_t k = static_cast<index_t>(K);
+  for (index_t i0 = 0; i0 < n; i0 += kWideChunk) {
+    const index_t cnt = std::min(kWideChunk, n - i0);
+    W a[K * static_cast<std::size_t>(kWideChunk)];
+    for (index_t j = 0; j < k * cnt; ++j) a[j] = W(in[k * i0 + j]);
+    f(i0, cnt, static_cast<const W*>(a));
+  }
+}
+
 }  // namespace detail
 
 /// Whether the blocked kernels may write large outputs with streaming stores

@@ -195,7 +195,7 @@ void euler_rates(const T* angles, index_t a_step, const T* omega, index_t w_step
 /// eigrot::quat_to_matrix_jacobian.
 template <class T>
 BatchStatus quat_to_matrix_jacobian(const T* q, T* out, index_t n) noexcept {
-  using W = eigrot::detail::so3_work_t<T>;
+  using W = eigrot::detail::work_t<T>;
   BatchStatus st;
   constexpr index_t B = detail::kBlock;
   detail::BlockWriter<T> wr(out, 36 * n, Streaming::off);  // (as euler_jacobian_n's: 65 against 76 ns)

@@ -345,32 +345,26 @@ inline void store_block(const T (&ang)[3][detail::kBlock], const T (&dist)[detai
 }  // namespace euler_detail
 
 namespace euler_detail {
-/// A float kernel computed in double (issue #14; eigrot::detail::work_t):
-/// chunks of the input (KI scalars per element) widened, f(in, out, cnt,
-/// status, gimbal) (the double kernel) on each, its KO outputs per element
-/// rounded once, the statuses merged at the chunk's offset. Per element the
-/// double kernel's result rounded (its batch == single holds for any chunk).
+/// A float kernel computed in double (detail::for_each_widened_chunk): f(in,
+/// out, cnt, status, gimbal), the double kernel, on each widened chunk, its
+/// KO outputs per element rounded once, the statuses merged at the chunk's
+/// offset.
 template <std::size_t KI, std::size_t KO, class T, class F>
 inline BatchStatus widened(const T* in, T* out, index_t n, BatchStatus& gimbal, F&& f) noexcept {
   using W = eigrot::detail::work_t<T>;
-  constexpr index_t C = 4 * detail::kBlock;
-  constexpr index_t ki = static_cast<index_t>(KI), ko = static_cast<index_t>(KO);
+  constexpr index_t ko = static_cast<index_t>(KO);
   BatchStatus st;
-  for (index_t i0 = 0; i0 < n; i0 += C) {
-    const index_t cnt = std::min(C, n - i0);
-    W a[KI * static_cast<std::size_t>(C)], o[KO * static_cast<std::size_t>(C)];
-    for (index_t j = 0; j < ki * cnt; ++j) a[j] = W(in[ki * i0 + j]);
+  detail::for_each_widened_chunk<KI>(in, n, [&](index_t i0, index_t cnt, const W* a) {
+    W o[KO * static_cast<std::size_t>(detail::kWideChunk)];
     BatchStatus s, g;
-    f(static_cast<const W*>(a), static_cast<W*>(o), cnt, s, g);
+    f(a, static_cast<W*>(o), cnt, s, g);
     for (index_t j = 0; j < ko * cnt; ++j) out[ko * i0 + j] = static_cast<T>(o[j]);
     st.merge(s, i0);
     gimbal.merge(g, i0);
-  }
+  });
   return st;
 }
-}  // namespace euler_detail
 
-namespace euler_detail {
 /// batch::matrix_to_euler in precision T for data of precision P.
 template <class T, class P>
 BatchStatus matrix_to_euler_impl(const T* m, T* out, index_t n, EulerSequence seq, bool passive,
@@ -523,13 +517,9 @@ void is_gimbal_lock(const T* m, bool* out, index_t n, EulerSequence seq, bool pa
                     T atol) noexcept {
   using W = eigrot::detail::work_t<T>;
   if constexpr (!std::is_same_v<W, T>) {  // float: in double, as matrix_to_euler
-    constexpr index_t C = 4 * detail::kBlock;
-    for (index_t i0 = 0; i0 < n; i0 += C) {
-      const index_t cnt = std::min(C, n - i0);
-      W a[9 * static_cast<std::size_t>(C)];
-      for (index_t j = 0; j < 9 * cnt; ++j) a[j] = W(m[9 * i0 + j]);
+    detail::for_each_widened_chunk<9>(m, n, [&](index_t i0, index_t cnt, const W* a) {
       is_gimbal_lock<W>(a, out + i0, cnt, seq, passive, W(atol));
-    }
+    });
     return;
   }
   constexpr index_t B = detail::kBlock;

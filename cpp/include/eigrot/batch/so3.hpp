@@ -46,7 +46,7 @@ void so3_vee(const T* s, T* out, index_t n) noexcept {
 /// eigrot::so3_jacobian.
 template <class T>
 void so3_jacobian(const T* r, T* out, index_t n, So3Jacobian which) noexcept {
-  using W = eigrot::detail::so3_work_t<T>;
+  using W = eigrot::detail::work_t<T>;
   constexpr index_t B = detail::kBlock;
   const bool inverse = which == So3Jacobian::right_inverse || which == So3Jacobian::left_inverse;
   const W sign = (which == So3Jacobian::right || which == So3Jacobian::left_inverse) ? W(-1) : W(1);
