@@ -314,8 +314,14 @@ def test_matrix_quat_to_euler_float32(seq):
     out = eigrot.matrix_to_euler(m, seq, gimbal="ignore")
     assert out.dtype == np.float32
     err = max(
-        float(np.max(np.abs(exact.euler_to_matrix(a.astype(np.float64), seq)
-                            - ref.to_float(ref.nearest_rotation(b.astype(np.float64))))))
+        float(
+            np.max(
+                np.abs(
+                    exact.euler_to_matrix(a.astype(np.float64), seq)
+                    - ref.to_float(ref.nearest_rotation(b.astype(np.float64)))
+                )
+            )
+        )
         for a, b in zip(out, m)
     )
     assert err < 1.9e-7  # (float arithmetic: up to 2.0e-7 on these samples)
@@ -352,7 +358,80 @@ def test_quat_to_rotvec_axis_angle_float32(regime):
     assert np.array_equal(axis, axis64.astype(np.float32))
     assert np.array_equal(angle, angle64.astype(np.float32))
     assert rv.tobytes() == np.stack([eigrot.quat_to_rotvec(a) for a in q32]).tobytes()
-    m32 = eigrot.quat_to_matrix(q32)
-    mq = eigrot.matrix_to_quat(m32)
-    assert np.array_equal(eigrot.matrix_to_rotvec(m32),
-                          eigrot.quat_to_rotvec(mq.astype(np.float64)).astype(np.float32))
+
+
+def _regime_angles(rng, regime, n):
+    return {
+        "near identity": 10.0 ** rng.uniform(-7, -1, n),
+        "near half turn": np.pi - 10.0 ** rng.uniform(-7, -1, n),
+    }.get(regime)
+
+
+@pytest.mark.parametrize("regime", ["random", "near identity", "near half turn"])
+def test_matrix_to_quat_axis_angle_float32(regime):
+    # float32 matrices: the quaternion, axis-angle and rotation vector are
+    # computed in double throughout (the quaternion in between too), a float32
+    # matrix counting as a rotation to float precision, and rounded once
+    # (issue #14). Against the nearest rotation of the float32 data (mpmath):
+    # 4.4-5.9e-8 here, as scipy's float64 computation rounded; float
+    # arithmetic gave 1.5-2.4e-7 in accuracy.py. Batch and single agree bit
+    # for bit.
+    rng = np.random.default_rng([14, 32, 8, len(regime)])
+    q = _rand_quats(rng, N32, _regime_angles(rng, regime, N32))
+    m32 = _matrices(q).astype(np.float32)
+    m64 = m32.astype(np.float64)
+    rq = [ref.matrix_quat(a) for a in m64]
+    out = eigrot.matrix_to_quat(m32)
+    assert out.dtype == np.float32
+    relvec = regime == "near identity"
+    assert max(_quat_err(o, r, relvec) for o, r in zip(out, rq)) < 7.5e-8
+    assert out.tobytes() == np.stack([eigrot.matrix_to_quat(a) for a in m32]).tobytes()
+    rv = eigrot.matrix_to_rotvec(m32)
+    assert rv.dtype == np.float32
+    assert max(_rotvec_err(o, a) for o, a in zip(rv, m64)) < 7.5e-8
+    assert rv.tobytes() == np.stack([eigrot.matrix_to_rotvec(a) for a in m32]).tobytes()
+    axis, angle = eigrot.matrix_to_axis_angle(m32)
+    assert axis.dtype == angle.dtype == np.float32
+    err = 0.0
+    for u, t, r in zip(axis, angle, rq):
+        ra, rt = ref.quat_axis_angle(r)
+        err = max(
+            err,
+            abs(float(t) / float(rt) - 1),
+            float(np.max(np.abs(u.astype(np.float64) - ref.to_float(ra)))),
+        )
+    assert err < 7.5e-8
+    one = [eigrot.matrix_to_axis_angle(a) for a in m32]
+    assert axis.tobytes() == np.stack([u for u, _ in one]).tobytes()
+    assert angle.tobytes() == np.array([t for _, t in one], dtype=np.float32).tobytes()
+
+
+@pytest.mark.parametrize("regime", ["random", "near identity", "near half turn"])
+def test_axis_angle_rotvec_to_matrix_float32(regime):
+    # float32 axis-angle and rotation vectors: the matrix (and the axis-angle
+    # quaternion) computed in double and rounded once (issue #14), so exactly
+    # the float64 results of the same data rounded to float32 (float
+    # arithmetic: 1.4-2.8e-7 in accuracy.py, against scipy's 3.0e-8). Batch
+    # (a broadcast axis or angle too) and single agree bit for bit.
+    rng = np.random.default_rng([14, 32, 9, len(regime)])
+    t = _regime_angles(rng, regime, N32)
+    if t is None:
+        t = rng.uniform(-np.pi, np.pi, N32)
+    u = rng.standard_normal((N32, 3))
+    axis = u.astype(np.float32)
+    angle = t.astype(np.float32)
+    a64, t64 = axis.astype(np.float64), angle.astype(np.float64)
+    for f in (eigrot.axis_angle_to_matrix, eigrot.axis_angle_to_quat):
+        out = f(axis, angle)
+        assert out.dtype == np.float32
+        assert np.array_equal(out, f(a64, t64).astype(np.float32))
+        assert out.tobytes() == np.stack([f(a, b) for a, b in zip(axis, angle)]).tobytes()
+        wide_axis = np.broadcast_to(axis[0], axis.shape)
+        assert f(axis[0], angle).tobytes() == f(wide_axis, angle).tobytes()
+        wide_angle = np.broadcast_to(angle[0], angle.shape)
+        assert f(axis, angle[0]).tobytes() == f(axis, wide_angle).tobytes()
+    rv = (u / np.linalg.norm(u, axis=1)[:, None] * t[:, None]).astype(np.float32)
+    out = eigrot.rotvec_to_matrix(rv)
+    assert out.dtype == np.float32
+    assert np.array_equal(out, eigrot.rotvec_to_matrix(rv.astype(np.float64)).astype(np.float32))
+    assert out.tobytes() == np.stack([eigrot.rotvec_to_matrix(r) for r in rv]).tobytes()

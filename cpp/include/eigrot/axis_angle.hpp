@@ -132,8 +132,14 @@ inline Quat<T> rotvec_quat(const Vec3<T>& r) noexcept {
 /// value.
 /// Precondition: axis != 0 (for a zero axis with angle 0 the batch kernel
 /// returns the identity; with a non-zero angle it reports an error).
+/// float: computed in double and rounded once (detail::work_t), as the batch
+/// kernel.
 template <class T>
 inline Mat3<T> axis_angle_to_matrix(const Vec3<T>& axis, T angle) noexcept {
+  if constexpr (!std::is_same_v<detail::work_t<T>, T>) {
+    using W = detail::work_t<T>;
+    return axis_angle_to_matrix(Vec3<W>(axis.template cast<W>()), W(angle)).template cast<T>();
+  }
   T c, s;
   detail::sincos(T(0.5) * angle, s, c);
   return quat_to_matrix(detail::axis_angle_quat_cs(axis, c, s));
@@ -146,8 +152,13 @@ inline Mat3<T> axis_angle_to_matrix(const Vec3<T>& axis, T angle) noexcept {
 /// detail::axis_scaled: max error 2.4e-16 where the half-angle polynomials
 /// of t^2 (used for rotation vectors, whose norm is a square root anyway)
 /// and s / sqrt(|u|^2) gave 4.3e-16.
+/// float: computed in double and rounded once (detail::rounded_quat).
 template <class T>
 inline Quat<T> axis_angle_to_quat(const Vec3<T>& axis, T angle) noexcept {
+  if constexpr (!std::is_same_v<detail::work_t<T>, T>) {
+    using W = detail::work_t<T>;
+    return detail::rounded_quat<T>(axis_angle_to_quat(Vec3<W>(axis.template cast<W>()), W(angle)));
+  }
   T c, s;
   detail::sincos(T(0.5) * angle, s, c);
   return quat_canonical(detail::axis_angle_quat_cs(axis, c, s));
@@ -227,9 +238,16 @@ inline void quat_to_axis_angle(const Quat<T>& q_in, Vec3<T>& axis, T& angle) noe
 /// Axis and angle of a rotation matrix, through Shepperd's quaternion: the
 /// angle is 2 atan2(|v|, s), accurate near 0 (where acos((tr-1)/2) loses
 /// half the digits) and near pi (where the antisymmetric part vanishes).
+/// float: computed in double throughout (the quaternion in between too) and
+/// rounded once.
 template <class T>
 inline void matrix_to_axis_angle(const Mat3<T>& m, Vec3<T>& axis, T& angle) noexcept {
-  quat_to_axis_angle(matrix_to_quat(m), axis, angle);
+  using W = detail::work_t<T>;
+  Vec3<W> u;
+  W t;
+  quat_to_axis_angle(detail::matrix_to_quat_p<T>(Mat3<W>(m.template cast<W>())), u, t);
+  axis = u.template cast<T>();
+  angle = static_cast<T>(t);
 }
 
 /// Rotation vector theta u of a quaternion (any q != 0), theta in [0, pi].
@@ -247,9 +265,12 @@ inline Vec3<T> quat_to_rotvec(const Quat<T>& q) noexcept {
 }
 
 /// Rotation vector of a rotation matrix, theta in [0, pi].
+/// float: computed in double throughout and rounded once.
 template <class T>
 inline Vec3<T> matrix_to_rotvec(const Mat3<T>& m) noexcept {
-  return quat_to_rotvec(matrix_to_quat(m));
+  using W = detail::work_t<T>;
+  return quat_to_rotvec(detail::matrix_to_quat_p<T>(Mat3<W>(m.template cast<W>())))
+      .template cast<T>();
 }
 
 
@@ -264,9 +285,12 @@ inline Quat<T> rotvec_to_quat(const Vec3<T>& r) noexcept {
 
 /// Rotation matrix of a rotation vector (identity for r = 0): the matrix of
 /// rotvec_to_quat(r), see axis_angle_to_matrix for why the half-angle form.
+/// float: computed in double and rounded once (rotvec_to_quat, memory-bound
+/// in its batch form, keeps float arithmetic).
 template <class T>
 inline Mat3<T> rotvec_to_matrix(const Vec3<T>& r) noexcept {
-  return quat_to_matrix(detail::rotvec_quat(r));
+  using W = detail::work_t<T>;
+  return quat_to_matrix(detail::rotvec_quat(Vec3<W>(r.template cast<W>()))).template cast<T>();
 }
 
 }  // namespace eigrot

@@ -335,9 +335,10 @@ inline void nearest_rotation_steps(T (&m)[9]) noexcept {
 /// nine row-major entries: Markley's form of Shepperd's method for
 /// rotations to rounding; for matrices further off, the same on their
 /// nearest rotation, normalised.
-template <class T>
+/// P: the data's precision (needs_nearest_rotation).
+template <class T, class P = T>
 inline void matrix_quat_entries(const T (&e)[9], T& w, T& x, T& y, T& z) noexcept {
-  if (!needs_nearest_rotation(e)) {
+  if (!needs_nearest_rotation<T, P>(e)) {
     shepperd(e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8], w, x, y, z);
     return;
   }
@@ -346,6 +347,24 @@ inline void matrix_quat_entries(const T (&e)[9], T& w, T& x, T& y, T& z) noexcep
   nearest_rotation_steps(m);
   shepperd(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8], w, x, y, z);
   normalize4(w, x, y, z);
+}
+
+/// matrix_to_quat in precision T of a matrix whose data has precision P
+/// (float data computed in double: P = float).
+template <class P, class T>
+inline Quat<T> matrix_to_quat_p(const Mat3<T>& m) noexcept {
+  const T e[9] = {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2)};
+  T w, x, y, z;
+  matrix_quat_entries<T, P>(e, w, x, y, z);
+  return quat_canonical(Quat<T>(w, x, y, z));
+}
+
+/// A canonical quaternion computed in double for float data, rounded to T
+/// once and made canonical in T (rounding keeps the sign of every component
+/// but can turn a tiny one into 0, which moves the sign test to the next).
+template <class T, class W>
+inline Quat<T> rounded_quat(const Quat<W>& q) noexcept {
+  return quat_canonical(Quat<T>(q.template cast<T>()));
 }
 }  // namespace detail
 
@@ -362,12 +381,16 @@ inline void matrix_quat_entries(const T (&e)[9], T& w, T& x, T& y, T& z) noexcep
 /// by more than rounding (detail::nearest_rotation_threshold; accepted
 /// matrices, say read with 7 digits) gives the quaternion of its nearest
 /// rotation (the polar factor, as scipy's and Bar-Itzhack's methods do).
+/// float: computed in double (detail::work_t; the nearest-rotation test at
+/// float's rounding level) and rounded once, as the batch kernel.
 template <class T>
 inline Quat<T> matrix_to_quat(const Mat3<T>& m) noexcept {
-  const T e[9] = {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2)};
-  T w, x, y, z;
-  detail::matrix_quat_entries(e, w, x, y, z);
-  return quat_canonical(Quat<T>(w, x, y, z));
+  using W = detail::work_t<T>;
+  if constexpr (!std::is_same_v<W, T>) {
+    return detail::rounded_quat<T>(detail::matrix_to_quat_p<T>(Mat3<W>(m.template cast<W>())));
+  } else {
+    return detail::matrix_to_quat_p<T>(m);
+  }
 }
 
 /// Scalar-first [w, x, y, z] to scalar-last [x, y, z, w] (scipy, Eigen's coeffs()).

@@ -344,3 +344,70 @@ TEST_CASE_TEMPLATE("quat_to_axis_angle / quat_to_rotvec: infinite components giv
     CHECK(std::isnan(rv[3 * i]));
   }
 }
+
+TEST_CASE("float axis-angle, rotation-vector and matrix conversions: computed in double, "
+          "rounded once, batch == single across widened chunks") {
+  // issue #14: float data computed in double (eigrot::detail::work_t). The
+  // forward conversions are then exactly the double results of the same data
+  // rounded; the matrix extractions are within ~0.6 ulp of the double
+  // extraction of the same data (float matrices count as rotations to float
+  // precision, where the double extraction first takes the nearest
+  // rotation). n = 150 spans three of the batch kernels' widened chunks.
+  constexpr index_t n = 150;
+  Rng rng = make_rng(1414);
+  std::vector<double> ad = random_vecs<double>(rng, n, 2.0), td = random_angles<double>(rng, n);
+  std::vector<float> axis(ad.begin(), ad.end()), angle(td.begin(), td.end());
+  std::vector<float> rv = buffer<float>(n, 3), mats = random_matrices<float>(rng, n);
+  for (index_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k)
+      at(rv, 3 * i + k) = at(axis, 3 * i + k) * at(angle, i) / float(2);
+  std::vector<float> m = buffer<float>(n, 9), q = buffer<float>(n, 4), r = buffer<float>(n, 9);
+  std::vector<float> mq = buffer<float>(n, 4), mr = buffer<float>(n, 3);
+  std::vector<float> ax = buffer<float>(n, 3), an = buffer<float>(n, 1);
+  kb::axis_angle_to_matrix(axis.data(), 3, angle.data(), 1, m.data(), n);
+  kb::axis_angle_to_quat(axis.data(), 3, angle.data(), 1, q.data(), n);
+  kb::rotvec_to_matrix(rv.data(), r.data(), n);
+  CHECK(kb::matrix_to_quat(mats.data(), mq.data(), n).count == 0);
+  CHECK(kb::matrix_to_rotvec(mats.data(), mr.data(), n).count == 0);
+  CHECK(kb::matrix_to_axis_angle(mats.data(), ax.data(), an.data(), n).count == 0);
+  double worst = 0;
+  for (index_t i = 0; i < n; ++i) {
+    const Vec3<float> u = eigrot::load_vec(axis.data() + 3 * i), v = eigrot::load_vec(rv.data() + 3 * i);
+    const float t = at(angle, i);
+    const Mat3<float> M = eigrot::load_mat(mats.data() + 9 * i);
+    // batch == single
+    float e[9];
+    eigrot::store_mat(eigrot::axis_angle_to_matrix(u, t), e);
+    CHECK(equal(m.data() + 9 * i, e, 9));
+    eigrot::store_quat(eigrot::axis_angle_to_quat(u, t), e);
+    CHECK(equal(q.data() + 4 * i, e, 4));
+    eigrot::store_mat(eigrot::rotvec_to_matrix(v), e);
+    CHECK(equal(r.data() + 9 * i, e, 9));
+    eigrot::store_quat(eigrot::matrix_to_quat(M), e);
+    CHECK(equal(mq.data() + 4 * i, e, 4));
+    eigrot::store_vec(eigrot::matrix_to_rotvec(M), e);
+    CHECK(equal(mr.data() + 3 * i, e, 3));
+    Vec3<float> axis1;
+    float angle1;
+    eigrot::matrix_to_axis_angle(M, axis1, angle1);
+    eigrot::store_vec(axis1, e);
+    CHECK(equal(ax.data() + 3 * i, e, 3));
+    CHECK(at(an, i) == angle1);
+    // the forward conversions: the double results rounded
+    const Vec3<double> ud = u.cast<double>(), vd = v.cast<double>();
+    CHECK(eigrot::axis_angle_to_matrix(u, t) ==
+          eigrot::axis_angle_to_matrix(ud, double(t)).cast<float>());
+    CHECK(eigrot::axis_angle_to_quat(u, t).coeffs() ==
+          eigrot::axis_angle_to_quat(ud, double(t)).coeffs().cast<float>());
+    CHECK(eigrot::rotvec_to_matrix(v) == eigrot::rotvec_to_matrix(vd).cast<float>());
+    // the extractions: within ~0.6 ulp of the double extraction
+    const Mat3<double> Md = M.cast<double>();
+    const Quat<double> qd = eigrot::matrix_to_quat(Md);
+    worst = std::max(worst, (eigrot::load_quat(mq.data() + 4 * i).coeffs().cast<double>() -
+                             qd.coeffs()).cwiseAbs().maxCoeff());
+    const Vec3<double> rd = eigrot::matrix_to_rotvec(Md);
+    worst = std::max(worst, (eigrot::load_vec(mr.data() + 3 * i).cast<double>() - rd).norm() /
+                                std::max(rd.norm(), 1e-30));
+  }
+  CHECK(worst < 7.5e-8);  // (float arithmetic: up to 2.4e-7)
+}

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <type_traits>
 
 #include "../axis_angle.hpp"
 #include "../detail/atan2.hpp"
@@ -195,18 +196,77 @@ inline T (&canonical_quat_block(T (&q)[4][N], T (&)[4][N]) noexcept)[4][N] {
 }
 }  // namespace detail
 
+namespace detail {
+/// float axis-angle conversions computed in double (eigrot::detail::work_t,
+/// as the single functions): chunks of kWideChunk axes and angles widened
+/// (a broadcast one once), the double kernel run on them, its K outputs per
+/// element of the chunk given to put(i0, cnt, o) to round.
+template <std::size_t K, class T, class Kernel, class Put>
+inline BatchStatus axis_angle_widened(const T* axis, index_t axis_step, const T* angle,
+                                      index_t angle_step, index_t n, Kernel&& kernel,
+                                      Put&& put) noexcept {
+  using W = eigrot::detail::work_t<T>;
+  constexpr index_t C = kWideChunk;
+  BatchStatus st;
+  for (index_t i0 = 0; i0 < n; i0 += C) {
+    const index_t cnt = std::min(C, n - i0);
+    W u[3 * static_cast<std::size_t>(C)], t[C], o[K * static_cast<std::size_t>(C)];
+    const index_t nu = axis_step == 0 ? 3 : 3 * cnt, nt = angle_step == 0 ? 1 : cnt;
+    const T* ai = axis + i0 * axis_step;  // (steps 0 or 3 and 0 or 1: dense)
+    const T* ti = angle + i0 * angle_step;
+    for (index_t j = 0; j < nu; ++j) u[j] = W(ai[j]);
+    for (index_t j = 0; j < nt; ++j) t[j] = W(ti[j]);
+    st.merge(kernel(static_cast<const W*>(u), axis_step == 0 ? index_t(0) : index_t(3),
+                    static_cast<const W*>(t), angle_step == 0 ? index_t(0) : index_t(1),
+                    static_cast<W*>(o), cnt),
+             i0);
+    put(i0, cnt, static_cast<const W*>(o));
+  }
+  return st;
+}
+}  // namespace detail
+
+/// float: computed in double and rounded once, as eigrot::axis_angle_to_matrix.
 template <class T>
 BatchStatus axis_angle_to_matrix(const T* axis, index_t axis_step, const T* angle,
                                  index_t angle_step, T* out, index_t n) noexcept {
-  return detail::axis_angle_blocked<9>(axis, axis_step, angle, angle_step, out, n,
-                                       detail::matrix_block<T, detail::kBlock>);
+  using W = eigrot::detail::work_t<T>;
+  if constexpr (!std::is_same_v<W, T>) {
+    return detail::axis_angle_widened<9>(
+        axis, axis_step, angle, angle_step, n,
+        [](const W* a, index_t as, const W* t, index_t ts, W* o, index_t c) {
+          return detail::axis_angle_blocked<9>(a, as, t, ts, o, c,
+                                               detail::matrix_block<W, detail::kBlock>);
+        },
+        [out](index_t i0, index_t cnt, const W* o) {
+          for (index_t j = 0; j < 9 * cnt; ++j) out[9 * i0 + j] = static_cast<T>(o[j]);
+        });
+  } else {
+    return detail::axis_angle_blocked<9>(axis, axis_step, angle, angle_step, out, n,
+                                         detail::matrix_block<T, detail::kBlock>);
+  }
 }
 
+/// float: computed in double and rounded once (eigrot::detail::rounded_quat),
+/// as eigrot::axis_angle_to_quat.
 template <class T>
 BatchStatus axis_angle_to_quat(const T* axis, index_t axis_step, const T* angle,
                                index_t angle_step, T* out, index_t n) noexcept {
-  return detail::axis_angle_blocked<4>(axis, axis_step, angle, angle_step, out, n,
-                                       detail::canonical_quat_block<T, detail::kBlock>);
+  using W = eigrot::detail::work_t<T>;
+  if constexpr (!std::is_same_v<W, T>) {
+    return detail::axis_angle_widened<4>(
+        axis, axis_step, angle, angle_step, n,
+        [](const W* a, index_t as, const W* t, index_t ts, W* o, index_t c) {
+          return detail::axis_angle_blocked<4>(a, as, t, ts, o, c,
+                                               detail::canonical_quat_block<W, detail::kBlock>);
+        },
+        [out](index_t i0, index_t cnt, const W* o) {
+          detail::store_rounded_quats(o, out + 4 * i0, cnt);
+        });
+  } else {
+    return detail::axis_angle_blocked<4>(axis, axis_step, angle, angle_step, out, n,
+                                         detail::canonical_quat_block<T, detail::kBlock>);
+  }
 }
 
 
@@ -328,6 +388,17 @@ struct RotvecOut {
   }
   void nan(index_t i) const noexcept { store_nan(out + 3 * i, 3); }
 };
+/// An Out whose element j is element i0 + j of `out` (a widened chunk's).
+template <class Out>
+struct OffsetOut {
+  const Out& out;
+  index_t i0;
+  template <class S>
+  void operator()(index_t j, const Vec3<S>& u, S t) const noexcept {
+    out(i0 + j, u, t);
+  }
+  void nan(index_t j) const noexcept { out.nan(i0 + j); }
+};
 }  // namespace detail
 
 /// Zero quaternions get NaN and are counted in the returned status.
@@ -337,9 +408,20 @@ BatchStatus quat_to_axis_angle(const T* q, T* axis_out, T* angle_out, index_t n)
   return detail::quat_axis_angle_blocked(q, n, [&o](index_t i) { o.nan(i); }, o);
 }
 
+/// float: computed in double and rounded once, as eigrot::rotvec_to_matrix
+/// (rotvec_to_quat, memory-bound, keeps float arithmetic).
 template <class T>
 void rotvec_to_matrix(const T* r, T* out, index_t n) noexcept {
-  detail::rotvec_blocked<9>(r, out, n, detail::matrix_block<T, detail::kRotvecBlock>);
+  using W = eigrot::detail::work_t<T>;
+  if constexpr (!std::is_same_v<W, T>) {
+    detail::for_each_widened_chunk<3>(r, n, [&](index_t i0, index_t cnt, const W* a) {
+      W o[9 * static_cast<std::size_t>(detail::kWideChunk)];
+      detail::rotvec_blocked<9>(a, o, cnt, detail::matrix_block<W, detail::kRotvecBlock>);
+      for (index_t j = 0; j < 9 * cnt; ++j) out[9 * i0 + j] = static_cast<T>(o[j]);
+    });
+  } else {
+    detail::rotvec_blocked<9>(r, out, n, detail::matrix_block<T, detail::kRotvecBlock>);
+  }
 }
 
 template <class T>
@@ -353,18 +435,16 @@ namespace detail {
 /// out(i, axis, angle) per element; matrices that fail the rotation test go
 /// to out.nan(i) instead and are counted. Per element exactly
 /// quat_to_axis_angle(matrix_to_quat(M)), as the single-rotation functions.
-template <class T, class Out>
-inline BatchStatus matrix_axis_angle_blocked(const T* m, index_t n, bool check,
-                                             const Out& out) noexcept {
+/// T: the working precision; P: the data's (float data computed in double).
+template <class P, class T, class Out>
+inline BatchStatus matrix_axis_angle_impl(const T* m, index_t n, bool check,
+                                          const Out& out) noexcept {
   BatchStatus st;
   constexpr index_t B = kBlock;
-  // quat_to_axis_angle of one quaternion in the working precision (float in
-  // double, as quat_axis_angle_blocked), its outputs rounded by out
-  using W = eigrot::detail::work_t<T>;
-  auto one = [&out](index_t i, const Quat<T>& qf) {
-    Vec3<W> u;
-    W t;
-    eigrot::quat_to_axis_angle(Quat<W>(qf.template cast<W>()), u, t);
+  auto one = [&out](index_t i, const Quat<T>& q) {
+    Vec3<T> u;
+    T t;
+    eigrot::quat_to_axis_angle(q, u, t);
     out(i, u, t);
   };
   if (n < B / 2) {
@@ -377,7 +457,7 @@ inline BatchStatus matrix_axis_angle_blocked(const T* m, index_t n, bool check,
         out.nan(i);
         continue;
       }
-      one(i, eigrot::matrix_to_quat(a));
+      one(i, eigrot::detail::matrix_to_quat_p<P>(a));
     }
     return st;
   }
@@ -385,7 +465,7 @@ inline BatchStatus matrix_axis_angle_blocked(const T* m, index_t n, bool check,
     const index_t cnt = std::min(B, n - i0);
     T o[4][B];
     bool accept[B];
-    matrix_quat_block(m + 9 * i0, cnt, check, o, accept);
+    matrix_quat_block<T, P>(m + 9 * i0, cnt, check, o, accept);
     T q[4 * B];
     for (index_t j = 0; j < cnt; ++j)
       for (index_t k = 0; k < 4; ++k) q[4 * j + k] = o[k][j];
@@ -403,6 +483,25 @@ inline BatchStatus matrix_axis_angle_blocked(const T* m, index_t n, bool check,
       }
   }
   return st;
+}
+
+/// The same for data of type T; float computed in double throughout
+/// (for_each_widened_chunk; out rounds the double axis and angle once), as
+/// the single functions.
+template <class T, class Out>
+inline BatchStatus matrix_axis_angle_blocked(const T* m, index_t n, bool check,
+                                             const Out& out) noexcept {
+  using W = eigrot::detail::work_t<T>;
+  if constexpr (!std::is_same_v<W, T>) {
+    BatchStatus st;
+    for_each_widened_chunk<9>(m, n, [&](index_t i0, index_t cnt, const W* a) {
+      const OffsetOut<Out> o{out, i0};
+      st.merge(matrix_axis_angle_impl<T>(a, cnt, check, o), i0);
+    });
+    return st;
+  } else {
+    return matrix_axis_angle_impl<T>(m, n, check, out);
+  }
 }
 }  // namespace detail
 

@@ -245,10 +245,12 @@ inline void load_checked_block(const T* m, index_t cnt, bool check, T (&a)[9][kB
   for (index_t j = 0; j < cnt; ++j)
     if (!accept[j]) accept[j] = acceptable_rotation(load_mat(m + 9 * j));
 }
-template <class T>
+/// The entries in their order. P: the data's precision.
+template <class T, class P = T>
 inline void load_checked_block(const T* m, index_t cnt, bool check, T (&a)[9][kBlock],
                                bool (&accept)[kBlock], T (&slow)[kBlock]) noexcept {
-  load_checked_block(m, cnt, check, a, accept, slow, [](int k) { return k; });
+  const auto same = [](int k) { return k; };
+  load_checked_block<T, decltype(same), P>(m, cnt, check, a, accept, slow, same);
 }
 
 }  // namespace detail

@@ -291,12 +291,13 @@ BatchStatus quat_to_matrix(const T* q, T* out, index_t n) noexcept {
 namespace detail {
 /// The quaternions (eigrot::matrix_to_quat) of the block of cnt <= kBlock
 /// matrices at m, as four arrays, and whether each passed the rotation test
-/// (always, without `check`).
-template <class T>
+/// (always, without `check`). P: the data's precision (T, or float for
+/// float data computed in double): the nearest-rotation test's level.
+template <class T, class P = T>
 inline void matrix_quat_block(const T* m, index_t cnt, bool check, T (&o)[4][kBlock],
                               bool (&accept)[kBlock]) noexcept {
   T a[9][kBlock], slow[kBlock];
-  load_checked_block(m, cnt, check, a, accept, slow);
+  load_checked_block<T, P>(m, cnt, check, a, accept, slow);
   for (index_t j = 0; j < kBlock; ++j) {
     T w, x, y, z;
     eigrot::detail::shepperd(a[0][j], a[1][j], a[2][j], a[3][j], a[4][j], a[5][j], a[6][j],
@@ -310,39 +311,48 @@ inline void matrix_quat_block(const T* m, index_t cnt, bool check, T (&o)[4][kBl
       if (slow[j] != T(0)) {
         const T e[9] = {a[0][j], a[1][j], a[2][j], a[3][j], a[4][j],
                         a[5][j], a[6][j], a[7][j], a[8][j]};
-        eigrot::detail::matrix_quat_entries(e, o[0][j], o[1][j], o[2][j], o[3][j]);
+        eigrot::detail::matrix_quat_entries<T, P>(e, o[0][j], o[1][j], o[2][j], o[3][j]);
       }
   }
   canonical_block(o[0], o[1], o[2], o[3]);
 }
 }  // namespace detail
 
-/// `check`: count (and set to NaN) matrices that are clearly no rotation
-/// (see eigrot::acceptable_rotation). Blocked: per element exactly
-/// eigrot::matrix_to_quat (detail::shepperd's selects vectorise;
-/// matrices off a rotation by more than rounding are redone element-wise).
-template <class T>
-BatchStatus matrix_to_quat(const T* m, T* out, index_t n, bool check = true) noexcept {
+namespace detail {
+/// The cnt canonical quaternions at q (computed in double for float data)
+/// rounded to T at out: eigrot::detail::rounded_quat of each, vectorised
+/// (rounding keeps every sign and adding 0 turns a -0 into +0, so only a
+/// scalar part that rounds to 0 leaves the sign to the next component).
+template <class T, class W>
+inline void store_rounded_quats(const W* q, T* out, index_t cnt) noexcept {
+  for (index_t j = 0; j < 4 * cnt; ++j) out[j] = static_cast<T>(q[j]) + T(0);
+  for (index_t j = 0; j < cnt; ++j)
+    if (out[4 * j] == T(0)) store_quat(quat_canonical(load_quat(out + 4 * j)), out + 4 * j);
+}
+
+/// batch::matrix_to_quat in precision T for data of precision P.
+template <class T, class P>
+BatchStatus matrix_to_quat_impl(const T* m, T* out, index_t n, bool check) noexcept {
   BatchStatus st;
-  constexpr index_t B = detail::kBlock;
+  constexpr index_t B = kBlock;
   if (n < B / 2) {  // a short batch: element by element (as quat_rotate), the same results
     for (index_t i = 0; i < n; ++i) {
       const Mat3<T> M = load_mat(m + 9 * i);
       if (check && !acceptable_rotation(M)) {
         st.flag(i);
-        detail::store_nan(out + 4 * i, 4);
+        store_nan(out + 4 * i, 4);
         continue;
       }
-      store_quat(eigrot::matrix_to_quat(M), out + 4 * i);
+      store_quat(eigrot::detail::matrix_to_quat_p<P>(M), out + 4 * i);
     }
     return st;
   }
-  detail::BlockWriter<T> wr(out, 4 * n);
+  BlockWriter<T> wr(out, 4 * n);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T o[4][B];
     bool accept[B];
-    detail::matrix_quat_block(m + 9 * i0, cnt, check, o, accept);
+    matrix_quat_block<T, P>(m + 9 * i0, cnt, check, o, accept);
     for (index_t j = 0; j < cnt; ++j)
       if (!accept[j]) {
         st.flag(i0 + j);
@@ -351,6 +361,30 @@ BatchStatus matrix_to_quat(const T* m, T* out, index_t n, bool check = true) noe
     wr.write(i0, cnt, o);
   }
   return st;
+}
+}  // namespace detail
+
+/// `check`: count (and set to NaN) matrices that are clearly no rotation
+/// (see eigrot::acceptable_rotation). Blocked: per element exactly
+/// eigrot::matrix_to_quat (detail::shepperd's selects vectorise;
+/// matrices off a rotation by more than rounding are redone element-wise).
+/// float: computed in double (detail::for_each_widened_chunk, the
+/// nearest-rotation test at float's level) and rounded once
+/// (eigrot::detail::rounded_quat), as eigrot::matrix_to_quat.
+template <class T>
+BatchStatus matrix_to_quat(const T* m, T* out, index_t n, bool check = true) noexcept {
+  using W = eigrot::detail::work_t<T>;
+  if constexpr (!std::is_same_v<W, T>) {
+    BatchStatus st;
+    detail::for_each_widened_chunk<9>(m, n, [&](index_t i0, index_t cnt, const W* a) {
+      W o[4 * static_cast<std::size_t>(detail::kWideChunk)];
+      st.merge(detail::matrix_to_quat_impl<W, T>(a, o, cnt, check), i0);
+      detail::store_rounded_quats(o, out + 4 * i0, cnt);
+    });
+    return st;
+  } else {
+    return detail::matrix_to_quat_impl<T, T>(m, out, n, check);
+  }
 }
 
 }  // namespace eigrot::batch
