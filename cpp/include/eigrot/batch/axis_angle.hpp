@@ -197,32 +197,38 @@ inline T (&canonical_quat_block(T (&q)[4][N], T (&)[4][N]) noexcept)[4][N] {
 }  // namespace detail
 
 namespace detail {
-/// float axis-angle conversions computed in double (eigrot::detail::work_t,
-/// as the single functions): chunks of kWideChunk axes and angles widened
-/// (a broadcast one once), the double kernel run on them, its K outputs per
-/// element of the chunk given to put(i0, cnt, o) to round.
-template <std::size_t K, class T, class Kernel, class Put>
-inline BatchStatus axis_angle_widened(const T* axis, index_t axis_step, const T* angle,
-                                      index_t angle_step, index_t n, Kernel&& kernel,
-                                      Put&& put) noexcept {
+/// The axis-angle conversions: axis_angle_blocked with the finisher `fin` of
+/// the working precision. float: computed in double (eigrot::detail::work_t,
+/// as the single functions), chunks of kWideChunk axes and angles widened (a
+/// broadcast one once), the double kernel run on them, its K outputs per
+/// element of the chunk given to put(out, cnt, o) to round (out: the chunk's
+/// first output).
+template <std::size_t K, class T, class Fin, class Put>
+inline BatchStatus axis_angle_any(const T* axis, index_t axis_step, const T* angle,
+                                  index_t angle_step, T* out, index_t n, Fin&& fin,
+                                  Put&& put) noexcept {
   using W = eigrot::detail::work_t<T>;
-  constexpr index_t C = kWideChunk;
-  BatchStatus st;
-  for (index_t i0 = 0; i0 < n; i0 += C) {
-    const index_t cnt = std::min(C, n - i0);
-    W u[3 * static_cast<std::size_t>(C)], t[C], o[K * static_cast<std::size_t>(C)];
-    const index_t nu = axis_step == 0 ? 3 : 3 * cnt, nt = angle_step == 0 ? 1 : cnt;
-    const T* ai = axis + i0 * axis_step;  // (steps 0 or 3 and 0 or 1: dense)
-    const T* ti = angle + i0 * angle_step;
-    for (index_t j = 0; j < nu; ++j) u[j] = W(ai[j]);
-    for (index_t j = 0; j < nt; ++j) t[j] = W(ti[j]);
-    st.merge(kernel(static_cast<const W*>(u), axis_step == 0 ? index_t(0) : index_t(3),
-                    static_cast<const W*>(t), angle_step == 0 ? index_t(0) : index_t(1),
-                    static_cast<W*>(o), cnt),
-             i0);
-    put(i0, cnt, static_cast<const W*>(o));
+  if constexpr (std::is_same_v<W, T>) {
+    static_cast<void>(put);
+    return axis_angle_blocked<K>(axis, axis_step, angle, angle_step, out, n, fin);
+  } else {
+    constexpr index_t C = kWideChunk;
+    BatchStatus st;
+    for (index_t i0 = 0; i0 < n; i0 += C) {
+      const index_t cnt = std::min(C, n - i0);
+      W u[3 * static_cast<std::size_t>(C)], t[C], o[K * static_cast<std::size_t>(C)];
+      const index_t nu = axis_step == 0 ? 3 : 3 * cnt, nt = angle_step == 0 ? 1 : cnt;
+      const T* ai = axis + i0 * axis_step;  // (steps 0 or 3 and 0 or 1: dense)
+      const T* ti = angle + i0 * angle_step;
+      for (index_t j = 0; j < nu; ++j) u[j] = W(ai[j]);
+      for (index_t j = 0; j < nt; ++j) t[j] = W(ti[j]);
+      st.merge(axis_angle_blocked<K>(u, axis_step == 0 ? 0 : 3, t, angle_step == 0 ? 0 : 1, o,
+                                     cnt, fin),
+               i0);
+      put(out + static_cast<index_t>(K) * i0, cnt, static_cast<const W*>(o));
+    }
+    return st;
   }
-  return st;
 }
 }  // namespace detail
 
@@ -231,20 +237,11 @@ template <class T>
 BatchStatus axis_angle_to_matrix(const T* axis, index_t axis_step, const T* angle,
                                  index_t angle_step, T* out, index_t n) noexcept {
   using W = eigrot::detail::work_t<T>;
-  if constexpr (!std::is_same_v<W, T>) {
-    return detail::axis_angle_widened<9>(
-        axis, axis_step, angle, angle_step, n,
-        [](const W* a, index_t as, const W* t, index_t ts, W* o, index_t c) {
-          return detail::axis_angle_blocked<9>(a, as, t, ts, o, c,
-                                               detail::matrix_block<W, detail::kBlock>);
-        },
-        [out](index_t i0, index_t cnt, const W* o) {
-          for (index_t j = 0; j < 9 * cnt; ++j) out[9 * i0 + j] = static_cast<T>(o[j]);
-        });
-  } else {
-    return detail::axis_angle_blocked<9>(axis, axis_step, angle, angle_step, out, n,
-                                         detail::matrix_block<T, detail::kBlock>);
-  }
+  return detail::axis_angle_any<9>(
+      axis, axis_step, angle, angle_step, out, n, detail::matrix_block<W, detail::kBlock>,
+      [](T* o, index_t cnt, const W* w) {
+        for (index_t j = 0; j < 9 * cnt; ++j) o[j] = static_cast<T>(w[j]);
+      });
 }
 
 /// float: computed in double and rounded once (eigrot::detail::rounded_quat),
@@ -253,20 +250,9 @@ template <class T>
 BatchStatus axis_angle_to_quat(const T* axis, index_t axis_step, const T* angle,
                                index_t angle_step, T* out, index_t n) noexcept {
   using W = eigrot::detail::work_t<T>;
-  if constexpr (!std::is_same_v<W, T>) {
-    return detail::axis_angle_widened<4>(
-        axis, axis_step, angle, angle_step, n,
-        [](const W* a, index_t as, const W* t, index_t ts, W* o, index_t c) {
-          return detail::axis_angle_blocked<4>(a, as, t, ts, o, c,
-                                               detail::canonical_quat_block<W, detail::kBlock>);
-        },
-        [out](index_t i0, index_t cnt, const W* o) {
-          detail::store_rounded_quats(o, out + 4 * i0, cnt);
-        });
-  } else {
-    return detail::axis_angle_blocked<4>(axis, axis_step, angle, angle_step, out, n,
-                                         detail::canonical_quat_block<T, detail::kBlock>);
-  }
+  return detail::axis_angle_any<4>(
+      axis, axis_step, angle, angle_step, out, n, detail::canonical_quat_block<W, detail::kBlock>,
+      [](T* o, index_t cnt, const W* w) { detail::store_rounded_quats(w, o, cnt); });
 }
 
 
