@@ -52,7 +52,7 @@ inline void fill_nan(T* p, index_t k) noexcept {
 /// euler_jacobian_entries, entry by entry) in a vectorised loop of its own
 /// that writes it straight to its row of the output's order (the
 /// relabelling's index table applied to the rows, not per element), and the
-/// block stored by a BlockWriter (store_aos's 2x2 transposes; plain stores).
+/// block stored by a BlockWriter (store_aos's 2x2 transposes; large outputs streamed).
 /// Per element exactly eigrot::euler_jacobian.
 /// NA = 1 or 2 (eigrot::EulerAxes): NA angles per element in, the first NA
 /// of the 27 derivatives' parameter columns out (9 NA per element).
@@ -86,10 +86,13 @@ void euler_jacobian_n(const T* angles, T* out, index_t n, EulerSequence seq,
     const int k = dst[m] % 3, rc = dst[m] / 3;
     dst[m] = k < NA ? static_cast<int>(NA) * rc + k : -1;
   }
-  // plain stores: streaming ones measured slower here (N = 1e6 into an
-  // existing output: 57 against 71 ns per element), the arithmetic being
-  // the larger part (block.hpp's BlockWriter)
-  detail::BlockWriter<T> wr(out, static_cast<index_t>(NO) * n, Streaming::off);
+  // Large outputs streamed (block.hpp's BlockWriter). Which is faster
+  // depends on the host: on one (2026-12-17) plain stores were (N = 1e6 into
+  // an existing output, 57 against 71 ns per element); on the 32 MiB-L3
+  // EPYC of 2026-12-18 streaming is, in bench.py's alternating A/B runs
+  // (euler_jacobian out= 36-41 -> 26-29 ns, opk_jacobian 39 -> 29-32, and
+  // a fresh output 58-65 -> 49-54: its pages populated, then streamed).
+  detail::BlockWriter<T> wr(out, static_cast<index_t>(NO) * n, Streaming::automatic);
   euler_detail::for_each_sincos_block<NA>(angles, n, T(1), [&](index_t i0, index_t cnt, const T* c,
                                                            const T* s) {
     const T *c1 = c + f.k1 * B, *s1 = s + f.k1 * B, *c2 = c + B, *s2 = s + B;
@@ -198,7 +201,8 @@ BatchStatus quat_to_matrix_jacobian(const T* q, T* out, index_t n) noexcept {
   using W = eigrot::detail::work_t<T>;
   BatchStatus st;
   constexpr index_t B = detail::kBlock;
-  detail::BlockWriter<T> wr(out, 36 * n, Streaming::off);  // (as euler_jacobian_n's: 65 against 76 ns)
+  // streamed, as euler_jacobian_n's (A/B there: out= 39-40 -> 23-25 ns)
+  detail::BlockWriter<T> wr(out, 36 * n, Streaming::automatic);
   for (index_t i0 = 0; i0 < n; i0 += B) {
     const index_t cnt = std::min(B, n - i0);
     T tw[B], tx[B], ty[B], tz[B];
