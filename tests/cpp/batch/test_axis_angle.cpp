@@ -357,7 +357,11 @@ TEST_CASE("float axis-angle, rotation-vector and matrix conversions: computed in
   Rng rng = make_rng(1414);
   std::vector<double> ad = random_vecs<double>(rng, n, 2.0), td = random_angles<double>(rng, n);
   std::vector<float> axis(ad.begin(), ad.end()), angle(td.begin(), td.end());
-  std::vector<float> rv = buffer<float>(n, 3), mats = random_matrices<float>(rng, n);
+  // rotations rounded to float (as float32 data is): within ~1 ulp of a rotation
+  // (a float-arithmetic quat_to_matrix is off by up to ~3, and its polar factor's
+  // quaternion, the double extraction, by up to ~2 ulp from its Shepperd one)
+  const std::vector<double> md = random_matrices<double>(rng, n);
+  std::vector<float> rv = buffer<float>(n, 3), mats(md.begin(), md.end());
   for (index_t i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k)
       at(rv, 3 * i + k) = at(axis, 3 * i + k) * at(angle, i) / float(2);
