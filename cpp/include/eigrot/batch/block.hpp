@@ -11,7 +11,11 @@
 // the block, from the loaded copy (the output may be the input); see
 // eigrot/batch.hpp for the conventions and eigrot/batch/elements.hpp for the
 // per-element checks. Streaming stores and the SSE2 transposes use SSE2
-// (part of every x86-64); elsewhere the plain loops are used.
+// (part of every x86-64); elsewhere the plain loops are used. With GCC or
+// clang the streaming copy takes 32-byte AVX stores where the CPU has AVX
+// (a separate target("avx") function chosen at run time, whatever path the
+// kernel itself runs: it moves bytes only, so results are the same).
+// -DEIGROT_NO_AVX_STREAM keeps it to SSE2.
 // Needs only eigrot/types.hpp: the bindings' batching.hpp includes it alone.
 #pragma once
 
@@ -26,6 +30,12 @@
 #define EIGROT_HAVE_SSE2 1
 #else
 #define EIGROT_HAVE_SSE2 0
+#endif
+#if EIGROT_HAVE_SSE2 && defined(__GNUC__) && !defined(EIGROT_NO_AVX_STREAM)
+#include <immintrin.h>
+#define EIGROT_HAVE_AVX_STREAM 1
+#else
+#define EIGROT_HAVE_AVX_STREAM 0
 #endif
 
 #include "../types.hpp"
@@ -343,10 +353,33 @@ class BlockWriter {
   /// Stream `lines` 64-byte lines from src to dst (both 64-byte aligned).
   static void stream_lines(const unsigned char* src, unsigned char* dst,
                            std::size_t lines) noexcept {
+#if EIGROT_HAVE_AVX_STREAM
+    if (avx_ok()) {
+      stream_lines_avx(src, dst, lines);
+      return;
+    }
+#endif
     auto* dv = reinterpret_cast<__m128i*>(dst);
     const auto* sv = reinterpret_cast<const __m128i*>(src);
     for (std::size_t c = 0; c < 4 * lines; ++c) _mm_stream_si128(dv + c, _mm_load_si128(sv + c));
   }
+#if EIGROT_HAVE_AVX_STREAM
+  // Two 32-byte streaming stores per line instead of four 16-byte ones
+  // (kernels_ab.sh, N = 1e6 into an existing output: 2-15 % less time for
+  // the streamed kernels, e.g. opk_jacobian 28.4 -> 26.3 ns, quat_to_matrix
+  // float32 5.5 -> 4.7).
+  static bool avx_ok() noexcept {
+    static const bool ok = __builtin_cpu_supports("avx");
+    return ok;
+  }
+  __attribute__((target("avx"), noinline)) static void stream_lines_avx(
+      const unsigned char* src, unsigned char* dst, std::size_t lines) noexcept {
+    auto* dv = reinterpret_cast<__m256i*>(dst);
+    const auto* sv = reinterpret_cast<const __m256i*>(src);
+    for (std::size_t c = 0; c < 2 * lines; ++c)
+      _mm256_stream_si256(dv + c, _mm256_load_si256(sv + c));
+  }
+#endif
 #else
   static constexpr bool kCanStream = false;
   static void stream_lines(const unsigned char*, unsigned char*, std::size_t) noexcept {}
