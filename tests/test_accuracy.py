@@ -341,8 +341,8 @@ def test_quat_to_rotvec_axis_angle_float32(regime):
     # float32 quaternions: axis-angle and rotation vector computed in double
     # and rounded once (issue #14), so exactly the float64 results of the same
     # data rounded to float32 (float arithmetic: 1.4-1.5e-7 against scipy's
-    # 5.5e-8 in accuracy.py); through a float32 matrix the same steps after
-    # matrix_to_quat. Batch and single agree bit for bit.
+    # 5.5e-8 in accuracy.py). Batch and single agree bit for bit. (From a
+    # float32 matrix: test_matrix_to_quat_axis_angle_float32.)
     rng = np.random.default_rng([14, 32, 7, len(regime)])
     ang = {
         "near identity": 10.0 ** rng.uniform(-7, -1, N32),

@@ -245,7 +245,7 @@ inline void matrix_to_axis_angle(const Mat3<T>& m, Vec3<T>& axis, T& angle) noex
   using W = detail::work_t<T>;
   Vec3<W> u;
   W t;
-  quat_to_axis_angle(detail::matrix_to_quat_p<T>(Mat3<W>(m.template cast<W>())), u, t);
+  quat_to_axis_angle(detail::matrix_to_quat_work(m), u, t);
   axis = u.template cast<T>();
   angle = static_cast<T>(t);
 }
@@ -268,9 +268,7 @@ inline Vec3<T> quat_to_rotvec(const Quat<T>& q) noexcept {
 /// float: computed in double throughout and rounded once.
 template <class T>
 inline Vec3<T> matrix_to_rotvec(const Mat3<T>& m) noexcept {
-  using W = detail::work_t<T>;
-  return quat_to_rotvec(detail::matrix_to_quat_p<T>(Mat3<W>(m.template cast<W>())))
-      .template cast<T>();
+  return quat_to_rotvec(detail::matrix_to_quat_work(m)).template cast<T>();
 }
 
 

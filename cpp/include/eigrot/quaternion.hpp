@@ -359,6 +359,14 @@ inline Quat<T> matrix_to_quat_p(const Mat3<T>& m) noexcept {
   return quat_canonical(Quat<T>(w, x, y, z));
 }
 
+/// The quaternion of matrix_to_quat in the working precision (detail::work_t:
+/// double for float data, with float's nearest-rotation level), before the
+/// rounding to T; what the float matrix extractions build on.
+template <class T>
+inline Quat<work_t<T>> matrix_to_quat_work(const Mat3<T>& m) noexcept {
+  return matrix_to_quat_p<T>(Mat3<work_t<T>>(m.template cast<work_t<T>>()));
+}
+
 /// A canonical quaternion computed in double for float data, rounded to T
 /// once and made canonical in T (rounding keeps the sign of every component
 /// but can turn a tiny one into 0, which moves the sign test to the next).
@@ -385,9 +393,8 @@ inline Quat<T> rounded_quat(const Quat<W>& q) noexcept {
 /// float's rounding level) and rounded once, as the batch kernel.
 template <class T>
 inline Quat<T> matrix_to_quat(const Mat3<T>& m) noexcept {
-  using W = detail::work_t<T>;
-  if constexpr (!std::is_same_v<W, T>) {
-    return detail::rounded_quat<T>(detail::matrix_to_quat_p<T>(Mat3<W>(m.template cast<W>())));
+  if constexpr (!std::is_same_v<detail::work_t<T>, T>) {
+    return detail::rounded_quat<T>(detail::matrix_to_quat_work(m));
   } else {
     return detail::matrix_to_quat_p<T>(m);
   }

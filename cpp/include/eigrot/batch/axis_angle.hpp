@@ -239,9 +239,7 @@ BatchStatus axis_angle_to_matrix(const T* axis, index_t axis_step, const T* angl
   using W = eigrot::detail::work_t<T>;
   return detail::axis_angle_any<9>(
       axis, axis_step, angle, angle_step, out, n, detail::matrix_block<W, detail::kBlock>,
-      [](T* o, index_t cnt, const W* w) {
-        for (index_t j = 0; j < 9 * cnt; ++j) o[j] = static_cast<T>(w[j]);
-      });
+      [](T* o, index_t cnt, const W* w) { detail::store_rounded(w, o, 9 * cnt); });
 }
 
 /// float: computed in double and rounded once (eigrot::detail::rounded_quat),
@@ -400,10 +398,8 @@ template <class T>
 void rotvec_to_matrix(const T* r, T* out, index_t n) noexcept {
   using W = eigrot::detail::work_t<T>;
   if constexpr (!std::is_same_v<W, T>) {
-    detail::for_each_widened_chunk<3>(r, n, [&](index_t i0, index_t cnt, const W* a) {
-      W o[9 * static_cast<std::size_t>(detail::kWideChunk)];
+    detail::for_each_widened_output<3, 9>(r, out, n, [](index_t, index_t cnt, const W* a, W* o) {
       detail::rotvec_blocked<9>(a, o, cnt, detail::matrix_block<W, detail::kRotvecBlock>);
-      for (index_t j = 0; j < 9 * cnt; ++j) out[9 * i0 + j] = static_cast<T>(o[j]);
     });
   } else {
     detail::rotvec_blocked<9>(r, out, n, detail::matrix_block<T, detail::kRotvecBlock>);

@@ -76,8 +76,9 @@ inline constexpr index_t kWideChunk = 4 * kBlock;
 /// elements of K scalars at `in` in chunks of kWideChunk, each widened into a
 /// local array `a`, then f(i0, cnt, a) (i0: the chunk's first element). The
 /// float kernels that run their double form this way (the Euler extraction,
-/// the quaternion's axis-angle) give per element the double result, so their
-/// batch == single holds for any chunk.
+/// the matrix and quaternion extractions of axis-angle, rotation vector and
+/// quaternion, rotation vector -> matrix) give per element the double
+/// result, so their batch == single holds for any chunk.
 template <std::size_t K, class T, class F>
 inline void for_each_widened_chunk(const T* in, index_t n, F&& f) noexcept {
   using W = eigrot::detail::work_t<T>;
@@ -88,6 +89,27 @@ inline void for_each_widened_chunk(const T* in, index_t n, F&& f) noexcept {
     for (index_t j = 0; j < k * cnt; ++j) a[j] = W(in[k * i0 + j]);
     f(i0, cnt, static_cast<const W*>(a));
   }
+}
+
+/// out[j] = w[j] rounded to T, j < count (the outputs of a kernel computed
+/// in double for float data).
+template <class T, class W>
+inline void store_rounded(const W* w, T* out, index_t count) noexcept {
+  for (index_t j = 0; j < count; ++j) out[j] = static_cast<T>(w[j]);
+}
+
+/// for_each_widened_chunk for a kernel with KO dense outputs per element:
+/// f(i0, cnt, a, o) writes the chunk's KO cnt outputs in double to o, which
+/// are then rounded once into out (store_rounded).
+template <std::size_t KI, std::size_t KO, class T, class F>
+inline void for_each_widened_output(const T* in, T* out, index_t n, F&& f) noexcept {
+  using W = eigrot::detail::work_t<T>;
+  constexpr index_t ko = static_cast<index_t>(KO);
+  for_each_widened_chunk<KI>(in, n, [&](index_t i0, index_t cnt, const W* a) {
+    W o[KO * static_cast<std::size_t>(kWideChunk)];
+    f(i0, cnt, a, static_cast<W*>(o));
+    store_rounded(static_cast<const W*>(o), out + ko * i0, ko * cnt);
+  });
 }
 
 }  // namespace detail

@@ -345,23 +345,21 @@ inline void store_block(const T (&ang)[3][detail::kBlock], const T (&dist)[detai
 }  // namespace euler_detail
 
 namespace euler_detail {
-/// A float kernel computed in double (detail::for_each_widened_chunk): f(in,
+/// A float kernel computed in double (detail::for_each_widened_output): f(in,
 /// out, cnt, status, gimbal), the double kernel, on each widened chunk, its
 /// KO outputs per element rounded once, the statuses merged at the chunk's
 /// offset.
 template <std::size_t KI, std::size_t KO, class T, class F>
 inline BatchStatus widened(const T* in, T* out, index_t n, BatchStatus& gimbal, F&& f) noexcept {
   using W = eigrot::detail::work_t<T>;
-  constexpr index_t ko = static_cast<index_t>(KO);
   BatchStatus st;
-  detail::for_each_widened_chunk<KI>(in, n, [&](index_t i0, index_t cnt, const W* a) {
-    W o[KO * static_cast<std::size_t>(detail::kWideChunk)];
-    BatchStatus s, g;
-    f(a, static_cast<W*>(o), cnt, s, g);
-    for (index_t j = 0; j < ko * cnt; ++j) out[ko * i0 + j] = static_cast<T>(o[j]);
-    st.merge(s, i0);
-    gimbal.merge(g, i0);
-  });
+  detail::for_each_widened_output<KI, KO>(in, out, n,
+                                          [&](index_t i0, index_t cnt, const W* a, W* o) {
+                                            BatchStatus s, g;
+                                            f(a, o, cnt, s, g);
+                                            st.merge(s, i0);
+                                            gimbal.merge(g, i0);
+                                          });
   return st;
 }
 
