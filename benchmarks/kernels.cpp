@@ -39,6 +39,11 @@ namespace batch = eigrot::batch;
 #endif
 
 namespace {
+// so3_jacobian's `which` as the bindings pass it: a run-time value (a
+// constant let the compiler drop the branches the bindings' copy keeps).
+eigrot::So3Jacobian g_so3_which = std::getenv("EIGROT_SO3_INVERSE")
+                                      ? eigrot::So3Jacobian::right_inverse
+                                      : eigrot::So3Jacobian::right;
 constexpr EulerSequence kZYX{2, 1, 0, true};
 
 template <class T> KERNEL void k_rq(const T* r, T* o, index_t n) { batch::rotvec_to_quat(r, o, n); }
@@ -70,7 +75,7 @@ template <class T> KERNEL void k_qr(const T* q, const T* v, T* o, index_t n) { b
 template <class T> KERNEL void k_ej(const T* a, T* o, index_t n) { batch::euler_jacobian(a, o, n, kZYX, false); }
 template <class T> KERNEL void k_oj(const T* a, T* o, index_t n) { batch::opk_jacobian(a, o, n); }
 template <class T> KERNEL void k_qj(const T* q, T* o, index_t n) { batch::quat_to_matrix_jacobian(q, o, n); }
-template <class T> KERNEL void k_sj(const T* r, T* o, index_t n) { batch::so3_jacobian(r, o, n, eigrot::So3Jacobian::right); }
+template <class T> KERNEL void k_sj(const T* r, T* o, index_t n) { batch::so3_jacobian(r, o, n, g_so3_which); }
 
 bool g_once = false;  // SIZES = 4: run each kernel once (callgrind counts)
 

@@ -128,6 +128,12 @@ TEST_CASE_TEMPLATE("store_aos writes d[K j + k] = o[k][j] for j < cnt and nothin
   check_store_aos<T, 4>();
   check_store_aos<T, 9>();
   check_store_aos<T, 1>();  // the plain loop only
+  // The derivative kernels' 18, 27 and 36 (2x2 transposes; for double
+  // K = 27 the AVX 4x4 ones of store_aos_avx where the CPU has AVX, whose
+  // overlapping stores of the last three components this checks too).
+  check_store_aos<T, 18>();
+  check_store_aos<T, 27>();
+  check_store_aos<T, 36>();
 }
 
 TEST_CASE_TEMPLATE("load_matrices_soa reads entry idx(k) of each matrix, only cnt of them", T,

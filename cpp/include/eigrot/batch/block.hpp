@@ -12,10 +12,11 @@
 // eigrot/batch.hpp for the conventions and eigrot/batch/elements.hpp for the
 // per-element checks. Streaming stores and the SSE2 transposes use SSE2
 // (part of every x86-64); elsewhere the plain loops are used. With GCC or
-// clang the streaming copy takes 32-byte AVX stores where the CPU has AVX
-// (a separate target("avx") function chosen at run time, whatever path the
-// kernel itself runs: it moves bytes only, so results are the same).
-// -DEIGROT_NO_AVX_STREAM keeps it to SSE2.
+// clang the streaming copy takes 32-byte AVX stores where the CPU has AVX,
+// and so do the stores of the 27-output Jacobian blocks (store_aos_avx):
+// separate target("avx") functions chosen at run time, whatever path the
+// kernel itself runs (they move bytes only, so results are the same).
+// -DEIGROT_NO_AVX_STREAM keeps both to SSE2.
 // Needs only eigrot/types.hpp: the bindings' batching.hpp includes it alone.
 #pragma once
 
@@ -140,6 +141,61 @@ class StreamingScope {
 };
 
 namespace detail {
+#if EIGROT_HAVE_AVX_STREAM
+/// Whether the CPU has AVX (the run-time choice of the AVX data movement
+/// below and of BlockWriter's streaming copy).
+inline bool avx_ok() noexcept {
+  static const bool ok = __builtin_cpu_supports("avx");
+  return ok;
+}
+/// store_aos for 27 doubles per element where the CPU has AVX, four
+/// elements at a time: 4x4 transposes of components k..k+3 (k < 24) in
+/// 32-byte registers, then components 24..26 by 2x2 transposes of pairs.
+/// A separate target("avx") function, chosen at run time whatever path the
+/// kernel itself runs (it moves bytes only, so results are the same; GCC
+/// cannot inline AVX intrinsics into the portable header, and its generic
+/// 32-byte vectors lowered to SSE2 ran 2.7x slower). Returns the elements
+/// stored (cnt rounded down to a multiple of 4).
+template <std::size_t K, std::size_t Bs>
+__attribute__((target("avx"), noinline)) index_t store_aos_avx(double* d, index_t cnt,
+                                                               const double (&o)[K][Bs]) noexcept {
+  static_assert(K % 4 == 3 && K >= 7, "the tail below is that of K % 4 = 3");
+  constexpr std::size_t K4 = K / 4 * 4;
+  index_t j = 0;
+  for (; j + 4 <= cnt; j += 4) {
+    double* e = d + K * static_cast<std::size_t>(j);
+    EIGROT_UNROLL
+    for (std::size_t k = 0; k < K4; k += 4) {
+      const __m256d r0 = _mm256_loadu_pd(&o[k][j]), r1 = _mm256_loadu_pd(&o[k + 1][j]);
+      const __m256d r2 = _mm256_loadu_pd(&o[k + 2][j]), r3 = _mm256_loadu_pd(&o[k + 3][j]);
+      const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+      const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+      _mm256_storeu_pd(e + k, _mm256_permute2f128_pd(t0, t2, 0x20));
+      _mm256_storeu_pd(e + K + k, _mm256_permute2f128_pd(t1, t3, 0x20));
+      _mm256_storeu_pd(e + 2 * K + k, _mm256_permute2f128_pd(t0, t2, 0x31));
+      _mm256_storeu_pd(e + 3 * K + k, _mm256_permute2f128_pd(t1, t3, 0x31));
+    }
+    // The last three components of two elements i, i + 1 at a time by 2x2
+    // transposes of pairs: (K-3, K-2) of i, (K-1 of i, 0 of i + 1), (K-4,
+    // K-3) of i + 1 and (K-2, K-1) of i + 1 (0 and K-4 again: the same
+    // values).
+    EIGROT_UNROLL
+    for (std::size_t i = 0; i < 4; i += 2) {
+      const index_t jj = j + static_cast<index_t>(i);
+      double* f = e + K * i;
+      const __m128d a0 = _mm_loadu_pd(&o[0][jj]), a4 = _mm_loadu_pd(&o[K - 4][jj]);
+      const __m128d a3 = _mm_loadu_pd(&o[K - 3][jj]), a2 = _mm_loadu_pd(&o[K - 2][jj]);
+      const __m128d a1 = _mm_loadu_pd(&o[K - 1][jj]);
+      _mm_storeu_pd(f + K - 3, _mm_unpacklo_pd(a3, a2));
+      _mm_storeu_pd(f + K - 1, _mm_shuffle_pd(a1, a0, 2));
+      _mm_storeu_pd(f + 2 * K - 4, _mm_unpackhi_pd(a4, a3));
+      _mm_storeu_pd(f + 2 * K - 2, _mm_unpackhi_pd(a2, a1));
+    }
+  }
+  return j;
+}
+#endif
+
 /// d[K j + k] = o[k][j] for j < cnt: a block held as K arrays, stored as
 /// dense AoS. GCC vectorises the plain loop by gathering each element's
 /// values one at a time (a load and a shuffle each), which made the store
@@ -200,6 +256,13 @@ inline void store_aos(T* d, index_t cnt, const T (&o)[K][Bs]) noexcept {
   } else if constexpr (K >= 16 && std::is_same_v<T, double>) {
     // The derivative kernels' 18, 27 and 36 outputs: K pairs per two
     // elements, as for K = 9 (odd K: the middle pair straddles them).
+#if EIGROT_HAVE_AVX_STREAM
+    // K = 27 (the Euler and omega-phi-kappa Jacobians) with AVX: 4x4
+    // transposes (store_aos_avx). For K = 36 (quat_to_matrix_jacobian) they
+    // were 8 % faster in cache but 4-14 % slower at N = 1e6, so not there.
+    if constexpr (K == 27)
+      if (avx_ok()) j = store_aos_avx(d, cnt, o);
+#endif
     for (; j + 2 <= cnt; j += 2) {
       double* e = d + K * static_cast<std::size_t>(j);
       EIGROT_UNROLL
@@ -390,10 +453,6 @@ class BlockWriter {
   // (kernels_ab.sh, N = 1e6 into an existing output: 2-15 % less time for
   // the streamed kernels, e.g. opk_jacobian 28.4 -> 26.3 ns, quat_to_matrix
   // float32 5.5 -> 4.7).
-  static bool avx_ok() noexcept {
-    static const bool ok = __builtin_cpu_supports("avx");
-    return ok;
-  }
   __attribute__((target("avx"), noinline)) static void stream_lines_avx(
       const unsigned char* src, unsigned char* dst, std::size_t lines) noexcept {
     auto* dv = reinterpret_cast<__m256i*>(dst);

@@ -52,7 +52,8 @@ inline void fill_nan(T* p, index_t k) noexcept {
 /// euler_jacobian_entries, entry by entry) in a vectorised loop of its own
 /// that writes it straight to its row of the output's order (the
 /// relabelling's index table applied to the rows, not per element), and the
-/// block stored by a BlockWriter (store_aos's 2x2 transposes; large outputs streamed).
+/// block stored by a BlockWriter (store_aos: with AVX 4x4 transposes, else
+/// 2x2 ones; large outputs streamed).
 /// Per element exactly eigrot::euler_jacobian.
 /// NA = 1 or 2 (eigrot::EulerAxes): NA angles per element in, the first NA
 /// of the 27 derivatives' parameter columns out (9 NA per element).

@@ -44,11 +44,15 @@ void so3_vee(const T* s, T* out, index_t n) noexcept {
 /// is below sq_low or whose t^2 is above so3_direct_max (or not finite) are
 /// redone by the single-rotation function. Per element exactly
 /// eigrot::so3_jacobian.
-template <class T>
-void so3_jacobian(const T* r, T* out, index_t n, So3Jacobian which) noexcept {
+namespace so3_detail {
+/// so3_jacobian with `inverse` a constant (so that the loop holds one
+/// branch's arithmetic: with it a run-time value, the vectorised loop
+/// computed both, 11.4 against 8.8 ns per element in cache) and `sign` the
+/// sign of the [r]_x term.
+template <bool inverse, class T>
+void so3_jacobian_k(const T* r, T* out, index_t n, So3Jacobian which) noexcept {
   using W = eigrot::detail::work_t<T>;
   constexpr index_t B = detail::kBlock;
-  const bool inverse = which == So3Jacobian::right_inverse || which == So3Jacobian::left_inverse;
   const W sign = (which == So3Jacobian::right || which == So3Jacobian::left_inverse) ? W(-1) : W(1);
   // plain stores: streaming ones measured slower here (N = 1e6 into an
   // existing output: 31 against 37 ns per element), the arithmetic being
@@ -79,7 +83,7 @@ void so3_jacobian(const T* r, T* out, index_t n, So3Jacobian which) noexcept {
       const W tj = t[j], t2j = t2[j];
       const bool small = tj < W(1);
       W a, b;
-      if (inverse) {
+      if constexpr (inverse) {
         a = sign * W(0.5);
         b = small ? eigrot::detail::so3_c_series(t2j) : (W(1) - h[j] * ch[j] / sh[j]) / t2j;
       } else {
@@ -99,6 +103,15 @@ void so3_jacobian(const T* r, T* out, index_t n, So3Jacobian which) noexcept {
     }
     wr.write(i0, cnt, o);
   }
+}
+}  // namespace so3_detail
+
+template <class T>
+void so3_jacobian(const T* r, T* out, index_t n, So3Jacobian which) noexcept {
+  if (which == So3Jacobian::right_inverse || which == So3Jacobian::left_inverse)
+    so3_detail::so3_jacobian_k<true>(r, out, n, which);
+  else
+    so3_detail::so3_jacobian_k<false>(r, out, n, which);
 }
 
 }  // namespace eigrot::batch
