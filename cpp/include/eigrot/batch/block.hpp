@@ -444,9 +444,16 @@ class BlockWriter {
       return;
     }
 #endif
-    auto* dv = reinterpret_cast<__m128i*>(dst);
-    const auto* sv = reinterpret_cast<const __m128i*>(src);
-    for (std::size_t c = 0; c < 4 * lines; ++c) _mm_stream_si128(dv + c, _mm_load_si128(sv + c));
+    // a line per iteration, pointers stepped (GCC kept an index shift in a
+    // loop over 16-byte chunks)
+    for (; lines != 0; --lines, src += 64, dst += 64) {
+      const auto* sv = reinterpret_cast<const __m128i*>(src);
+      auto* dv = reinterpret_cast<__m128i*>(dst);
+      const __m128i a = _mm_load_si128(sv), b = _mm_load_si128(sv + 1);
+      const __m128i c = _mm_load_si128(sv + 2), d = _mm_load_si128(sv + 3);
+      _mm_stream_si128(dv, a), _mm_stream_si128(dv + 1, b);
+      _mm_stream_si128(dv + 2, c), _mm_stream_si128(dv + 3, d);
+    }
   }
 #if EIGROT_HAVE_AVX_STREAM
   // Two 32-byte streaming stores per line instead of four 16-byte ones
@@ -455,10 +462,12 @@ class BlockWriter {
   // float32 5.5 -> 4.7).
   __attribute__((target("avx"), noinline)) static void stream_lines_avx(
       const unsigned char* src, unsigned char* dst, std::size_t lines) noexcept {
-    auto* dv = reinterpret_cast<__m256i*>(dst);
-    const auto* sv = reinterpret_cast<const __m256i*>(src);
-    for (std::size_t c = 0; c < 2 * lines; ++c)
-      _mm256_stream_si256(dv + c, _mm256_load_si256(sv + c));
+    for (; lines != 0; --lines, src += 64, dst += 64) {  // (as stream_lines)
+      const __m256i a = _mm256_load_si256(reinterpret_cast<const __m256i*>(src));
+      const __m256i b = _mm256_load_si256(reinterpret_cast<const __m256i*>(src + 32));
+      _mm256_stream_si256(reinterpret_cast<__m256i*>(dst), a);
+      _mm256_stream_si256(reinterpret_cast<__m256i*>(dst + 32), b);
+    }
   }
 #endif
 #else
