@@ -19,7 +19,8 @@
 //    (sincof, coscof of sin.c): sin = z + (z^3 P(z^2) + dz (1 - z^2/2)),
 //    cos = w + (((1 - w) - z^2/2) + (z^4 Q(z^2) - z dz)), w = 1 - z^2/2
 //    (FDLIBM's compensated 1 - z^2/2);
-//  * quadrant q mod 4 selects and negates, by blends.
+//  * quadrant q mod 4 (the low bits of x 2/pi + 1.5 2^52) selects and
+//    negates, by integer masks on the bits.
 // Where that is not accurate, the value goes to std::sin / std::cos in a
 // scalar fix-up pass: |x| > kMax, inf and NaN (NaN in, NaN out; inf -> NaN),
 // and x so close to a non-zero multiple of pi/2 that |z| < 2^-24, where the
@@ -39,6 +40,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 #include "block_util.hpp"
@@ -77,7 +80,8 @@ inline constexpr double kQ5 = 4.16666666666665929218e-2;
 /// Branch-free (selects only; note the non-short-circuit | and &), so a loop
 /// over it vectorises.
 inline double kernel(double x, double& s_out, double& c_out) noexcept {
-  const double q = (x * k2OverPi + kRound) - kRound;
+  const double qr = x * k2OverPi + kRound;  // 1.5 2^52 + q: q's low bits are qr's
+  const double q = qr - kRound;
   const double r1 = x - q * kC1;
   const double r2 = r1 - q * kC2;
   const double p3 = q * kC3;
@@ -90,19 +94,24 @@ inline double kernel(double x, double& s_out, double& c_out) noexcept {
   const double w = 1.0 - hz;
   const double sz = z + ((zz * z) * ps + dz * w);
   const double cz = w + (((1.0 - w) - hz) + ((zz * zz) * pc - z * dz));
-  // quadrant: m = q - 4 round(q/4) in {-2, -1, 0, 1, 2} (exact)
-  const double m = q - 4.0 * ((q * 0.25 + kRound) - kRound);
-  const double am = std::abs(m);
-  const bool swap = am == 1.0;                // q = 1 or 3 mod 4
-  const bool neg_s = (m > 1.5) | (m < -0.5);  // q = 2 or 3 mod 4
-  const bool neg_c = (m > 0.5) | (m < -1.5);  // q = 1 or 2 mod 4
-  // (selects and negations only: no arithmetic under a condition, which
-  // GCC would not if-convert under -ftrapping-math)
-  const double s1 = swap ? cz : sz;
-  const double c1 = swap ? sz : cz;
-  const double s = neg_s ? -s1 : s1;
+  // quadrant q mod 4 from the low bits of qr's significand (1.5 2^52 + q is
+  // 2^51 + q there, and 2^51 = 0 mod 4, for |q| < 2^51): bit 0 swaps sin and
+  // cos, bit 1 negates sin, bit 0 xor bit 1 negates cos. Masks and sign bits
+  // only (integer ops on the doubles' bits, which vectorise in SSE2).
+  std::uint64_t qb, sb, cb;
+  std::memcpy(&qb, &qr, 8);
+  std::memcpy(&sb, &sz, 8);
+  std::memcpy(&cb, &cz, 8);
+  const std::uint64_t swap = std::uint64_t(0) - (qb & 1);  // all ones: swap
+  const std::uint64_t s1 = (cb & swap) | (sb & ~swap);
+  const std::uint64_t c1 = (sb & swap) | (cb & ~swap);
+  const std::uint64_t s2 = s1 ^ ((qb & 2) << 62);
+  const std::uint64_t c2 = c1 ^ (((qb ^ (qb >> 1)) & 1) << 63);
+  double s, c;
+  std::memcpy(&s, &s2, 8);
+  std::memcpy(&c, &c2, 8);
   s_out = x == 0.0 ? x : s;  // sin(-0) = -0
-  c_out = neg_c ? -c1 : c1;
+  c_out = c;
   const bool out_of_range = !(std::abs(x) <= kMax);  // also inf and NaN
   const bool near_multiple = (std::abs(z) < kTiny) & (q != 0.0);
   return (out_of_range | near_multiple) ? 1.0 : 0.0;
