@@ -215,7 +215,9 @@ inline Vec3<T> rotvec_of(const Vec3<T>& axis, T angle) noexcept {
 
 /// Axis and angle of a quaternion (any q != 0): theta = 2 atan2(|v|, |s|) in
 /// [0, pi], accurate at every angle (no acos of a value near 1). The atan2 is
-/// eigrot/detail/atan2.hpp's (within 2 ulp), the one the batch kernels use.
+/// eigrot/detail/atan2.hpp's atan2_accurate (the reduced argument's rounding
+/// carried: measured within 0.85 ulp, 0.5 for small angles), as in the batch
+/// kernels.
 /// float: computed in double and rounded once (detail::work_t; the batch
 /// kernels alike): within ~1 ulp of float where float arithmetic gave 2-3.
 template <class T>
@@ -232,7 +234,7 @@ inline void quat_to_axis_angle(const Quat<T>& q_in, Vec3<T>& axis, T& angle) noe
   Vec3<T> v;
   T nv, w;
   detail::quat_axis_parts(q_in, v, nv, w);
-  detail::quat_axis_finish(v, nv, w, detail::atan2(nv, w), axis, angle);
+  detail::quat_axis_finish(v, nv, w, detail::atan2_accurate(nv, w), axis, angle);
 }
 
 /// Axis and angle of a rotation matrix, through Shepperd's quaternion: the

@@ -34,17 +34,23 @@ struct Errors {
 
 /// Max ulp error over the pairs (run through the block version, and checked
 /// bit for bit against the single-value version).
-template <class T>
+/// Accurate: eigrot::detail::atan2_accurate instead of atan2.
+template <class T, bool Accurate = false>
 void measure(const std::vector<T>& ys, const std::vector<T>& xs, Errors<T>& err) {
   for (std::size_t i0 = 0; i0 + B <= ys.size(); i0 += B) {
     T y[B], x[B], r[B];
     for (std::size_t j = 0; j < B; ++j) y[j] = ys[i0 + j], x[j] = xs[i0 + j];
-    eigrot::detail::atan2(y, x, r);
+    if constexpr (Accurate)
+      eigrot::detail::atan2_accurate(y, x, r);
+    else
+      eigrot::detail::atan2(y, x, r);
     for (std::size_t j = 0; j < B; ++j) {
       const long double e = ulp_error(r[j], std::atan2(static_cast<long double>(y[j]),
                                                        static_cast<long double>(x[j])));
       if (e > err.max) err.max = e, err.y_at = y[j], err.x_at = x[j];
-      if (!same_bits(eigrot::detail::atan2(y[j], x[j]), r[j])) ++err.mismatches;
+      const T one = Accurate ? eigrot::detail::atan2_accurate(y[j], x[j])
+                             : eigrot::detail::atan2(y[j], x[j]);
+      if (!same_bits(one, r[j])) ++err.mismatches;
       ++err.count;
     }
   }
@@ -166,6 +172,56 @@ TEST_CASE("atan2<double>: within 2 ulp of atan2l, block = single value") {
   CHECK(s.max < 2.0L);
   CHECK(s.mismatches == 0);
   MESSAGE("atan2<double>: worst " << double(std::max(worst, s.max)) << " ulp");
+}
+
+TEST_CASE("atan2_accurate<double>: within 0.9 ulp of atan2l in its range, 2.5 outside") {
+  if (!wide_long_double) {
+    MESSAGE("long double is no wider than double here: accuracy not measured");
+    return;
+  }
+  struct Range {
+    const char* name;
+    unsigned seed;
+    std::size_t n;
+    int center, range;
+    long double bound;
+  };
+  std::vector<double> ys, xs;
+  // in range (2^-450 <= max(|x|, |y|) <= 2^450): the reduced argument's
+  // rounding carried; outside, t's two roundings stand
+  for (const Range& r : {Range{"y/x within 2^+-4, args near 1", 15, 3000000, 0, 2, 0.9L},
+                         Range{"y/x within 2^+-60", 16, 1000000, 0, 30, 0.9L},
+                         Range{"y/x within 2^+-400", 17, 500000, 0, 200, 0.9L},
+                         Range{"x near 1, y/x around 2^-35 (small angles)", 18, 500000, -35, 25, 0.9L},
+                         Range{"args near 2^-1000 (outside)", 19, 250000, -1000, 40, 2.5L},
+                         Range{"args near 2^1000 (outside)", 20, 250000, 1000, 20, 2.5L}}) {
+    const std::string range_name = r.name;
+    CAPTURE(range_name);
+    random_pairs(r.seed, sweep(r.n), r.center, r.range, ys, xs);
+    if (r.center == -35)  // y small against x near 1
+      for (std::size_t i = 0; i < xs.size(); ++i) xs[i] = std::copysign(std::ldexp(std::abs(xs[i]), 35), xs[i]);
+    Errors<double> e;
+    measure<double, true>(ys, xs, e);
+    MESSAGE(range_name << ": max ulp " << double(e.max) << " (y = " << e.y_at << ", x = " << e.x_at
+                       << ")");
+    CHECK(e.max < r.bound);
+    CHECK(e.mismatches == 0);
+  }
+  uniform_pairs(21, sweep(2000000), ys, xs);
+  Errors<double> e;
+  measure<double, true>(ys, xs, e);
+  MESSAGE("uniform in [-1, 1]^2: max ulp " << double(e.max));
+  CHECK(e.max < 0.9L);
+  CHECK(e.mismatches == 0);
+  ys.clear();
+  xs.clear();
+  special_pairs(ys, xs);
+  Errors<double> sp;
+  measure<double, true>(ys, xs, sp);
+  MESSAGE("special values: max ulp " << double(sp.max) << " (y = " << sp.y_at << ", x = " << sp.x_at
+                                     << ")");
+  CHECK(sp.max < 2.5L);
+  CHECK(sp.mismatches == 0);
 }
 
 TEST_CASE("atan2<float>: computed in double, within 0.5 ulp (+ rounding of the double)") {

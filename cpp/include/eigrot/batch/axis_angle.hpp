@@ -312,7 +312,7 @@ inline BatchStatus quat_axis_angle_blocked(const T* q, index_t n, G&& zero, F&& 
       slow[j] = ok ? T(0) : T(1);
     }
     T a[B];
-    eigrot::detail::atan2(nv, w, a);
+    eigrot::detail::atan2_accurate(nv, w, a);
     T ux[B], uy[B], uz[B], t[B];
     for (index_t j = 0; j < B; ++j) {  // quat_axis_finish for finite s
       const T e = T(0) - nv[j];          // sign bit set iff |v| > 0

@@ -39,6 +39,11 @@
 // in double by the same code and rounded once, so it is within 0.5 ulp of
 // float plus ~1e-9 ulp (measured: 0.5).
 //
+// atan2_accurate (kernel_acc) also carries the reduced argument's rounding
+// (Dekker's exact product, no FMA) into the small terms: measured 0.85 ulp,
+// 0.5 for small ratios, at ~25 more operations; the quaternion -> axis-angle
+// / rotation-vector conversions use it, whose whole error is their atan2.
+//
 // The block and the single-value functions run the same arithmetic in the
 // same order, so they agree bit for bit (no reassociation, no -ffast-math, no
 // FMA contraction in the portable build; see batch.hpp's file comment).
@@ -194,6 +199,81 @@ inline void atan2(const T (&y)[N], const T (&x)[N], T (&out)[N]) noexcept {
     double yd[N], xd[N], r[N];
     for (std::size_t j = 0; j < N; ++j) yd[j] = double(y[j]), xd[j] = double(x[j]);
     for (std::size_t j = 0; j < N; ++j) slow[j] = atan2_impl::kernel(yd[j], xd[j], r[j]);
+    for (std::size_t j = 0; j < N; ++j) out[j] = static_cast<T>(r[j]);
+  }
+  if (any_flag(slow)) {
+    for (std::size_t j = 0; j < N; ++j)
+      if (slow[j] != 0.0) out[j] = std::atan2(y[j], x[j]);
+  }
+}
+
+namespace atan2_impl {
+/// kernel with the rounding of the reduced argument carried: t + tl is the
+/// reduction's quotient num / (mx + mn) (big) or mn / mx to ~2^-100, from
+/// Dekker's exact product t den (no FMA: the portable build must give the
+/// same bits) and the rounding error of mx + mn (Fast2Sum, mx >= mn), and
+/// atan(t + tl) = atan(t) + tl / (1 + t^2) enters the small terms (t itself
+/// from one reciprocal, which the residual makes up for: no division more
+/// than kernel). Where the splitting could overflow or the product's low
+/// part underflow (mx outside [2^-450, 2^450], or 0 < mn < 2^-500) tl = 0:
+/// there t's two roundings stand (~2 ulp).
+inline double kernel_acc(double y, double x, double& out) noexcept {
+  constexpr double kSplit = 134217729.0;  // 2^27 + 1
+  const double ax = std::abs(x), ay = std::abs(y);
+  const bool swap = ay > ax;
+  const double mx = swap ? ay : ax;
+  const double mn = swap ? ax : ay;
+  // reduce's numerator and denominator
+  const double bg = neg(0.5 * mx - mn);
+  const double num = mn - mx * bg;
+  const double den0 = mx + mn * bg;
+  const double den = den0 + (den0 == 0.0 ? 1.0 : 0.0);
+  const double dd = bg * ((mx - den0) + mn);  // big: mx + mn - den0, exact
+  // t from one reciprocal (two roundings: the residual below carries them)
+  const double inv = 1.0 / den;
+  const double t = num * inv;
+  // t den = p + e exactly (Dekker)
+  const double ct = kSplit * t, th = ct - (ct - t), tlo = t - th;
+  const double cd = kSplit * den, dh = cd - (cd - den), dlo = den - dh;
+  const double p = t * den;
+  const double e = (((th * dh - p) + th * dlo) + tlo * dh) + tlo * dlo;
+  // num - t (den + dd), with num - p exact (Sterbenz: p is within 2 ulp of num)
+  const double tl = (((num - p) - e) - t * dd) * inv;
+  const double z = t * t;
+  const double pp = (((kP0 * z + kP1) * z + kP2) * z + kP3) * z + kP4;
+  const double qq = ((((z + kQ0) * z + kQ1) * z + kQ2) * z + kQ3) * z + kQ4;
+  const double c = t * (z * pp / qq);
+  // tl / (1 + z) to 1e-3 relative (z <= 1/4), at most 2 ulp of t: plenty
+  const double corr = tl * (1.0 - z * (1.0 - z * (1.0 - z)));
+  const bool in_range = (mx >= 0x1p-450) & (mx <= 0x1p450) & ((mn >= 0x1p-500) | (mn == 0.0));
+  const double k = in_range ? -1.0 : 1.0;  // (a select of constants)
+  const double cc = c + select_neg(k, corr, 0.0);
+  out = std::copysign(assemble(neg(ax - ay), bg, neg(x), t, cc), y);
+  return slow(ax, ay) ? 1.0 : 0.0;
+}
+}  // namespace atan2_impl
+
+/// atan2(y, x) with the reduced argument's rounding carried
+/// (atan2_impl::kernel_acc): measured within 0.85 ulp (atan2: 1.49), for the
+/// conversions whose whole error is their arctangent (quaternion ->
+/// axis-angle / rotation vector). The arithmetic of the block version.
+template <class T>
+inline T atan2_accurate(T y, T x) noexcept {
+  double r;
+  if (atan2_impl::kernel_acc(double(y), double(x), r) != 0.0) return std::atan2(y, x);
+  return static_cast<T>(r);
+}
+
+/// atan2_accurate for a block of N pairs; out must not overlap y or x.
+template <class T, std::size_t N>
+inline void atan2_accurate(const T (&y)[N], const T (&x)[N], T (&out)[N]) noexcept {
+  double slow[N];
+  if constexpr (std::is_same_v<T, double>) {
+    for (std::size_t j = 0; j < N; ++j) slow[j] = atan2_impl::kernel_acc(y[j], x[j], out[j]);
+  } else {  // (as atan2's block version)
+    double yd[N], xd[N], r[N];
+    for (std::size_t j = 0; j < N; ++j) yd[j] = double(y[j]), xd[j] = double(x[j]);
+    for (std::size_t j = 0; j < N; ++j) slow[j] = atan2_impl::kernel_acc(yd[j], xd[j], r[j]);
     for (std::size_t j = 0; j < N; ++j) out[j] = static_cast<T>(r[j]);
   }
   if (any_flag(slow)) {
