@@ -122,6 +122,33 @@ void special_pairs(std::vector<T>& ys, std::vector<T>& xs) {
   while (ys.size() % B != 0) ys.push_back(T(0.25)), xs.push_back(T(1));
 }
 
+/// A sweep of random pairs (random_pairs); x_near_one: x replaced by its
+/// significand in [1, 2) (sign kept), so that y / x follows y alone.
+struct Range {
+  const char* name;
+  unsigned seed;
+  std::size_t n;
+  int center, range;
+  bool x_near_one = false;
+};
+
+/// measure<double, Accurate> over the range's pairs, its max reported.
+template <bool Accurate>
+Errors<double> measure_range(const Range& r) {
+  std::vector<double> ys, xs;
+  random_pairs(r.seed, sweep(r.n), r.center, r.range, ys, xs);
+  if (r.x_near_one)
+    for (double& x : xs) {
+      int ex = 0;
+      x = 2 * std::frexp(x, &ex);
+    }
+  Errors<double> e;
+  measure<double, Accurate>(ys, xs, e);
+  MESSAGE(std::string(r.name) << ": max ulp " << double(e.max) << " (y = " << e.y_at
+                              << ", x = " << e.x_at << ")");
+  return e;
+}
+
 }  // namespace
 
 TEST_CASE("atan2<double>: within 2 ulp of atan2l, block = single value") {
@@ -129,13 +156,6 @@ TEST_CASE("atan2<double>: within 2 ulp of atan2l, block = single value") {
     MESSAGE("long double is no wider than double here: accuracy not measured");
     return;
   }
-  struct Range {
-    const char* name;
-    unsigned seed;
-    std::size_t n;
-    int center, range;
-  };
-  std::vector<double> ys, xs;
   long double worst = 0;
   for (const Range& r : {Range{"y/x within 2^+-4, args near 1", 5, 3000000, 0, 2},
                          Range{"y/x within 2^+-60", 6, 1000000, 0, 30},
@@ -144,16 +164,13 @@ TEST_CASE("atan2<double>: within 2 ulp of atan2l, block = single value") {
                          Range{"args near 2^1000", 9, 250000, 1000, 20}}) {
     const std::string range_name = r.name;
     CAPTURE(range_name);
-    random_pairs(r.seed, sweep(r.n), r.center, r.range, ys, xs);
-    Errors<double> e;
-    measure(ys, xs, e);
-    MESSAGE(range_name << ": max ulp " << double(e.max) << " (y = " << e.y_at << ", x = " << e.x_at
-                       << ")");
+    const Errors<double> e = measure_range<false>(r);
     CHECK(e.count == sweep(r.n));
     CHECK(e.max < 2.0L);
     CHECK(e.mismatches == 0);
     worst = std::max(worst, e.max);
   }
+  std::vector<double> ys, xs;
   uniform_pairs(10, sweep(2000000), ys, xs);
   Errors<double> e;
   measure(ys, xs, e);
@@ -179,34 +196,27 @@ TEST_CASE("atan2_accurate<double>: within 0.9 ulp of atan2l in its range, 2.5 ou
     MESSAGE("long double is no wider than double here: accuracy not measured");
     return;
   }
-  struct Range {
-    const char* name;
-    unsigned seed;
-    std::size_t n;
-    int center, range;
+  struct Bounded {
+    Range r;
     long double bound;
   };
-  std::vector<double> ys, xs;
   // in range (2^-450 <= max(|x|, |y|) <= 2^450): the reduced argument's
   // rounding carried; outside, t's two roundings stand
-  for (const Range& r : {Range{"y/x within 2^+-4, args near 1", 15, 3000000, 0, 2, 0.9L},
-                         Range{"y/x within 2^+-60", 16, 1000000, 0, 30, 0.9L},
-                         Range{"y/x within 2^+-400", 17, 500000, 0, 200, 0.9L},
-                         Range{"x near 1, y/x around 2^-35 (small angles)", 18, 500000, -35, 25, 0.9L},
-                         Range{"args near 2^-1000 (outside)", 19, 250000, -1000, 40, 2.5L},
-                         Range{"args near 2^1000 (outside)", 20, 250000, 1000, 20, 2.5L}}) {
-    const std::string range_name = r.name;
+  for (const Bounded& b :
+       {Bounded{{"y/x within 2^+-4, args near 1", 15, 3000000, 0, 2}, 0.9L},
+        Bounded{{"y/x within 2^+-60", 16, 1000000, 0, 30}, 0.9L},
+        Bounded{{"y/x within 2^+-400", 17, 500000, 0, 200}, 0.9L},
+        Bounded{{"x in [1, 2), y/x within 2^-61..2^-10 (small angles)", 18, 500000, -35, 25, true},
+                0.9L},
+        Bounded{{"args near 2^-1000 (outside)", 19, 250000, -1000, 40}, 2.5L},
+        Bounded{{"args near 2^1000 (outside)", 20, 250000, 1000, 20}, 2.5L}}) {
+    const std::string range_name = b.r.name;
     CAPTURE(range_name);
-    random_pairs(r.seed, sweep(r.n), r.center, r.range, ys, xs);
-    if (r.center == -35)  // y small against x near 1
-      for (std::size_t i = 0; i < xs.size(); ++i) xs[i] = std::copysign(std::ldexp(std::abs(xs[i]), 35), xs[i]);
-    Errors<double> e;
-    measure<double, true>(ys, xs, e);
-    MESSAGE(range_name << ": max ulp " << double(e.max) << " (y = " << e.y_at << ", x = " << e.x_at
-                       << ")");
-    CHECK(e.max < r.bound);
+    const Errors<double> e = measure_range<true>(b.r);
+    CHECK(e.max < b.bound);
     CHECK(e.mismatches == 0);
   }
+  std::vector<double> ys, xs;
   uniform_pairs(21, sweep(2000000), ys, xs);
   Errors<double> e;
   measure<double, true>(ys, xs, e);

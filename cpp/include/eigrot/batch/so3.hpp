@@ -35,20 +35,11 @@ void so3_vee(const T* s, T* out, index_t n) noexcept {
   for (index_t i = 0; i < n; ++i) store_vec(eigrot::so3_vee(load_mat(s + 9 * i)), out + 3 * i);
 }
 
-/// out[i] = so3_jacobian(r[i], which) (right, left or their inverses).
-/// Blocked: |r| of a block in one vectorised loop, the block sincos of
-/// eigrot/sincos.hpp for t/2, both branches of so3_jacobian_w's w = r form
-/// (series below t = 1, closed form above) computed and selected per element,
-/// the nine entries of so3_compose, stored by a BlockWriter with plain stores;
-/// in double for float, as the single-rotation function. Vectors whose |r|^2
-/// is below sq_low or whose t^2 is above so3_direct_max (or not finite) are
-/// redone by the single-rotation function. Per element exactly
-/// eigrot::so3_jacobian.
 namespace so3_detail {
-/// so3_jacobian with `inverse` a constant (so that the loop holds one
-/// branch's arithmetic: with it a run-time value, the vectorised loop
-/// computed both, 11.4 against 8.8 ns per element in cache) and `sign` the
-/// sign of the [r]_x term.
+/// so3_jacobian with `inverse` (which is one of the inverses) a constant, so
+/// that the vectorised loop holds one branch's arithmetic (with it a
+/// run-time value the loop computed both: 11.4 against 8.8 ns per element
+/// in cache).
 template <bool inverse, class T>
 void so3_jacobian_k(const T* r, T* out, index_t n, So3Jacobian which) noexcept {
   using W = eigrot::detail::work_t<T>;
@@ -106,6 +97,15 @@ void so3_jacobian_k(const T* r, T* out, index_t n, So3Jacobian which) noexcept {
 }
 }  // namespace so3_detail
 
+/// out[i] = so3_jacobian(r[i], which) (right, left or their inverses).
+/// Blocked: |r| of a block in one vectorised loop, the block sincos of
+/// eigrot/sincos.hpp for t/2, both branches of so3_jacobian_w's w = r form
+/// (series below t = 1, closed form above) computed and selected per element,
+/// the nine entries of so3_compose, stored by a BlockWriter with plain stores;
+/// in double for float, as the single-rotation function. Vectors whose |r|^2
+/// is below sq_low or whose t^2 is above so3_direct_max (or not finite) are
+/// redone by the single-rotation function. Per element exactly
+/// eigrot::so3_jacobian.
 template <class T>
 void so3_jacobian(const T* r, T* out, index_t n, So3Jacobian which) noexcept {
   if (which == So3Jacobian::right_inverse || which == So3Jacobian::left_inverse)

@@ -92,21 +92,40 @@ inline constexpr double kQ4 = 1.945506571482613964425e2;
 
 inline double neg(double e) noexcept { return 0.5 - std::copysign(0.5, e); }
 
-/// The reduction for ax = |x|, ay = |y|: atan(mn / mx) = bg pi/4 + t + c
-/// (c the small part of atan(t)); bg = 1 for big.
-inline void reduce(double ax, double ay, double& t, double& c, double& bg) noexcept {
+/// The reduction's quotient num / den for ax = |x|, ay = |y| (mx, mn the
+/// larger and the smaller; bg = 1 for big: then num = mn - mx, exact, and
+/// den = mx + mn as den0 rounds it, else num = mn, den = mx; x = y = 0 gives
+/// den = 1).
+struct Quotient {
+  double mx, mn, bg, num, den0, den;
+};
+inline Quotient quotient(double ax, double ay) noexcept {
   const bool swap = ay > ax;
-  const double mx = swap ? ay : ax;
-  const double mn = swap ? ax : ay;
-  bg = neg(0.5 * mx - mn);                                // 1 iff big: mn > mx / 2
-  const double num = mn - mx * bg;                        // big: mn - mx, else mn
-  const double den0 = mx + mn * bg;                       // big: mn + mx, else mx
-  const double den = den0 + (den0 == 0.0 ? 1.0 : 0.0);  // x = y = 0: t = 0 / 1
-  t = num / den;
+  Quotient r;
+  r.mx = swap ? ay : ax;
+  r.mn = swap ? ax : ay;
+  r.bg = neg(0.5 * r.mx - r.mn);                                // 1 iff big: mn > mx / 2
+  r.num = r.mn - r.mx * r.bg;                                   // big: mn - mx, else mn
+  r.den0 = r.mx + r.mn * r.bg;                                  // big: mn + mx, else mx
+  r.den = r.den0 + (r.den0 == 0.0 ? 1.0 : 0.0);  // x = y = 0: t = 0 / 1
+  return r;
+}
+
+/// atan(t) - t = t (z P(z) / Q(z)), z = t^2: the small part of atan(t).
+inline double atan_small(double t) noexcept {
   const double z = t * t;
   const double p = (((kP0 * z + kP1) * z + kP2) * z + kP3) * z + kP4;
   const double q = ((((z + kQ0) * z + kQ1) * z + kQ2) * z + kQ3) * z + kQ4;
-  c = t * (z * p / q);
+  return t * (z * p / q);
+}
+
+/// The reduction for ax = |x|, ay = |y|: atan(mn / mx) = bg pi/4 + t + c
+/// (c the small part of atan(t)); bg = 1 for big.
+inline void reduce(double ax, double ay, double& t, double& c, double& bg) noexcept {
+  const Quotient r = quotient(ax, ay);
+  bg = r.bg;
+  t = r.num / r.den;
+  c = atan_small(t);
 }
 
 /// k pi/4 + sgn (t + c), the angle of the octant flags: sw = 1 when |y| > |x|,
@@ -176,37 +195,6 @@ inline T select_neg(T e, T a, T b) noexcept {
   return out;
 }
 
-/// atan2(y, x) for one value pair (float or double): the arithmetic of the
-/// block version, so the same result bit for bit.
-template <class T>
-inline T atan2(T y, T x) noexcept {
-  double r;
-  if (atan2_impl::kernel(double(y), double(x), r) != 0.0) return std::atan2(y, x);
-  return static_cast<T>(r);
-}
-
-/// out[j] = atan2(y[j], x[j]) for a block of N pairs (float or double): one
-/// vectorised branch-free pass, then std::atan2 for the rare pairs the
-/// polynomial path does not cover. out must not overlap y or x.
-template <class T, std::size_t N>
-inline void atan2(const T (&y)[N], const T (&x)[N], T (&out)[N]) noexcept {
-  double slow[N];
-  if constexpr (std::is_same_v<T, double>) {
-    for (std::size_t j = 0; j < N; ++j) slow[j] = atan2_impl::kernel(y[j], x[j], out[j]);
-  } else {
-    // In double, then rounded in a last loop (as in sincos.hpp: converting
-    // inside the kernel's loop keeps GCC from vectorising it).
-    double yd[N], xd[N], r[N];
-    for (std::size_t j = 0; j < N; ++j) yd[j] = double(y[j]), xd[j] = double(x[j]);
-    for (std::size_t j = 0; j < N; ++j) slow[j] = atan2_impl::kernel(yd[j], xd[j], r[j]);
-    for (std::size_t j = 0; j < N; ++j) out[j] = static_cast<T>(r[j]);
-  }
-  if (any_flag(slow)) {
-    for (std::size_t j = 0; j < N; ++j)
-      if (slow[j] != 0.0) out[j] = std::atan2(y[j], x[j]);
-  }
-}
-
 namespace atan2_impl {
 /// kernel with the rounding of the reduced argument carried: t + tl is the
 /// reduction's quotient num / (mx + mn) (big) or mn / mx to ~2^-100, from
@@ -220,38 +208,74 @@ namespace atan2_impl {
 inline double kernel_acc(double y, double x, double& out) noexcept {
   constexpr double kSplit = 134217729.0;  // 2^27 + 1
   const double ax = std::abs(x), ay = std::abs(y);
-  const bool swap = ay > ax;
-  const double mx = swap ? ay : ax;
-  const double mn = swap ? ax : ay;
-  // reduce's numerator and denominator
-  const double bg = neg(0.5 * mx - mn);
-  const double num = mn - mx * bg;
-  const double den0 = mx + mn * bg;
-  const double den = den0 + (den0 == 0.0 ? 1.0 : 0.0);
-  const double dd = bg * ((mx - den0) + mn);  // big: mx + mn - den0, exact
+  const Quotient r = quotient(ax, ay);
+  const double dd = r.bg * ((r.mx - r.den0) + r.mn);  // big: mx + mn - den0, exact
   // t from one reciprocal (two roundings: the residual below carries them)
-  const double inv = 1.0 / den;
-  const double t = num * inv;
+  const double inv = 1.0 / r.den;
+  const double t = r.num * inv;
   // t den = p + e exactly (Dekker)
   const double ct = kSplit * t, th = ct - (ct - t), tlo = t - th;
-  const double cd = kSplit * den, dh = cd - (cd - den), dlo = den - dh;
-  const double p = t * den;
+  const double cd = kSplit * r.den, dh = cd - (cd - r.den), dlo = r.den - dh;
+  const double p = t * r.den;
   const double e = (((th * dh - p) + th * dlo) + tlo * dh) + tlo * dlo;
   // num - t (den + dd), with num - p exact (Sterbenz: p is within 2 ulp of num)
-  const double tl = (((num - p) - e) - t * dd) * inv;
+  const double tl = (((r.num - p) - e) - t * dd) * inv;
   const double z = t * t;
-  const double pp = (((kP0 * z + kP1) * z + kP2) * z + kP3) * z + kP4;
-  const double qq = ((((z + kQ0) * z + kQ1) * z + kQ2) * z + kQ3) * z + kQ4;
-  const double c = t * (z * pp / qq);
   // tl / (1 + z) to 1e-3 relative (z <= 1/4), at most 2 ulp of t: plenty
   const double corr = tl * (1.0 - z * (1.0 - z * (1.0 - z)));
-  const bool in_range = (mx >= 0x1p-450) & (mx <= 0x1p450) & ((mn >= 0x1p-500) | (mn == 0.0));
+  const bool in_range =
+      (r.mx >= 0x1p-450) & (r.mx <= 0x1p450) & ((r.mn >= 0x1p-500) | (r.mn == 0.0));
   const double k = in_range ? -1.0 : 1.0;  // (a select of constants)
-  const double cc = c + select_neg(k, corr, 0.0);
-  out = std::copysign(assemble(neg(ax - ay), bg, neg(x), t, cc), y);
+  const double c = atan_small(t) + select_neg(k, corr, 0.0);
+  out = std::copysign(assemble(neg(ax - ay), r.bg, neg(x), t, c), y);
   return slow(ax, ay) ? 1.0 : 0.0;
 }
+
+/// f(y, x, out) over a value pair (Kernel: kernel or kernel_acc) for T =
+/// float or double: in double, std::atan2 where it says so.
+template <double (*Kernel)(double, double, double&), class T>
+inline T one(T y, T x) noexcept {
+  double r;
+  if (Kernel(double(y), double(x), r) != 0.0) return std::atan2(y, x);
+  return static_cast<T>(r);
+}
+
+/// The same for a block of N pairs: one vectorised branch-free pass, then
+/// std::atan2 for the rare pairs the polynomial path does not cover.
+template <double (*Kernel)(double, double, double&), class T, std::size_t N>
+inline void block(const T (&y)[N], const T (&x)[N], T (&out)[N]) noexcept {
+  double slow[N];
+  if constexpr (std::is_same_v<T, double>) {
+    for (std::size_t j = 0; j < N; ++j) slow[j] = Kernel(y[j], x[j], out[j]);
+  } else {
+    // In double, then rounded in a last loop (as in sincos.hpp: converting
+    // inside the kernel's loop keeps GCC from vectorising it).
+    double yd[N], xd[N], r[N];
+    for (std::size_t j = 0; j < N; ++j) yd[j] = double(y[j]), xd[j] = double(x[j]);
+    for (std::size_t j = 0; j < N; ++j) slow[j] = Kernel(yd[j], xd[j], r[j]);
+    for (std::size_t j = 0; j < N; ++j) out[j] = static_cast<T>(r[j]);
+  }
+  if (any_flag(slow)) {
+    for (std::size_t j = 0; j < N; ++j)
+      if (slow[j] != 0.0) out[j] = std::atan2(y[j], x[j]);
+  }
+}
 }  // namespace atan2_impl
+
+/// atan2(y, x) for one value pair (float or double): the arithmetic of the
+/// block version, so the same result bit for bit.
+template <class T>
+inline T atan2(T y, T x) noexcept {
+  return atan2_impl::one<atan2_impl::kernel>(y, x);
+}
+
+/// out[j] = atan2(y[j], x[j]) for a block of N pairs (float or double): one
+/// vectorised branch-free pass, then std::atan2 for the rare pairs the
+/// polynomial path does not cover. out must not overlap y or x.
+template <class T, std::size_t N>
+inline void atan2(const T (&y)[N], const T (&x)[N], T (&out)[N]) noexcept {
+  atan2_impl::block<atan2_impl::kernel>(y, x, out);
+}
 
 /// atan2(y, x) with the reduced argument's rounding carried
 /// (atan2_impl::kernel_acc): measured within 0.85 ulp (atan2: 1.49), for the
@@ -259,27 +283,13 @@ inline double kernel_acc(double y, double x, double& out) noexcept {
 /// axis-angle / rotation vector). The arithmetic of the block version.
 template <class T>
 inline T atan2_accurate(T y, T x) noexcept {
-  double r;
-  if (atan2_impl::kernel_acc(double(y), double(x), r) != 0.0) return std::atan2(y, x);
-  return static_cast<T>(r);
+  return atan2_impl::one<atan2_impl::kernel_acc>(y, x);
 }
 
 /// atan2_accurate for a block of N pairs; out must not overlap y or x.
 template <class T, std::size_t N>
 inline void atan2_accurate(const T (&y)[N], const T (&x)[N], T (&out)[N]) noexcept {
-  double slow[N];
-  if constexpr (std::is_same_v<T, double>) {
-    for (std::size_t j = 0; j < N; ++j) slow[j] = atan2_impl::kernel_acc(y[j], x[j], out[j]);
-  } else {  // (as atan2's block version)
-    double yd[N], xd[N], r[N];
-    for (std::size_t j = 0; j < N; ++j) yd[j] = double(y[j]), xd[j] = double(x[j]);
-    for (std::size_t j = 0; j < N; ++j) slow[j] = atan2_impl::kernel_acc(yd[j], xd[j], r[j]);
-    for (std::size_t j = 0; j < N; ++j) out[j] = static_cast<T>(r[j]);
-  }
-  if (any_flag(slow)) {
-    for (std::size_t j = 0; j < N; ++j)
-      if (slow[j] != 0.0) out[j] = std::atan2(y[j], x[j]);
-  }
+  atan2_impl::block<atan2_impl::kernel_acc>(y, x, out);
 }
 
 /// atan2 of a pair of arguments and of their absolute values, swapped or not:
