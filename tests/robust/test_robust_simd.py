@@ -160,7 +160,7 @@ def _streamed(s):
 
 # The writer's handling of lines (batch/block.hpp) depends on the scalars per element
 # and the output's offset within a line, not on the function: every offset is tried on
-# the first function of each output size, the aligned and the worst-straddling offset on
+# the first function of each output size, the aligned, numpy's and the worst-straddling on
 # the others (each still runs its fresh, chunked and out= paths).
 _ALL_OFFSETS: dict[int, str] = {}
 for _p in param(pred=_streamed):
@@ -180,8 +180,11 @@ def test_streamed_out_equals_plain(spec, dtype):
     n = (9 << 20) // per + 7  # over the 8 MiB threshold, and a partial last block
     rng = np.random.default_rng(3)
     x = [np.resize(v.astype(dtype), (n, *v.shape[1:])) for v in inputs(spec, (_TILE,), rng)]
-    offsets = ((0, itemsize, 16, 48 + itemsize, 64 - itemsize)
-               if _ALL_OFFSETS[scalars] == spec.name else (0, 64 - itemsize))
+    # (16-byte aligned outputs of whole blocks of doubles are streamed straight from
+    # the block, at each of 0, 16, 32, 48 mod 64 by its own instance: block.hpp's
+    # write_whole_block; numpy's large arrays start at 16)
+    offsets = ((0, itemsize, 16, 32, 48, 48 + itemsize, 64 - itemsize)
+               if _ALL_OFFSETS[scalars] == spec.name else (0, 16, 64 - itemsize))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         chunks = np.array_split(np.arange(n), 4)  # each below the threshold: plain stores

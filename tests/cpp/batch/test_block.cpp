@@ -270,6 +270,31 @@ TEST_CASE_TEMPLATE("BlockWriter, streamed outputs: quaternions, vectors, long bl
                             {kbd::kBlock, 1, 7, kbd::kBlock, 3}) == 0);
 }
 
+TEST_CASE_TEMPLATE("BlockWriter, streamed derivative blocks: 18, 27 and 36 scalars", T,
+                   EIGROT_SCALARS) {
+  // The derivative kernels' 18, 27 and 36 scalars per element (store_aos's
+  // 2x2 transposes, and for double K = 27 the AVX 4x4 ones) through the
+  // streaming writer: every offset in a line; writes of every length (odd
+  // ones, one element), gaps and in place.
+  const std::size_t bytes = kbd::BlockWriter<T>::kStreamBytes;
+  const std::vector<index_t> mixed = {kbd::kBlock, 5, 4, 7, kbd::kBlock, 1, 3, 6, -3,
+                                      kbd::kBlock, 15, 2, -1};
+  const std::vector<int> offsets =
+      kSanitized ? std::vector<int>{0, 1, 2, 6} : std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7};
+  for (int s : offsets) {
+    const auto shift = static_cast<std::size_t>(s) % (64 / sizeof(T));
+    CAPTURE(shift);
+    const index_t n27 = index_t(bytes / (27 * sizeof(T))) + 13;
+    CHECK(writer_errors<T, 27>(n27, shift, kb::Streaming::automatic, {kbd::kBlock}) == 0);
+    CHECK(writer_errors<T, 27>(n27, shift, kb::Streaming::automatic, mixed) == 0);
+    CHECK(writer_errors<T, 27>(n27, shift, kb::Streaming::automatic, {kbd::kBlock}, true) == 0);
+    const index_t n36 = index_t(bytes / (36 * sizeof(T))) + 7;
+    CHECK(writer_errors<T, 36>(n36, shift, kb::Streaming::automatic, mixed) == 0);
+    const index_t n18 = index_t(bytes / (18 * sizeof(T))) + 9;
+    CHECK(writer_errors<T, 18>(n18, shift, kb::Streaming::automatic, mixed, true) == 0);
+  }
+}
+
 TEST_CASE_TEMPLATE("BlockWriter, streamed outputs: gaps are left untouched", T, EIGROT_SCALARS) {
   // Writes that do not continue the previous one (a gap of 5, then of 40
   // elements): the held-back bytes are written out first, the elements in

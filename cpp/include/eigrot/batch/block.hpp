@@ -56,6 +56,15 @@ namespace eigrot::batch {
 #else
 #define EIGROT_UNROLL
 #endif
+/// Keeps a function called once per block out of its caller (so that the
+/// caller stays small enough to be inlined into the kernels' loops).
+#if defined(__GNUC__)
+#define EIGROT_NOINLINE __attribute__((noinline))
+#elif defined(_MSC_VER)
+#define EIGROT_NOINLINE __declspec(noinline)
+#else
+#define EIGROT_NOINLINE
+#endif
 
 namespace detail {
 /// Set the k values at p to NaN (the outputs of a bad element).
@@ -358,8 +367,10 @@ inline void load_matrices_soa(const T* m, index_t cnt, T (&a)[9][Bs], Index idx)
 /// different times (a block's output seldom ends on a line boundary, and
 /// numpy's large arrays start at 16 mod 64) can reach memory as two partial
 /// writes, which cost more than plain stores. So each block is assembled in
-/// a local buffer at the output's offset within a line, the part of its last
-/// line that it does not fill is held back and completed by the next block,
+/// a local buffer at the output's offset within a line (or, for whole blocks
+/// of doubles, 16-byte aligned, its whole lines streamed straight from the
+/// block: write_whole_block), the part of its last line that it does not
+/// fill is held back and completed by the next block,
 /// and only the first and the last line of the whole output, which other
 /// data may share, get plain stores (the last one in the destructor, whose
 /// sfence then orders the streamed stores before anything the caller does
@@ -429,10 +440,131 @@ class BlockWriter {
   /// Write a block held as K arrays (o[k][j] is component k of element j).
   template <std::size_t K, std::size_t Bs>
   void write(index_t i0, index_t cnt, const T (&o)[K][Bs]) noexcept {
+#if EIGROT_HAVE_SSE2
+    if constexpr (std::is_same_v<T, double> && K >= 3 && K * Bs * sizeof(T) % 64 == 0) {
+      auto* const dst = reinterpret_cast<unsigned char*>(out_ + static_cast<index_t>(K) * i0);
+      if (stream_ && cnt == static_cast<index_t>(Bs) &&
+          reinterpret_cast<std::uintptr_t>(dst) % 16 == 0) {
+        // (out of line for the small elements, whose kernels GCC otherwise
+        // compiles an instruction per element longer in their plain-store
+        // path; inline for the derivatives', where out of line measured 2-10
+        // more per element)
+        if constexpr (K >= 16)
+          write_whole_block(dst, o);
+        else
+          write_whole_block_noinline(dst, o);
+        return;
+      }
+    }
+#endif
     write<K, Bs>(i0, cnt, [&](T* d) { store_aos(d, cnt, o); });
   }
 
  private:
+#if EIGROT_HAVE_SSE2
+  /// The 16-byte pairs of elements j, j + 1 of the block o, as store_aos's
+  /// 2x2 transposes make them: put(m, v) gets the m-th (m < K), doubles 2m,
+  /// 2m + 1 of the two elements' 2K. Row k of o is loaded once and combined
+  /// with row k + 1 (the stores in put may alias o as far as the compiler
+  /// knows, so a value it is to reuse must be held in a register): for even
+  /// K, rows 2i, 2i + 1 give pair i (unpacklo) and pair K/2 + i (unpackhi);
+  /// for odd K, rows k, k + 1 give pair k/2 of element j for even k
+  /// (unpacklo) and pair (K + k)/2 of element j + 1 for odd k (unpackhi),
+  /// and rows K - 1, 0 the pair between the two.
+  template <std::size_t K, std::size_t Bs, class Put>
+  static void element_pair(const double (&o)[K][Bs], index_t j, Put&& put) noexcept {
+    const auto at = [&](std::size_t k) { return _mm_loadu_pd(&o[k][j]); };
+    if constexpr (K % 2 == 0) {
+      EIGROT_UNROLL
+      for (std::size_t k = 0; k < K; k += 2) {
+        const __m128d a = at(k), b = at(k + 1);
+        put(k / 2, _mm_unpacklo_pd(a, b));
+        put((K + k) / 2, _mm_unpackhi_pd(a, b));
+      }
+    } else {
+      const __m128d first = at(0);
+      __m128d prev = first;
+      EIGROT_UNROLL
+      for (std::size_t k = 0; k + 1 < K; ++k) {
+        const __m128d next = at(k + 1);
+        if (k % 2 == 0)
+          put(k / 2, _mm_unpacklo_pd(prev, next));
+        else
+          put((K + k) / 2, _mm_unpackhi_pd(prev, next));
+        prev = next;
+      }
+      put(K / 2, _mm_shuffle_pd(prev, first, 2));  // (K-1 of j, 0 of j + 1)
+    }
+  }
+
+  /// write() of a whole block (Bs elements) of doubles that fills whole
+  /// lines (K Bs 8 bytes a multiple of 64: every K for Bs = kBlock), streamed,
+  /// its start 16-byte aligned (numpy's large arrays are, and the kernels'
+  /// blocks start at multiples of Bs elements): element_pair gives the
+  /// block's 16-byte pairs in memory order, each aligned, and those in the
+  /// block's whole lines are streamed straight to the output instead of
+  /// through write()'s local buffer (whose copy was 27 of opk_jacobian's 161
+  /// instructions per element; kernels_ab.sh, N = 1e6 into an existing
+  /// output: opk_jacobian and euler_jacobian 0.90x, quat_to_matrix_jacobian
+  /// 0.84x, the rotation and quaternion kernels 0.93-1.0x). The lines the
+  /// block shares with its neighbours are handled as write()'s: the rest of
+  /// the line the previous block began is completed in carry_ and streamed
+  /// (plain stores at the output's start), the start of the line the next
+  /// block completes is held back (Off bytes, as the block is whole lines
+  /// long). Off, dst's offset in its line, is a template constant
+  /// (write_whole_block dispatches on it), so which pairs fall in those lines
+  /// is known at compile time and the stores have no branches.
+  template <std::size_t K, std::size_t Bs>
+  void write_whole_block(unsigned char* dst, const double (&o)[K][Bs]) noexcept {
+    switch (reinterpret_cast<std::uintptr_t>(dst) % 64) {
+      case 0: return write_pairs<0>(dst, o);
+      case 16: return write_pairs<16>(dst, o);
+      case 32: return write_pairs<32>(dst, o);
+      default: return write_pairs<48>(dst, o);
+    }
+  }
+  template <std::size_t K, std::size_t Bs>
+  EIGROT_NOINLINE void write_whole_block_noinline(unsigned char* dst,
+                                                  const double (&o)[K][Bs]) noexcept {
+    write_whole_block(dst, o);
+  }
+  template <std::size_t Off, std::size_t K, std::size_t Bs>
+  void write_pairs(unsigned char* dst, const double (&o)[K][Bs]) noexcept {
+    constexpr std::size_t bytes = K * Bs * sizeof(double);
+    static_assert(bytes % 64 == 0 && Bs % 2 == 0 && Bs >= 4 && Off % 16 == 0 && Off < 64);
+    constexpr std::size_t hb = (64 - Off) % 64;  // [0, hb): the rest of a line begun before
+    constexpr std::size_t tb = bytes - Off;      // [tb, bytes): the start of the next one
+    constexpr std::size_t pair_bytes = 2 * K * sizeof(double);  // of two elements
+    constexpr index_t np = static_cast<index_t>(Bs / 2);
+    static_assert(hb <= pair_bytes && bytes - tb <= pair_bytes);
+    unsigned char* const line = dst - Off;
+    if (held_ != 0 && (line_ != line || held_ != Off)) flush();  // (not contiguous)
+    unsigned char* const head = held_ != 0 ? carry_ + Off : dst;  // (the output's first line: plain)
+    alignas(16) unsigned char tail[64] = {};
+    element_pair(o, 0, [&](std::size_t m, __m128d v) {
+      const std::size_t b = 16 * m;  // (constant once unrolled: no branch left)
+      if (b < hb)
+        _mm_store_pd(reinterpret_cast<double*>(head + b), v);
+      else
+        _mm_stream_pd(reinterpret_cast<double*>(dst + b), v);
+    });
+    if (held_ != 0) stream_lines(carry_, line, 1);
+    for (index_t p = 1; p + 1 < np; ++p) {
+      auto* const e = reinterpret_cast<double*>(dst + pair_bytes * static_cast<std::size_t>(p));
+      element_pair(o, 2 * p, [e](std::size_t m, __m128d v) { _mm_stream_pd(e + 2 * m, v); });
+    }
+    element_pair(o, 2 * (np - 1), [&](std::size_t m, __m128d v) {
+      const std::size_t b = pair_bytes * static_cast<std::size_t>(np - 1) + 16 * m;
+      if (b >= tb)
+        _mm_store_pd(reinterpret_cast<double*>(tail + (b - tb)), v);
+      else
+        _mm_stream_pd(reinterpret_cast<double*>(dst + b), v);
+    });
+    held_ = bytes - tb;
+    line_ = dst + tb;
+    std::memcpy(carry_, tail, 64);
+  }
+#endif
 #if EIGROT_HAVE_SSE2
   static constexpr bool kCanStream = true;
   /// Stream `lines` 64-byte lines from src to dst (both 64-byte aligned).
@@ -462,7 +594,18 @@ class BlockWriter {
   // float32 5.5 -> 4.7).
   __attribute__((target("avx"), noinline)) static void stream_lines_avx(
       const unsigned char* src, unsigned char* dst, std::size_t lines) noexcept {
-    for (; lines != 0; --lines, src += 64, dst += 64) {  // (as stream_lines)
+    // two lines per iteration (one: 8 instructions per line, two: 6)
+    for (; lines >= 2; lines -= 2, src += 128, dst += 128) {
+      const __m256i a = _mm256_load_si256(reinterpret_cast<const __m256i*>(src));
+      const __m256i b = _mm256_load_si256(reinterpret_cast<const __m256i*>(src + 32));
+      const __m256i c = _mm256_load_si256(reinterpret_cast<const __m256i*>(src + 64));
+      const __m256i d = _mm256_load_si256(reinterpret_cast<const __m256i*>(src + 96));
+      _mm256_stream_si256(reinterpret_cast<__m256i*>(dst), a);
+      _mm256_stream_si256(reinterpret_cast<__m256i*>(dst + 32), b);
+      _mm256_stream_si256(reinterpret_cast<__m256i*>(dst + 64), c);
+      _mm256_stream_si256(reinterpret_cast<__m256i*>(dst + 96), d);
+    }
+    if (lines != 0) {
       const __m256i a = _mm256_load_si256(reinterpret_cast<const __m256i*>(src));
       const __m256i b = _mm256_load_si256(reinterpret_cast<const __m256i*>(src + 32));
       _mm256_stream_si256(reinterpret_cast<__m256i*>(dst), a);
