@@ -3,7 +3,7 @@
 
 Usage::
 
-    python benchmarks/accuracy.py            # 4000 samples per case (~6 min of CPU)
+    python benchmarks/accuracy.py            # 20000 samples per case (~16 min of CPU)
     python benchmarks/accuracy.py --quick    # 500 samples per case (~40 s of CPU; CI scale)
     python benchmarks/accuracy.py --ops matrix_to_quat,quat_rotate --dtypes float64
 
@@ -842,11 +842,14 @@ def cases(args):
 
 
 # ---------------------------------------------------------------- main
+DEFAULT_N = 20000
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="500 samples per case (CI scale)")
     ap.add_argument(
-        "--n", type=int, default=None, help="samples per case (default 4000; --quick 500)"
+        "--n", type=int, default=None, help="samples per case (default 20000; --quick 500)"
     )
     ap.add_argument("--ops", default="", help="comma-separated operations (default: all)")
     ap.add_argument("--dtypes", default="float64,float32")
@@ -854,7 +857,10 @@ def main(argv=None):
         "--out", default=str(HERE / "results"), help="directory for accuracy.md / accuracy.json"
     )
     args = ap.parse_args(argv)
-    args.n = args.n or (500 if args.quick else 4000)
+    # 20000 by default: the max over 4000 samples of two libraries running the same
+    # steps (eigrot's and Eigen's quat_to_rotvec of non-unit quaternions) differed by
+    # 1.20x, more than the 1.1x the table allows, and by 1.04x over 20000.
+    args.n = args.n or (500 if args.quick else DEFAULT_N)
     args.dtypes = args.dtypes.split(",")
     t0 = time.time()
     rows = []
@@ -894,7 +900,7 @@ def main(argv=None):
         "date": time.strftime("%Y-%m-%d %H:%M:%S %z"),
     }
     stem = "accuracy_quick" if args.quick else "accuracy"
-    if args.ops or args.n != (500 if args.quick else 4000) or len(args.dtypes) != 2:
+    if args.ops or args.n != (500 if args.quick else DEFAULT_N) or len(args.dtypes) != 2:
         stem += "_partial"
     (out / f"{stem}.json").write_text(json.dumps({"meta": meta, "rows": rows}, indent=1) + "\n")
     lines = [
