@@ -441,7 +441,8 @@ class BlockWriter {
   template <std::size_t K, std::size_t Bs>
   void write(index_t i0, index_t cnt, const T (&o)[K][Bs]) noexcept {
 #if EIGROT_HAVE_SSE2
-    if constexpr (std::is_same_v<T, double> && K >= 3 && K * Bs * sizeof(T) % 64 == 0) {
+    if constexpr (std::is_same_v<T, double> && K >= 3 && Bs >= 4 && Bs % 2 == 0 &&
+                  K * Bs * sizeof(T) % 64 == 0) {  // (write_pairs' preconditions)
       auto* const dst = reinterpret_cast<unsigned char*>(out_ + static_cast<index_t>(K) * i0);
       if (stream_ && cnt == static_cast<index_t>(Bs) &&
           reinterpret_cast<std::uintptr_t>(dst) % 16 == 0) {
