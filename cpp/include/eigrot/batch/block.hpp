@@ -205,6 +205,45 @@ __attribute__((target("avx"), noinline)) index_t store_aos_avx(double* d, index_
 }
 #endif
 
+#if EIGROT_HAVE_SSE2
+/// The 16-byte pairs of the dense AoS form of elements j, j + 1 of a block
+/// of doubles held as K arrays, by 2x2 transposes, for store_aos and
+/// BlockWriter's streamed whole blocks: put(m, v) gets the m-th (m < K),
+/// doubles 2m, 2m + 1 of the two elements' 2K (16-byte aligned when the
+/// first element's are). Row k of o is loaded once and combined with row
+/// k + 1 (put's stores may alias o as far as the compiler knows, so a value
+/// to be reused must be held in a register): for even K, rows 2i, 2i + 1
+/// give pair i (unpacklo) and pair K/2 + i (unpackhi); for odd K, rows k,
+/// k + 1 give pair k/2 of element j for even k (unpacklo) and pair
+/// (K + k)/2 of element j + 1 for odd k (unpackhi), and rows K - 1, 0 the
+/// pair between the two.
+template <std::size_t K, std::size_t Bs, class Put>
+inline void aos_pairs(const double (&o)[K][Bs], index_t j, Put&& put) noexcept {
+  const auto at = [&](std::size_t k) { return _mm_loadu_pd(&o[k][j]); };
+  if constexpr (K % 2 == 0) {
+    EIGROT_UNROLL
+    for (std::size_t k = 0; k < K; k += 2) {
+      const __m128d a = at(k), b = at(k + 1);
+      put(k / 2, _mm_unpacklo_pd(a, b));
+      put((K + k) / 2, _mm_unpackhi_pd(a, b));
+    }
+  } else {
+    const __m128d first = at(0);
+    __m128d prev = first;
+    EIGROT_UNROLL
+    for (std::size_t k = 0; k + 1 < K; ++k) {
+      const __m128d next = at(k + 1);
+      if (k % 2 == 0)
+        put(k / 2, _mm_unpacklo_pd(prev, next));
+      else
+        put((K + k) / 2, _mm_unpackhi_pd(prev, next));
+      prev = next;
+    }
+    put(K / 2, _mm_shuffle_pd(prev, first, 2));  // (K-1 of j, 0 of j + 1)
+  }
+}
+#endif
+
 /// d[K j + k] = o[k][j] for j < cnt: a block held as K arrays, stored as
 /// dense AoS. GCC vectorises the plain loop by gathering each element's
 /// values one at a time (a load and a shuffle each), which made the store
@@ -264,7 +303,9 @@ inline void store_aos(T* d, index_t cnt, const T (&o)[K][Bs]) noexcept {
     }
   } else if constexpr (K >= 16 && std::is_same_v<T, double>) {
     // The derivative kernels' 18, 27 and 36 outputs: K pairs per two
-    // elements, as for K = 9 (odd K: the middle pair straddles them).
+    // elements (aos_pairs; odd K: the middle pair straddles them). (For
+    // K = 9 aos_pairs' order of stores, alternating between the two
+    // elements, ran 4-45 % slower in cache than the sequential one above.)
 #if EIGROT_HAVE_AVX_STREAM
     // K = 27 (the Euler and omega-phi-kappa Jacobians) with AVX: 4x4
     // transposes (store_aos_avx). For K = 36 (quat_to_matrix_jacobian) they
@@ -273,23 +314,8 @@ inline void store_aos(T* d, index_t cnt, const T (&o)[K][Bs]) noexcept {
       if (avx_ok()) j = store_aos_avx(d, cnt, o);
 #endif
     for (; j + 2 <= cnt; j += 2) {
-      double* e = d + K * static_cast<std::size_t>(j);
-      EIGROT_UNROLL
-      for (std::size_t k = 0; k + 1 < K; k += 2)
-        _mm_storeu_pd(e + k, _mm_unpacklo_pd(_mm_loadu_pd(&o[k][j]), _mm_loadu_pd(&o[k + 1][j])));
-      if constexpr (K % 2 == 1) {
-        _mm_storeu_pd(e + K - 1,
-                      _mm_shuffle_pd(_mm_loadu_pd(&o[K - 1][j]), _mm_loadu_pd(&o[0][j]), 2));
-        EIGROT_UNROLL
-        for (std::size_t k = 1; k < K; k += 2)
-          _mm_storeu_pd(e + K + k,
-                        _mm_unpackhi_pd(_mm_loadu_pd(&o[k][j]), _mm_loadu_pd(&o[k + 1][j])));
-      } else {
-        EIGROT_UNROLL
-        for (std::size_t k = 0; k < K; k += 2)
-          _mm_storeu_pd(e + K + k,
-                        _mm_unpackhi_pd(_mm_loadu_pd(&o[k][j]), _mm_loadu_pd(&o[k + 1][j])));
-      }
+      double* const e = d + K * static_cast<std::size_t>(j);
+      aos_pairs(o, j, [e](std::size_t m, __m128d v) { _mm_storeu_pd(e + 2 * m, v); });
     }
   } else if constexpr (K >= 16 && std::is_same_v<T, float>) {
     // 4x4 transposes of components k..k+3 of elements j..j+3; the last K % 4
@@ -463,45 +489,10 @@ class BlockWriter {
 
  private:
 #if EIGROT_HAVE_SSE2
-  /// The 16-byte pairs of elements j, j + 1 of the block o, as store_aos's
-  /// 2x2 transposes make them: put(m, v) gets the m-th (m < K), doubles 2m,
-  /// 2m + 1 of the two elements' 2K. Row k of o is loaded once and combined
-  /// with row k + 1 (the stores in put may alias o as far as the compiler
-  /// knows, so a value it is to reuse must be held in a register): for even
-  /// K, rows 2i, 2i + 1 give pair i (unpacklo) and pair K/2 + i (unpackhi);
-  /// for odd K, rows k, k + 1 give pair k/2 of element j for even k
-  /// (unpacklo) and pair (K + k)/2 of element j + 1 for odd k (unpackhi),
-  /// and rows K - 1, 0 the pair between the two.
-  template <std::size_t K, std::size_t Bs, class Put>
-  static void element_pair(const double (&o)[K][Bs], index_t j, Put&& put) noexcept {
-    const auto at = [&](std::size_t k) { return _mm_loadu_pd(&o[k][j]); };
-    if constexpr (K % 2 == 0) {
-      EIGROT_UNROLL
-      for (std::size_t k = 0; k < K; k += 2) {
-        const __m128d a = at(k), b = at(k + 1);
-        put(k / 2, _mm_unpacklo_pd(a, b));
-        put((K + k) / 2, _mm_unpackhi_pd(a, b));
-      }
-    } else {
-      const __m128d first = at(0);
-      __m128d prev = first;
-      EIGROT_UNROLL
-      for (std::size_t k = 0; k + 1 < K; ++k) {
-        const __m128d next = at(k + 1);
-        if (k % 2 == 0)
-          put(k / 2, _mm_unpacklo_pd(prev, next));
-        else
-          put((K + k) / 2, _mm_unpackhi_pd(prev, next));
-        prev = next;
-      }
-      put(K / 2, _mm_shuffle_pd(prev, first, 2));  // (K-1 of j, 0 of j + 1)
-    }
-  }
-
   /// write() of a whole block (Bs elements) of doubles that fills whole
   /// lines (K Bs 8 bytes a multiple of 64: every K for Bs = kBlock), streamed,
   /// its start 16-byte aligned (numpy's large arrays are, and the kernels'
-  /// blocks start at multiples of Bs elements): element_pair gives the
+  /// blocks start at multiples of Bs elements): aos_pairs gives the
   /// block's 16-byte pairs in memory order, each aligned, and those in the
   /// block's whole lines are streamed straight to the output instead of
   /// through write()'s local buffer (whose copy was 27 of opk_jacobian's 161
@@ -542,7 +533,7 @@ class BlockWriter {
     if (held_ != 0 && (line_ != line || held_ != Off)) flush();  // (not contiguous)
     unsigned char* const head = held_ != 0 ? carry_ + Off : dst;  // (the output's first line: plain)
     alignas(16) unsigned char tail[64] = {};
-    element_pair(o, 0, [&](std::size_t m, __m128d v) {
+    aos_pairs(o, 0, [&](std::size_t m, __m128d v) {
       const std::size_t b = 16 * m;  // (constant once unrolled: no branch left)
       if (b < hb)
         _mm_store_pd(reinterpret_cast<double*>(head + b), v);
@@ -552,9 +543,9 @@ class BlockWriter {
     if (held_ != 0) stream_lines(carry_, line, 1);
     for (index_t p = 1; p + 1 < np; ++p) {
       auto* const e = reinterpret_cast<double*>(dst + pair_bytes * static_cast<std::size_t>(p));
-      element_pair(o, 2 * p, [e](std::size_t m, __m128d v) { _mm_stream_pd(e + 2 * m, v); });
+      aos_pairs(o, 2 * p, [e](std::size_t m, __m128d v) { _mm_stream_pd(e + 2 * m, v); });
     }
-    element_pair(o, 2 * (np - 1), [&](std::size_t m, __m128d v) {
+    aos_pairs(o, 2 * (np - 1), [&](std::size_t m, __m128d v) {
       const std::size_t b = pair_bytes * static_cast<std::size_t>(np - 1) + 16 * m;
       if (b >= tb)
         _mm_store_pd(reinterpret_cast<double*>(tail + (b - tb)), v);
