@@ -228,6 +228,31 @@ def test_matrix_to_euler_nearest_rotation_rounded(seq):
     assert err < 2e-15
 
 
+@pytest.mark.skipif(np.finfo(np.longdouble).eps >= np.finfo(np.float64).eps,
+                    reason="needs a long double wider than float64")
+@pytest.mark.parametrize("seq", ["XYZ", "zyx", "ZXZ", "yzy"])
+def test_matrix_to_euler_other_angle_makes_up_for_direct_rounding(seq):
+    # The other outer angle is computed from the sine and cosine of the direct
+    # one as returned, so the direct angle's rounding is made up for: 99 % of
+    # random rotations reproduce to 0.50 eps here (the angles' own rounding).
+    # When both were rounded independently (the other from the sum or
+    # difference minus the direct angle) the 99th percentile was 0.79-0.81 eps
+    # on these samples (max 1.42-1.72 eps, now 1.00-1.06).
+    import reference as exact
+
+    g = np.random.default_rng([14, 9, ord(seq[0]), ord(seq[1])])
+    n = 20000
+    proper = seq[0].lower() == seq[2].lower()
+    a = g.uniform(-np.pi, np.pi, (n, 3))
+    a[:, 1] = g.uniform(0, np.pi, n) if proper else g.uniform(-np.pi / 2, np.pi / 2, n)
+    r = exact.euler_to_matrix_longdouble(a, seq)
+    got = eigrot.matrix_to_euler(r.astype(np.float64), seq, gimbal="ignore")
+    err = np.abs(exact.euler_to_matrix_longdouble(got, seq) - r).max(axis=(1, 2))
+    eps = np.finfo(np.float64).eps
+    assert float(np.quantile(err, 0.99)) < 0.6 * eps
+    assert float(err.max()) < 1.3 * eps
+
+
 def test_nearest_rotation_path_batch_and_simd_bit_identical():
     # the blocked kernels flag matrices off a rotation in a vectorised pass
     # and redo them element by element:
@@ -300,9 +325,13 @@ def test_euler_to_matrix_quat_float32(seq):
 @pytest.mark.parametrize("seq", ["XYZ", "zyx", "ZXZ", "yzy"])
 def test_matrix_quat_to_euler_float32(seq):
     # float32 rotations and quaternions are extracted in double and rounded
-    # once (issue #14). A quaternion's angles away from gimbal lock (random
-    # samples) are then exactly its float64 angles rounded to float32 (float
-    # arithmetic gave other angles: up to 4x scipy's error in accuracy.py).
+    # once (issue #14). A quaternion's middle and third angles away from
+    # gimbal lock (random samples) are then exactly its float64 angles rounded
+    # to float32 (float arithmetic gave other angles: up to 4x scipy's error in
+    # accuracy.py); the first comes from the sine and cosine of the third as
+    # rounded, so it makes up for that rounding: off the float64 one rounded by
+    # at most an ulp of each of the two outer angles, and the triple
+    # reproduces the rotation better than the float64 angles rounded.
     # A float32 matrix counts as a rotation to float precision (no nearest
     # rotation first, unlike the same matrix in float64), and its angles
     # reproduce it to about half an ulp of each angle, as scipy's float64
@@ -331,7 +360,21 @@ def test_matrix_quat_to_euler_float32(seq):
     out = eigrot.quat_to_euler(q32, seq, gimbal="ignore")
     assert out.dtype == np.float32
     wide = eigrot.quat_to_euler(q32.astype(np.float64), seq, gimbal="ignore")
-    assert np.array_equal(out, wide.astype(np.float32))
+    assert np.array_equal(out[:, 1:], wide[:, 1:].astype(np.float32))
+    w0 = wide[:, 0].astype(np.float32)
+    w2 = out[:, 2]
+    assert np.all(np.abs(out[:, 0] - w0) <= np.spacing(np.abs(w0)) + np.spacing(np.abs(w2)))
+    assert np.mean(out[:, 0] != w0) > 0.1  # it does differ where the rounding is made up for
+
+    def q_err(a):
+        return np.array([
+            float(np.max(np.abs(exact.euler_to_matrix(x.astype(np.float64), seq)
+                                - ref.to_float(ref.quat_to_matrix(b.astype(np.float64))))))
+            for x, b in zip(a, q32)
+        ])
+
+    e_out, e_wide = q_err(out), q_err(wide.astype(np.float32))
+    assert e_out.max() <= e_wide.max() and e_out.mean() < 0.96 * e_wide.mean()  # 0.93-0.94
     one = np.stack([eigrot.quat_to_euler(b, seq, gimbal="ignore") for b in q32])
     assert out.tobytes() == one.tobytes()
 

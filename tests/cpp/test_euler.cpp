@@ -218,6 +218,40 @@ TEST_CASE_TEMPLATE("matrix_to_euler round trip for random rotations (24 forms, p
   MESSAGE("worst round-trip error " << double(worst));
 }
 
+TEST_CASE("matrix_to_euler: the other angle makes up for the direct one's rounding (24 forms)") {
+  // The other outer angle comes from the sine and cosine of the direct one as
+  // returned, so the triple reproduces a rotation to about the rounding of
+  // the angles themselves: 99 % of random rotations within 0.6 eps (0.50
+  // measured), all within 1.3 eps (1.08). When the two were rounded
+  // independently (the other from the sum or difference minus the direct
+  // angle) the 99th percentile reached 0.88 eps and the max 1.70.
+  if constexpr (std::numeric_limits<long double>::digits > 60) {
+    Rng rng = make_rng(1409);
+    const double eps = std::numeric_limits<double>::epsilon();
+    double worst_p99 = 0, worst = 0;
+    for (const Form& f : all_forms()) {
+      CAPTURE(f.name);
+      std::vector<double> err;
+      for (int n = 0; n < 2000; ++n) {
+        const Vec3<double> a = canonical_angles<double>(rng, proper(f), 0.0);
+        const LMat3 exact = ref_euler_matrix<long double>(Vec3<long double>(a.cast<long double>()),
+                                                          f.ax, f.seq.intrinsic, false);
+        const Mat3<double> m = exact.cast<double>();
+        const Vec3<double> got = eigrot::matrix_to_euler(m, f.seq);
+        const LMat3 back = ref_euler_matrix<long double>(
+            Vec3<long double>(got.cast<long double>()), f.ax, f.seq.intrinsic, false);
+        err.push_back(double((back - exact).cwiseAbs().maxCoeff()));
+      }
+      std::sort(err.begin(), err.end());
+      CHECK(err[err.size() * 99 / 100] < 0.6 * eps);
+      CHECK(err.back() < 1.3 * eps);
+      worst_p99 = std::max(worst_p99, err[err.size() * 99 / 100] / eps);
+      worst = std::max(worst, err.back() / eps);
+    }
+    MESSAGE("99th percentile up to " << worst_p99 << " eps, max " << worst << " eps");
+  }
+}
+
 TEST_CASE_TEMPLATE("matrix_to_euler: angles in the canonical ranges come back (away from lock)",
                    T, EIGROT_SCALARS) {
   Rng rng = make_rng(131);

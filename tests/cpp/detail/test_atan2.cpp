@@ -5,6 +5,7 @@
 // single-value versions bit for bit equal; the std::atan2 fall-back.
 #include "eigrot/detail/atan2.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -321,4 +322,53 @@ TEST_CASE_TEMPLATE("atan2_pair: atan2(y, x) and atan2(|x|, |y|) or atan2(|y|, |x
   }
   CHECK(ys.size() > sweep(200000));
   CHECK(bad == 0);
+}
+
+TEST_CASE("atan2_accurate_res: atan2_accurate's result, and its error to ~3e-17") {
+  // The Euler extraction makes up for its direct angle's rounding with res:
+  // out + res must be the exact angle far below the rounding of out (half an
+  // ulp of an angle near pi is 2.2e-16), and out must be atan2_accurate's,
+  // bit for bit (block and single value alike).
+  std::vector<double> ys, xs;
+  uniform_pairs(31, sweep(1000000), ys, xs);
+  {
+    std::vector<double> y2, x2;
+    random_pairs(32, sweep(200000), 0, 60, y2, x2);
+    ys.insert(ys.end(), y2.begin(), y2.end());
+    xs.insert(xs.end(), x2.begin(), x2.end());
+  }
+  long double worst = 0, worst_plain = 0;
+  std::size_t mismatches = 0;
+  for (std::size_t i0 = 0; i0 + B <= ys.size(); i0 += B) {
+    double y[B], x[B], r[B], res[B], acc[B];
+    for (std::size_t j = 0; j < B; ++j) y[j] = ys[i0 + j], x[j] = xs[i0 + j];
+    eigrot::detail::atan2_accurate_res(y, x, r, res);
+    eigrot::detail::atan2_accurate(y, x, acc);
+    for (std::size_t j = 0; j < B; ++j) {
+      double res1;
+      const double one = eigrot::detail::atan2_accurate_res(y[j], x[j], res1);
+      if (!same_bits(one, r[j]) || !same_bits(res1, res[j]) || !same_bits(acc[j], r[j]))
+        ++mismatches;
+      if (wide_long_double) {
+        const long double exact =
+            std::atan2(static_cast<long double>(y[j]), static_cast<long double>(x[j]));
+        worst = std::max(worst, std::abs(static_cast<long double>(r[j]) + res[j] - exact));
+        worst_plain = std::max(worst_plain, std::abs(static_cast<long double>(r[j]) - exact));
+      }
+    }
+  }
+  CHECK(mismatches == 0);
+  if (wide_long_double) {
+    MESSAGE("max |out + res - atan2l| " << double(worst) << " (|out - atan2l| "
+                                        << double(worst_plain) << ")");
+    CHECK(worst < 4e-17L);
+    CHECK(worst_plain > 2e-16L);  // the rounding res makes up for is really there
+  }
+  // the fall-back: res is 0 where std::atan2 gives the result
+  double res = 1.0;
+  CHECK(std::isnan(eigrot::detail::atan2_accurate_res(std::nan(""), 1.0, res)));
+  CHECK(res == 0.0);
+  float resf = 1.0f;
+  const float f = eigrot::detail::atan2_accurate_res(1.0f, 3.0f, resf);
+  CHECK(std::abs(static_cast<long double>(f) + resf - std::atan2(1.0L, 3.0L)) < 1e-15L);
 }

@@ -234,16 +234,25 @@ inline void extract_block(const eigrot::detail::EulerPlan& pl, const EulerSequen
                           T (&dist)[detail::kBlock]) noexcept {
   constexpr index_t B = detail::kBlock;
   const T sg = T(pl.s);
-  T my[B], mx[B], dy[B], dx[B], oy[B], ox[B], slow[B];
+  T my[B], mx[B], dy[B], dx[B], slow[B];
   for (index_t j = 0; j < B; ++j)
     slow[j] = eigrot::detail::euler_args<Proper, ZeroFirst, T, P>(
         A[0][j], A[1][j], A[2][j], A[3][j], A[4][j], A[5][j], A[6][j], A[7][j], A[8][j], sg,
-        my[j], mx[j], dy[j], dx[j], oy[j], ox[j]);
+        my[j], mx[j], dy[j], dx[j]);
   T mid[B];
   eigrot::detail::atan2_pair<!Proper>(my, mx, mid, dist);
   if constexpr (Angles) {
-    T direct[B], other[B];
-    eigrot::detail::atan2(dy, dx, direct);
+    // The direct angle and its rounding error, then the other from (cos, sin)
+    // of it as returned (rounded to P), as eigrot::detail::extract_euler does.
+    static_assert(std::is_same_v<T, double>, "extracted in double (float data too)");
+    T direct[B], res[B], other[B], oy[B], ox[B];
+    eigrot::detail::atan2_accurate_res(dy, dx, direct, res);
+    for (index_t j = 0; j < B; ++j) {
+      T cd, sd;
+      eigrot::detail::direct_rotated<P>(direct[j], res[j], dx[j], dy[j], cd, sd);
+      eigrot::detail::other_args<Proper, ZeroFirst>(sd, cd, A[3][j], A[4][j], A[5][j], A[6][j],
+                                                    A[7][j], A[8][j], oy[j], ox[j]);
+    }
     eigrot::detail::atan2(oy, ox, other);
     for (index_t j = 0; j < B; ++j)
       eigrot::detail::euler_finish(sg, other[j], mid[j], direct[j], ang[0][j], ang[1][j],

@@ -131,8 +131,11 @@ inline void reduce(double ax, double ay, double& t, double& c, double& bg) noexc
 /// k pi/4 + sgn (t + c), the angle of the octant flags: sw = 1 when |y| > |x|,
 /// bg as from reduce, nx = 1 when x < 0 (sign bit). (swap, big) -> (k, sgn) =
 /// (0, 0): (0, +), (0, 1): (1, +), (1, 0): (2, -), (1, 1): (1, -), i.e.
-/// k = 2 sw + bg (1 - 2 sw), sgn = 1 - 2 sw; x < 0: (4 - k, -sgn).
-inline double assemble(double sw, double bg, double nx, double t, double c) noexcept {
+/// k = 2 sw + bg (1 - 2 sw), sgn = 1 - 2 sw; x < 0: (4 - k, -sgn). And r:
+/// its rounding error, (k pi/4 + sgn (t + c)) - result, exact as far as the
+/// terms go (Fast2Sum of the last addition: |s1| >= the small terms).
+inline double assemble_res(double sw, double bg, double nx, double t, double c,
+                           double& r) noexcept {
   const double k0 = 2.0 * sw + bg * (1.0 - 2.0 * sw);
   const double k = k0 + nx * (4.0 - 2.0 * k0);
   const double sgn = (1.0 - 2.0 * sw) * (1.0 - 2.0 * nx);
@@ -142,20 +145,37 @@ inline double assemble(double sw, double bg, double nx, double t, double c) noex
   const double kh = k * kHi, st = sgn * t;
   const double s1 = kh + st;
   const double e1 = (kh - s1) + st;
-  return s1 + ((sgn * c + k * kLo) + e1);
+  const double sm = (sgn * c + k * kLo) + e1;
+  const double a = s1 + sm;
+  r = (s1 - a) + sm;
+  return a;
+}
+
+/// assemble_res's result alone (r unused, so not computed).
+inline double assemble(double sw, double bg, double nx, double t, double c) noexcept {
+  double r;
+  return assemble_res(sw, bg, nx, t, c, r);
 }
 
 /// Not covered (std::atan2 instead): inf, NaN, |x| or |y| > kMax.
 inline bool slow(double ax, double ay) noexcept { return !(ax <= kMax) | !(ay <= kMax); }
 
+/// out = atan2(y, x) from the reduction Reduce (reduce, or reduce_acc below)
+/// and assemble; returns 1 where the result must be replaced by std::atan2,
+/// else 0.
+template <void (*Reduce)(double, double, double&, double&, double&)>
+inline double kernel_of(double y, double x, double& out) noexcept {
+  const double ax = std::abs(x), ay = std::abs(y);
+  double t, c, bg;
+  Reduce(ax, ay, t, c, bg);
+  out = std::copysign(assemble(neg(ax - ay), bg, neg(x), t, c), y);
+  return slow(ax, ay) ? 1.0 : 0.0;
+}
+
 /// out = atan2(y, x) by the method of the file comment; returns 1 where the
 /// result must be replaced by std::atan2, else 0.
 inline double kernel(double y, double x, double& out) noexcept {
-  const double ax = std::abs(x), ay = std::abs(y);
-  double t, c, bg;
-  reduce(ax, ay, t, c, bg);
-  out = std::copysign(assemble(neg(ax - ay), bg, neg(x), t, c), y);
-  return slow(ax, ay) ? 1.0 : 0.0;
+  return kernel_of<reduce>(y, x, out);
 }
 
 /// out = atan2(y, x) and out2 = atan2(|x|, |y|) (Complement) or atan2(|y|,
@@ -196,18 +216,19 @@ inline T select_neg(T e, T a, T b) noexcept {
 }
 
 namespace atan2_impl {
-/// kernel with the rounding of the reduced argument carried: t + tl is the
-/// reduction's quotient num / (mx + mn) (big) or mn / mx to ~2^-100, from
-/// Dekker's exact product t den (no FMA: the portable build must give the
+/// The reduction of kernel_acc (for ax = |x|, ay = |y|: t, the small part c, bg
+/// as from reduce), with the rounding of the reduced argument carried: t + tl
+/// is the reduction's quotient num / (mx + mn) (big) or mn / mx to ~2^-100,
+/// from Dekker's exact product t den (no FMA: the portable build must give the
 /// same bits) and the rounding error of mx + mn (Fast2Sum, mx >= mn), and
 /// atan(t + tl) = atan(t) + tl / (1 + t^2) enters the small terms (t itself
-/// from one reciprocal, which the residual makes up for: no division more
-/// than kernel). Where the splitting could overflow or the product's low
-/// part underflow (mx outside [2^-450, 2^450], or 0 < mn < 2^-500) tl = 0:
-/// there t's two roundings stand (~2 ulp).
-inline double kernel_acc(double y, double x, double& out) noexcept {
+/// from one reciprocal, which the residual makes up for: no division more than
+/// kernel). Where the splitting could overflow or the product's low part
+/// underflow (mx outside [2^-450, 2^450], or 0 < mn < 2^-500) tl = 0: there t's
+/// two roundings stand (~2 ulp).
+inline void reduce_acc(double ax, double ay, double& t_out, double& c_out,
+                       double& bg) noexcept {
   constexpr double kSplit = 134217729.0;  // 2^27 + 1
-  const double ax = std::abs(x), ay = std::abs(y);
   const Quotient r = quotient(ax, ay);
   const double dd = r.bg * ((r.mx - r.den0) + r.mn);  // big: mx + mn - den0, exact
   // t from one reciprocal (two roundings: the residual below carries them)
@@ -226,8 +247,25 @@ inline double kernel_acc(double y, double x, double& out) noexcept {
   const bool in_range =
       (r.mx >= 0x1p-450) & (r.mx <= 0x1p450) & ((r.mn >= 0x1p-500) | (r.mn == 0.0));
   const double k = in_range ? -1.0 : 1.0;  // (a select of constants)
-  const double c = atan_small(t) + select_neg(k, corr, 0.0);
-  out = std::copysign(assemble(neg(ax - ay), r.bg, neg(x), t, c), y);
+  c_out = atan_small(t) + select_neg(k, corr, 0.0);
+  t_out = t;
+  bg = r.bg;
+}
+
+/// kernel with the reduced argument's rounding carried (reduce_acc).
+inline double kernel_acc(double y, double x, double& out) noexcept {
+  return kernel_of<reduce_acc>(y, x, out);
+}
+
+/// kernel_acc, and res = atan2(y, x) - out to ~3e-17 (the final rounding,
+/// by assemble_res; what is left is the small terms' own rounding and the
+/// rational approximation's 2.6e-18 relative).
+inline double kernel_acc_res(double y, double x, double& out, double& res) noexcept {
+  const double ax = std::abs(x), ay = std::abs(y);
+  double t, c, bg, r;
+  reduce_acc(ax, ay, t, c, bg);
+  out = std::copysign(assemble_res(neg(ax - ay), bg, neg(x), t, c, r), y);
+  res = std::copysign(1.0, y) * r;
   return slow(ax, ay) ? 1.0 : 0.0;
 }
 
@@ -290,6 +328,45 @@ inline T atan2_accurate(T y, T x) noexcept {
 template <class T, std::size_t N>
 inline void atan2_accurate(const T (&y)[N], const T (&x)[N], T (&out)[N]) noexcept {
   atan2_impl::block<atan2_impl::kernel_acc>(y, x, out);
+}
+
+/// atan2_accurate(y, x), and res: the exact atan2(y, x) minus the result, to
+/// ~3e-17 (atan2_impl::kernel_acc_res; 0 where std::atan2 gives the result:
+/// inf, NaN, |x| or |y| above 2^1022). For the Euler extraction, which makes
+/// up for its direct angle's rounding. float: in double, the result rounded
+/// once and res of the rounded result. The arithmetic of the block version
+/// (double).
+template <class T>
+inline T atan2_accurate_res(T y, T x, T& res) noexcept {
+  double r, rs;
+  if (atan2_impl::kernel_acc_res(double(y), double(x), r, rs) != 0.0) {
+    res = T(0);
+    return std::atan2(y, x);
+  }
+  if constexpr (std::is_same_v<T, double>) {
+    res = rs;
+    return r;
+  } else {
+    const T out = static_cast<T>(r);
+    res = static_cast<T>((r - double(out)) + rs);
+    return out;
+  }
+}
+
+/// atan2_accurate_res for a block of N pairs; the outputs must not overlap
+/// the inputs.
+template <std::size_t N>
+inline void atan2_accurate_res(const double (&y)[N], const double (&x)[N], double (&out)[N],
+                               double (&res)[N]) noexcept {
+  double slow[N];
+  for (std::size_t j = 0; j < N; ++j) slow[j] = atan2_impl::kernel_acc_res(y[j], x[j], out[j], res[j]);
+  if (any_flag(slow)) {
+    for (std::size_t j = 0; j < N; ++j)
+      if (slow[j] != 0.0) {
+        out[j] = std::atan2(y[j], x[j]);
+        res[j] = 0.0;
+      }
+  }
 }
 
 /// atan2 of a pair of arguments and of their absolute values, swapped or not:
