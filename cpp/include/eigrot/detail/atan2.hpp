@@ -43,6 +43,9 @@
 // (Dekker's exact product, no FMA) into the small terms: measured 0.85 ulp,
 // 0.5 for small ratios, at ~25 more operations; the quaternion -> axis-angle
 // / rotation-vector conversions use it, whose whole error is their atan2.
+// atan2_accurate_res (kernel_acc_res) returns with it the result's rounding
+// error (exact minus result, to ~3e-17, from the last addition by Fast2Sum),
+// which the Euler extraction uses to make up for its third angle's rounding.
 //
 // The block and the single-value functions run the same arithmetic in the
 // same order, so they agree bit for bit (no reassociation, no -ffast-math, no
@@ -359,7 +362,8 @@ template <std::size_t N>
 inline void atan2_accurate_res(const double (&y)[N], const double (&x)[N], double (&out)[N],
                                double (&res)[N]) noexcept {
   double slow[N];
-  for (std::size_t j = 0; j < N; ++j) slow[j] = atan2_impl::kernel_acc_res(y[j], x[j], out[j], res[j]);
+  for (std::size_t j = 0; j < N; ++j)
+    slow[j] = atan2_impl::kernel_acc_res(y[j], x[j], out[j], res[j]);
   if (any_flag(slow)) {
     for (std::size_t j = 0; j < N; ++j)
       if (slow[j] != 0.0) {

@@ -44,13 +44,13 @@ inline T round_to(T t) noexcept {
 
 /// (c, s) proportional to (cos, sin) of the direct angle as returned (rounded
 /// to P), from its pair (dx, dy) = h (cos t, sin t) and its arctangent
-/// t' = atan2(dy, dx) with res = t - t' (atan2_accurate_res): the pair
-/// rotated by -(t - round_to<P>(t')), to first order (the angle is below
-/// 1e-16, or half an ulp of float: its square does not show). Costs four
-/// operations where a sincos of the returned angle cost ~70.
+/// a = atan2_accurate_res(dy, dx, res), res = t - a: the pair turned by
+/// -delta, delta = t - round_to<P>(a), to first order (delta is below 1e-16,
+/// or half an ulp of float: its square does not show). Four operations where
+/// a sincos of the returned angle cost ~70.
 template <class P, class T>
-inline void direct_rotated(T t, T res, T dx, T dy, T& c, T& s) noexcept {
-  const T delta = (t - round_to<P>(t)) + res;  // exact angle minus the returned one
+inline void direct_rotated(T a, T res, T dx, T dy, T& c, T& s) noexcept {
+  const T delta = (a - round_to<P>(a)) + res;  // exact angle minus the returned one
   c = dx + dy * delta;
   s = dy - dx * delta;
 }
